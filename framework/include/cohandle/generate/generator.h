@@ -1,0 +1,69 @@
+#pragma once
+// The built-in generator of man-made model families with ground truth.
+//
+// Each family (cars, airplanes, scooters, bicycles) has named parameters sampled from
+// documented distributions, with documented couplings between them (e.g. wheel-housing radius
+// ≈ 1.15 × wheel radius). A model is built from a full parameter set; every face knows its
+// ground-truth surface (the same id for corresponding surfaces across the family). Same seed,
+// same bytes.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cohandle/model/collection.h"
+
+namespace cohandle {
+
+struct FamilyParameter {
+  std::string name;  ///< e.g. "wheel_radius"
+  double mean = 0.0;
+  double std = 0.0;
+  double min = 0.0;  ///< samples are clamped into [min, max]
+  double max = 0.0;
+  std::string unit;  ///< "m", "count", "flag" ...
+  std::string doc;
+};
+
+struct FamilyInfo {
+  std::string name;
+  std::string description;
+  std::vector<FamilyParameter> parameters;  ///< independent ones and coupled ones alike
+  std::vector<Coupling> couplings;          ///< dependent parameters and how they follow
+};
+
+/// The family names, sorted.
+COHANDLE_EXPORT std::vector<std::string> family_names();
+/// Throws InputError naming the known families when `family` is unknown.
+COHANDLE_EXPORT const FamilyInfo& family_info(const std::string& family);
+
+struct GenerateOptions {
+  std::string family = "cars";
+  int count = 10;               ///< models to make, >= 1
+  unsigned long long seed = 1;  ///< same seed, same models
+  double density = 1.0;         ///< tessellation multiplier: 1 ≈ 2k vertices a model, 100 ≈ 200k
+  int threads = 0;              ///< <= 0: all cores; results do not depend on it
+  bool is_valid(std::string* why) const;
+};
+
+/// Samples `count` models. Shape ids are "<family-singular>-NN" (e.g. "car-03"); shapes are in
+/// the normalised frame; the collection's truth holds parameters, per-face surface ids and the
+/// couplings. Throws InputError for invalid options.
+COHANDLE_EXPORT Collection generate_collection(const GenerateOptions& options);
+
+/// Builds one model from a full parameter set (as found in ModelTruth::parameters). The mesh is
+/// in family units (metres), not normalised. Throws InputError for missing parameters.
+COHANDLE_EXPORT Mesh build_model(const std::string& family, const std::map<std::string, double>& parameters,
+                                 double density, std::vector<int>* face_surface);
+
+/// The parameters of a rebuilt model: `original` with `changed` applied and every parameter
+/// coupled to a changed one moved to its conditional mean given the new value (noise-free).
+/// Throws InputError for unknown parameter names.
+COHANDLE_EXPORT std::map<std::string, double> rebuild_parameters(
+    const std::string& family, const std::map<std::string, double>& original,
+    const std::map<std::string, double>& changed);
+
+/// Writes one OBJ per model (groups = part labels, original units) and `truth.json` into
+/// `folder`, which must not exist yet or be empty. Throws InputError.
+COHANDLE_EXPORT void write_generated_collection(const Collection& collection, const std::string& folder);
+
+}  // namespace cohandle

@@ -1,0 +1,2 @@
+# Stage plugins shipped with cohandle, one folder per stage kind.
+add_subdirectory(segmenters)

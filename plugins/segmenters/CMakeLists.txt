@@ -1,0 +1,2 @@
+cohandle_add_plugin(cohandle_plugin_given_labels given_labels.cpp)
+set_target_properties(cohandle_plugin_given_labels PROPERTIES OUTPUT_NAME given-labels)

@@ -1,0 +1,32 @@
+# One GoogleTest executable per concept folder: tests/<concept>/*_test.cpp -> test_<concept>.
+include(GoogleTest)
+set(COHANDLE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the shared real data sets (kenney-cars)")
+
+add_library(cohandle_test_support INTERFACE)
+target_compile_definitions(cohandle_test_support INTERFACE
+  COHANDLE_SHARED_DATA_DIR="${COHANDLE_SHARED_DATA_DIR}"
+  COHANDLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COHANDLE_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  COHANDLE_EXE="$<TARGET_FILE:cohandle_cli>"
+  COHANDLE_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins"
+  COHANDLE_BUILD_PLUGIN_DIR="${COHANDLE_BUILD_PLUGIN_DIR}")
+target_include_directories(cohandle_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cohandle_test_support INTERFACE cohandle::core GTest::gtest GTest::gtest_main)
+
+file(GLOB COHANDLE_TEST_CONCEPTS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(concept ${COHANDLE_TEST_CONCEPTS})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${concept})
+    file(GLOB concept_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${concept}/*_test.cpp)
+    if(concept_sources)
+      add_executable(test_${concept} ${concept_sources})
+      target_link_libraries(test_${concept} PRIVATE cohandle_test_support)
+      # End-to-end tests run the command and the plugins, so build them first.
+      add_dependencies(test_${concept} cohandle_cli)
+      gtest_discover_tests(test_${concept} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${concept})
+    endif()
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${concept}/CMakeLists.txt)
+      add_subdirectory(${concept})
+    endif()
+  endif()
+endforeach()
