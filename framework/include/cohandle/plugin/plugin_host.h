@@ -6,12 +6,15 @@
 // down. Libraries that pass the scan are loaded into the host only when one of their stages is
 // created, with RTLD_NOW (a missing symbol is a load error, not a mid-run crash), and stay
 // loaded for the life of the process.
+#include <exception>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "cohandle/error.h"
 #include "cohandle/export.h"
 #include "cohandle/params/param_schema.h"
 #include "cohandle/stages/stage.h"
@@ -41,26 +44,44 @@ struct BrokenLibrary {
   std::string reason;  ///< e.g. "plugin ABI 2.0, this host supports 1.0 (rebuild the plugin ...)"
 };
 
+/// `kind` is written as its name ("segment", ...), `schema` as the ParamSchema JSON.
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const StageInfo& s);
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const PluginInfo& p);
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const BrokenLibrary& b);
+/// The inverse of to_json; throws nlohmann::json::exception on a missing or mistyped field and
+/// std::invalid_argument on an unknown stage kind.
+COHANDLE_EXPORT void from_json(const nlohmann::json& j, StageInfo& s);
+COHANDLE_EXPORT void from_json(const nlohmann::json& j, PluginInfo& p);
+
+/// Whether a plugin compiled against ABI `major`.`minor` can be loaded by this host: the major
+/// must equal COHANDLE_PLUGIN_ABI_MAJOR and the minor must not be newer than
+/// COHANDLE_PLUGIN_ABI_MINOR (a host understands every older minor of its major). When not,
+/// `why` (if non-null) receives a reason naming both versions.
+COHANDLE_EXPORT bool abi_compatible(int major, int minor, std::string* why);
 
 /// The search path: `cli_paths` (from --plugin-path, in order), then the entries of
 /// COHANDLE_PLUGIN_PATH (':'-separated), then the plugin folder next to the running
 /// executable (`<exe>/../lib/cohandle/plugins`, the build and install layouts), then the
-/// configured install folder. Missing folders are kept; duplicates removed.
+/// configured install folder. Missing folders are kept; duplicates removed (entries naming the
+/// same folder are one, the first is kept as written). Entries are folders (every `*.so`
+/// directly inside is scanned, in name order) or library files.
 COHANDLE_EXPORT std::vector<std::string> plugin_search_path(const std::vector<std::string>& cli_paths);
 
 class COHANDLE_EXPORT PluginHost {
  public:
-  struct Options {
+  struct COHANDLE_EXPORT Options {
     std::vector<std::string> search_path;  ///< folders or library files, in priority order
-    bool scan_in_child = true;             ///< false loads libraries in-process to scan them (tests)
-    double scan_timeout_seconds = 10.0;    ///< a library whose scan takes longer is broken
+    /// false loads libraries in-process to scan them (tests): a library that crashes or hangs
+    /// while loading then takes the process with it.
+    bool scan_in_child = true;
+    double scan_timeout_seconds = 10.0;    ///< a library whose scan takes longer is broken; > 0, finite
+
+    /// False, with the option's name, value and bound in `why`, when an option is out of range.
+    bool is_valid(std::string* why) const;
   };
 
   /// Scans every library (`*.so`) in the search path. Never throws for a bad library: it is
-  /// listed in broken() instead.
+  /// listed in broken() instead. Throws std::invalid_argument when `options` is not valid.
   explicit PluginHost(Options options);
   ~PluginHost();
   PluginHost(const PluginHost&) = delete;
@@ -71,6 +92,8 @@ class COHANDLE_EXPORT PluginHost {
   /// Warnings found while scanning, e.g. a stage name provided by two plugins (the first on the
   /// search path wins).
   const std::vector<std::string>& warnings() const;
+  /// The search path this host scanned (Options::search_path).
+  const std::vector<std::string>& search_path() const;
 
   /// The plugin providing stage `name` of `kind`, or nullptr.
   const PluginInfo* find_plugin(StageKind kind, const std::string& name) const;
@@ -81,9 +104,12 @@ class COHANDLE_EXPORT PluginHost {
   /// Names of all stages of `kind`, sorted (for "did you mean" and error messages).
   std::vector<std::string> stage_names(StageKind kind) const;
 
-  /// Loads the providing library if needed and creates the stage with `params` (validated,
-  /// defaults filled in). The returned object keeps its library loaded. Throws PluginError when
-  /// the stage is unknown, the library fails to load, or the plugin's factory fails.
+  /// Loads the providing library if needed and creates the stage with `params`, a JSON object
+  /// already validated against the stage's schema (null counts as {}; defaults of absent keys
+  /// are filled in from the schema). The returned object is of the requested kind (cast it with
+  /// std::dynamic_pointer_cast<Segmenter>, ...), keeps its library loaded and may outlive this
+  /// host. Throws PluginError when the stage is unknown, the library fails to load, the plugin's
+  /// factory fails or returns an object of another kind.
   std::shared_ptr<Stage> create(StageKind kind, const std::string& name, const nlohmann::json& params);
 
  private:
@@ -95,5 +121,26 @@ class COHANDLE_EXPORT PluginHost {
 /// fields); throws PluginError with the reason when it is not a usable plugin. This is what the
 /// child process of a scan runs.
 COHANDLE_EXPORT nlohmann::json read_plugin_manifest(const std::string& library);
+
+/// Runs `fn()`, a call into plugin code for stage `stage` of plugin `plugin`, and returns its
+/// result. InputError (a plugin reporting bad user input) and PluginError pass through
+/// unchanged; any other exception becomes a PluginError naming the plugin, the stage and the
+/// exception's message, so that no plugin exception reaches the user unconverted.
+///
+///   Segmentation s = call_stage(info->name, "given-labels", [&] { return seg.segment(c, ctx); });
+template <class F>
+auto call_stage(const std::string& plugin, const std::string& stage, F&& fn) -> decltype(std::forward<F>(fn)()) {
+  try {
+    return std::forward<F>(fn)();
+  } catch (const InputError&) {
+    throw;
+  } catch (const PluginError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PluginError(plugin, stage, e.what());
+  } catch (...) {
+    throw PluginError(plugin, stage, "unknown exception");
+  }
+}
 
 }  // namespace cohandle
