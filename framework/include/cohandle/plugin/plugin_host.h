@@ -108,8 +108,9 @@ class COHANDLE_EXPORT PluginHost {
   /// already validated against the stage's schema (null counts as {}; defaults of absent keys
   /// are filled in from the schema). The returned object is of the requested kind (cast it with
   /// std::dynamic_pointer_cast<Segmenter>, ...), keeps its library loaded and may outlive this
-  /// host. Throws PluginError when the stage is unknown, the library fails to load, the plugin's
-  /// factory fails or returns an object of another kind.
+  /// host. Throws PluginError when the stage is unknown (its plugin() is then "(none)" and the
+  /// message lists the known stages of `kind`), `params` is neither null nor an object, the
+  /// library fails to load, or the plugin's factory fails or returns an object of another kind.
   std::shared_ptr<Stage> create(StageKind kind, const std::string& name, const nlohmann::json& params);
 
  private:
