@@ -45,7 +45,7 @@ TEST(PluginHost, reports_every_broken_library_and_still_finds_the_good_one) {
 
   PluginHost::Options options;
   for (const char* c : {"not_a_plugin", "abi_major", "abi_minor", "missing_symbol", "crash", "hang",
-                        "register_throws", "bad_kind", "bad_schema", "good"}) {
+                        "register_throws", "bad_kind", "bad_schema", "exits", "good"}) {
     options.search_path.push_back(fixture_dir(c));
   }
   options.search_path.push_back(scratch.path());
@@ -56,7 +56,7 @@ TEST(PluginHost, reports_every_broken_library_and_still_finds_the_good_one) {
   EXPECT_EQ(host.plugins()[0].name, "test-good");
   EXPECT_EQ(host.plugins()[0].version, "2.3.4");
   EXPECT_EQ(host.plugins()[0].library_path, fixture_library("good"));
-  EXPECT_EQ(host.broken().size(), 10u);
+  EXPECT_EQ(host.broken().size(), 11u);
 
   struct Expect {
     const char* library;
@@ -74,6 +74,7 @@ TEST(PluginHost, reports_every_broken_library_and_still_finds_the_good_one) {
       {"/register_throws/", {"test-register-throws", "could not register", "model file weights.bin not found"}},
       {"/bad_kind/", {"test-bad-kind", "slicer", "unknown stage kind 'slice'"}},
       {"/bad_schema/", {"test-bad-schema", "garbled", "invalid parameter schema"}},
+      {"/exits/", {"exited with status 3 while being scanned"}},
       {"/libjunk.so", {"cannot be loaded"}},
   };
   for (const Expect& e : expected) {
@@ -81,6 +82,15 @@ TEST(PluginHost, reports_every_broken_library_and_still_finds_the_good_one) {
     ASSERT_NE(b, nullptr) << e.library;
     for (const std::string& w : e.words) EXPECT_NE(b->reason.find(w), std::string::npos) << b->reason;
   }
+}
+
+TEST(PluginHost, reads_a_manifest_larger_than_a_pipe_buffer) {
+  PluginHost host(options_for({fixture_dir("large")}));
+  ASSERT_TRUE(host.broken().empty()) << host.broken()[0].reason;
+  const StageInfo* stage = host.find_stage(StageKind::Segment, "large");
+  ASSERT_NE(stage, nullptr);
+  ASSERT_EQ(stage->schema.params.size(), 3000u);
+  EXPECT_EQ(stage->schema.params.back().name, "parameter_2999");
 }
 
 TEST(PluginHost, scans_in_process_when_asked) {

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <utility>
 
 #include <boost/filesystem/operations.hpp>
