@@ -113,9 +113,9 @@ ScanResult scan_library_in_child(const std::string& library, double timeout_seco
     return result;
   }
   // fork without exec keeps the scan self-contained (no helper executable to find). The child
-  // runs only the loader and the manifest code; glibc keeps malloc and the loader usable after
-  // fork, but a lock some other host thread holds at that moment stays held in the child, which
-  // then shows up as a hang, so hosts should scan before starting worker threads.
+  // runs only the loader and the manifest code. glibc keeps malloc usable after fork, but any
+  // other lock (the loader's, the library registry's) that another host thread holds at that
+  // moment stays held in the child, which would show up as a hang: scan before starting workers.
   const pid_t pid = ::fork();
   if (pid < 0) {
     result.reason = std::string("could not scan it: fork failed: ") + std::strerror(errno);
