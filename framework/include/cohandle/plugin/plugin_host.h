@@ -82,6 +82,8 @@ class COHANDLE_EXPORT PluginHost {
 
   /// Scans every library (`*.so`) in the search path. Never throws for a bad library: it is
   /// listed in broken() instead. Throws std::invalid_argument when `options` is not valid.
+  /// Scanning forks; construct the host before starting worker threads (a lock another thread
+  /// holds at fork time stays held in the child, and the scan of that library would time out).
   explicit PluginHost(Options options);
   ~PluginHost();
   PluginHost(const PluginHost&) = delete;
