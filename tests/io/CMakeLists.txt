@@ -1,0 +1,2 @@
+# The glTF tests build their fixtures with tinygltf.
+target_link_libraries(test_io PRIVATE TinyGLTF::TinyGLTF)
