@@ -4,5 +4,7 @@ foreach(source ${COHANDLE_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE cohandle::core)
+  # Lets a benchmark find the shared data next to the source tree when run without arguments.
+  target_compile_definitions(${name} PRIVATE COHANDLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()

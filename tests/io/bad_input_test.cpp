@@ -2,6 +2,8 @@
 // line of the problem.
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -129,6 +131,9 @@ TEST(BadInput, ply_errors_name_the_line_or_the_element) {
       {"binary-range.ply", ply_binary({0, 0, 0, 1, 0, 0, 0, 1, 0}, {{0, 1, 2}, {0, 1, 3}}, 2), 0, "face 1 refers"},
       {"binary-nan.ply", ply_binary({0, 0, 0, std::nanf(""), 0, 0, 0, 1, 0}, {{0, 1, 2}}, 1), 0, "vertex 1"},
       {"binary-cut.ply", ply_binary({0, 0, 0, 1, 0, 0, 0, 1, 0}, {{0, 1, 2}}, 2), 0, "face 1"},
+      {"float-indices.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                            "property float z\nelement face 1\nproperty list uchar float vertex_indices\nend_header\n" +
+                                good_vertices + "3 0 1 2\n", 7, "integers"},
       {"binary-degenerate.ply", ply_binary({0, 0, 0, 1, 0, 0, 0, 1, 0}, {{0, 1}}, 1), 0, "face 0 has 2"},
   });
 }
@@ -158,7 +163,7 @@ TEST(BadInput, gltf_errors_name_the_file) {
 
 TEST(BadInput, gltf_index_out_of_range_and_nan_positions) {
   // One triangle: 3 float positions, then 3 uint16 indices; the data URI holds both.
-  auto make = [](float y, std::uint16_t last_index) {
+  auto make = [](float y, std::uint16_t last_index, int position_count = 3) {
     BinaryBytes b;
     const float p[9] = {0, 0, 0, 1, 0, 0, 0, y, 0};
     for (float c : p) b.put<float>(c);
@@ -177,7 +182,8 @@ TEST(BadInput, gltf_index_out_of_range_and_nan_positions) {
     }
     return std::string(R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"name":"n","mesh":0}],)") +
            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],)" +
-           R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"},)" +
+           R"("accessors":[{"bufferView":0,"componentType":5126,"count":)" + std::to_string(position_count) +
+           R"(,"type":"VEC3"},)" +
            R"({"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}],)" +
            R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":8}],)" +
            R"("buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,)" + base64 + R"("}]})";
@@ -188,7 +194,24 @@ TEST(BadInput, gltf_index_out_of_range_and_nan_positions) {
   expect_all_rejected({
       {"range.gltf", make(1, 3), 0, "refers to vertex 3"},
       {"nan.gltf", make(std::nanf(""), 2), 0, "vertex 2 has a NaN"},
+      {"overrun.gltf", make(1, 2, 4), 0, "past the end"},
   });
+}
+
+TEST(BadInput, truncated_glb_is_rejected) {
+  TempDir dir;
+  Mesh m;
+  m.V.resize(3, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  m.F.resize(1, 3);
+  m.F << 0, 1, 2;
+  const std::string whole = dir.file("whole.glb");
+  write_glb(whole, m);
+  std::ifstream in(whole, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 40u);
+  const std::string cut = dir.write("cut.glb", bytes.substr(0, bytes.size() - 20));
+  expect_input_error([&] { read_mesh(cut); }, cut, 0);
 }
 
 TEST(BadInput, labels_file_count_mismatch_names_both_counts) {

@@ -279,3 +279,35 @@ TEST(GltfReader, converts_strips_and_fans_keeping_winding) {
     }
   }
 }
+
+TEST(PlyReader, label_without_name_comment_reads_as_its_number) {
+  TempDir dir;
+  const std::string path = dir.write("n.ply",
+                                     "ply\nformat ascii 1.0\ncomment label 1 lid\nelement vertex 3\nproperty float x\n"
+                                     "property float y\nproperty float z\nelement face 2\n"
+                                     "property list uchar int vertex_indices\nproperty uchar label\nend_header\n"
+                                     "0 0 0\n1 0 0\n0 1 0\n3 0 1 2 4\n3 0 2 1 1\n");
+  EXPECT_EQ(read_mesh(path).labels, (std::vector<std::string>{"4", "lid"}));
+}
+
+TEST(GltfReader, mirroring_transform_keeps_faces_outward) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  add_triangle_mesh(model, "tri");
+  tinygltf::Node node;
+  node.scale = {-1, 1, 1};
+  node.mesh = 0;
+  model.nodes = {node};
+  tinygltf::Scene scene;
+  scene.nodes = {0};
+  model.scenes.push_back(scene);
+  TempDir dir;
+  const std::string path = dir.file("mirror.gltf");
+  save(model, path, false);
+  const Mesh m = read_mesh(path);
+  ASSERT_EQ(m.F.rows(), 1);
+  EXPECT_EQ(m.V.row(m.F(0, 1)).x() + m.V.row(m.F(0, 2)).x(), -1.0);  // (1,0,0) went to (-1,0,0)
+  const Eigen::RowVector3d a = m.V.row(m.F(0, 0));
+  const Eigen::RowVector3d n = (m.V.row(m.F(0, 1)) - a).cross(m.V.row(m.F(0, 2)) - a);
+  EXPECT_GT(n.z(), 0);  // the unmirrored triangle faces +z; a mirror in x must not flip it
+}

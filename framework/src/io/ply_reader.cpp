@@ -257,6 +257,9 @@ Mesh read_ply(const std::string& path) {
     if (face_layout.corners < 0) {
       throw InputError("PLY 'face' element has no 'vertex_indices' list property", {path, face_element->header_line});
     }
+    if (!is_integer_type(face_element->properties[face_layout.corners].value_type)) {
+      throw InputError("PLY face property 'vertex_indices' must list integers", {path, face_element->header_line});
+    }
     if (face_layout.label >= 0 && !is_integer_type(face_element->properties[face_layout.label].value_type)) {
       throw InputError("PLY face property 'label' must have an integer type", {path, face_element->header_line});
     }
@@ -283,7 +286,8 @@ Mesh read_ply(const std::string& path) {
       int line = 0;
       values.scalars.assign(element.properties.size(), 0.0);
       values.list.clear();
-      const std::string what = element.name + " " + std::to_string(r);
+      // Built only for a message: constructing it per record would dominate large binary files.
+      auto what_text = [&] { return element.name + " " + std::to_string(r); };
       if (ascii) {
         while (next_line < lines.size() &&
                lines[next_line].find_first_not_of(" \t\r") == std::string_view::npos) {
@@ -301,10 +305,10 @@ Mesh read_ply(const std::string& path) {
         std::size_t t = 0;
         auto take = [&](double* value) {
           if (t >= tokens.size()) {
-            throw InputError(what + " has too few values for the properties the header declares", {path, line});
+            throw InputError(what_text() + " has too few values for the properties the header declares", {path, line});
           }
           if (!parse_double(tokens[t], value)) {
-            throw InputError(what + ": value '" + std::string(tokens[t]) + "' is not a number", {path, line});
+            throw InputError(what_text() + ": value '" + std::string(tokens[t]) + "' is not a number", {path, line});
           }
           ++t;
         };
@@ -317,7 +321,7 @@ Mesh read_ply(const std::string& path) {
             continue;
           }
           if (value < 0 || value != std::floor(value)) {
-            throw InputError(what + ": list length '" + std::string(tokens[t - 1]) + "' is not a count", {path, line});
+            throw InputError(what_text() + ": list length '" + std::string(tokens[t - 1]) + "' is not a count", {path, line});
           }
           const long long n = static_cast<long long>(value);
           for (long long k = 0; k < n; ++k) {
@@ -326,7 +330,7 @@ Mesh read_ply(const std::string& path) {
           }
         }
         if (t != tokens.size()) {
-          throw InputError(what + " has " + std::to_string(tokens.size()) +
+          throw InputError(what_text() + " has " + std::to_string(tokens.size()) +
                                " values, more than the properties the header declares",
                            {path, line});
         }
@@ -345,7 +349,7 @@ Mesh read_ply(const std::string& path) {
             values.scalars[p] = value;
           }
           if (!ok) {
-            throw InputError("the file ends inside " + what + " of the " + std::to_string(element.count) +
+            throw InputError("the file ends inside " + what_text() + " of the " + std::to_string(element.count) +
                                  " '" + element.name + "' records the header declares (truncated file? re-export it)",
                              {path});
           }
@@ -356,19 +360,19 @@ Mesh read_ply(const std::string& path) {
         const std::array<double, 3> p{values.scalars[vertex_layout.x], values.scalars[vertex_layout.y],
                                       values.scalars[vertex_layout.z]};
         if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-          throw InputError(what + " has a NaN or infinite coordinate; fix the vertex", {path, line});
+          throw InputError(what_text() + " has a NaN or infinite coordinate; fix the vertex", {path, line});
         }
         builder.positions.push_back(p);
       } else if (is_face) {
         if (values.list.size() < 3) {
-          throw InputError(what + " has " + std::to_string(values.list.size()) +
+          throw InputError(what_text() + " has " + std::to_string(values.list.size()) +
                                " vertices; a face needs at least 3 (remove the degenerate face)",
                            {path, line});
         }
         corners.clear();
         for (const long long index : values.list) {
           if (index < 0 || index >= nv) {
-            throw InputError(what + " refers to vertex " + std::to_string(index) + " but the file has " +
+            throw InputError(what_text() + " refers to vertex " + std::to_string(index) + " but the file has " +
                                  std::to_string(nv) + " vertices (indices are 0-based)",
                              {path, line});
           }

@@ -4,7 +4,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "cohandle/error.h"
 
@@ -22,10 +21,14 @@ std::string read_file_bytes(const std::string& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open for reading (check the file's permissions)", {path});
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError("read failed (the file may be on a failing device)", {path});
-  return std::move(buffer).str();
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  std::string bytes;
+  if (!ec) bytes.resize(static_cast<std::size_t>(size));
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (in.bad() || in.gcount() != static_cast<std::streamsize>(bytes.size())) {
+    throw InputError("read failed (the file may be on a failing device, or changed while it was read)", {path});
+  }
+  return bytes;
 }
 
 Mesh finish_mesh(MeshBuilder&& builder, const std::string& path) {
