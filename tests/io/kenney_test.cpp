@@ -14,6 +14,7 @@ namespace {
 
 struct ManifestRow {
   std::string model;
+  long vertices = 0;
   long triangles = 0;
   std::map<std::string, long> parts;
 };
@@ -33,6 +34,7 @@ std::vector<ManifestRow> read_manifest(const std::string& path) {
     std::getline(columns, vertices, '\t');
     std::getline(columns, triangles, '\t');
     std::getline(columns, parts, '\t');
+    row.vertices = std::stol(vertices);
     row.triangles = std::stol(triangles);
     std::istringstream entries(parts);
     std::string entry;
@@ -54,6 +56,7 @@ TEST(KenneyCars, every_model_matches_the_parts_manifest) {
   for (const ManifestRow& row : rows) {
     SCOPED_TRACE(row.model);
     const Mesh mesh = read_mesh(folder + "/" + row.model + ".obj");
+    EXPECT_EQ(mesh.V.rows(), row.vertices);
     EXPECT_EQ(mesh.F.rows(), row.triangles);
     ASSERT_EQ(mesh.labels.size(), static_cast<std::size_t>(mesh.F.rows()));
     std::map<std::string, long> counts;

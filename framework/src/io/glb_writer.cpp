@@ -64,22 +64,23 @@ void write_glb(const std::string& path, const Mesh& mesh) {
       hi[c] = std::max(hi[c], static_cast<double>(value));
     }
   }
-  tinygltf::BufferView position_view;
-  position_view.buffer = 0;
-  position_view.byteOffset = 0;
-  position_view.byteLength = buffer.size();
-  position_view.target = TINYGLTF_TARGET_ARRAY_BUFFER;
-  model.bufferViews.push_back(position_view);
-  tinygltf::Accessor positions;
-  positions.bufferView = 0;
-  positions.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  positions.type = TINYGLTF_TYPE_VEC3;
-  positions.count = static_cast<std::size_t>(mesh.V.rows());
+  // glTF forbids empty accessors; a mesh without vertices has no faces to reference them either.
   if (mesh.V.rows() > 0) {
+    tinygltf::BufferView position_view;
+    position_view.buffer = 0;
+    position_view.byteOffset = 0;
+    position_view.byteLength = buffer.size();
+    position_view.target = TINYGLTF_TARGET_ARRAY_BUFFER;
+    model.bufferViews.push_back(position_view);
+    tinygltf::Accessor positions;
+    positions.bufferView = 0;
+    positions.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    positions.type = TINYGLTF_TYPE_VEC3;
+    positions.count = static_cast<std::size_t>(mesh.V.rows());
     positions.minValues = lo;  // required by glTF for POSITION
     positions.maxValues = hi;
+    model.accessors.push_back(positions);
   }
-  model.accessors.push_back(positions);
 
   tinygltf::Scene scene;
   for (std::size_t g = 0; g < group_names.size(); ++g) {

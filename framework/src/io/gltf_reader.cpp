@@ -233,11 +233,11 @@ Mesh read_gltf(const std::string& path, bool binary) {
         for (std::size_t v = 0; v < positions.count && !shared; ++v) {
           float xyz[3];
           std::memcpy(xyz, positions.data + v * positions.stride, sizeof xyz);
-          const Eigen::Vector4d p = world * Eigen::Vector4d(xyz[0], xyz[1], xyz[2], 1.0);
-          if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+          const Eigen::Vector4d q = world * Eigen::Vector4d(xyz[0], xyz[1], xyz[2], 1.0);
+          if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) {
             throw InputError(what + " vertex " + std::to_string(v) + " has a NaN or infinite coordinate", {path});
           }
-          builder.positions.push_back({p[0], p[1], p[2]});
+          builder.positions.push_back({q[0], q[1], q[2]});
         }
         std::vector<std::uint32_t> order;
         if (primitive.indices >= 0) {

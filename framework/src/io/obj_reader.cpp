@@ -121,10 +121,14 @@ Mesh read_obj(const std::string& path) {
       corners.clear();
       for (unsigned int k = 0; k < arity; ++k) {
         const int index = shape.mesh.indices[offset + k].vertex_index;
-        if (index < 0 || static_cast<std::size_t>(index) >= vertex_count) {
+        if (index < 0) {
+          throw InputError("face has a relative (negative) index reaching before the first vertex; "
+                               "only " + std::to_string(vertex_count) + " vertices exist",
+                           {path, line});
+        }
+        if (static_cast<std::size_t>(index) >= vertex_count) {
           throw InputError("face refers to vertex " + std::to_string(index + 1) + " but the file has " +
-                               std::to_string(vertex_count) +
-                               " vertices (indices are 1-based; negative ones count back from the last vertex)",
+                               std::to_string(vertex_count) + " vertices (indices are 1-based)",
                            {path, line});
         }
         corners.push_back(index);
