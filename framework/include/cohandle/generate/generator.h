@@ -36,7 +36,7 @@ COHANDLE_EXPORT std::vector<std::string> family_names();
 /// Throws InputError naming the known families when `family` is unknown.
 COHANDLE_EXPORT const FamilyInfo& family_info(const std::string& family);
 
-struct GenerateOptions {
+struct COHANDLE_EXPORT GenerateOptions {
   std::string family = "cars";
   int count = 10;               ///< models to make, >= 1
   unsigned long long seed = 1;  ///< same seed, same models
@@ -50,8 +50,16 @@ struct GenerateOptions {
 /// couplings. Throws InputError for invalid options.
 COHANDLE_EXPORT Collection generate_collection(const GenerateOptions& options);
 
+/// The parameters of model `index` of the collection made with `seed`: independent ones from
+/// normals clamped into [min, max] (flags Bernoulli(mean), counts rounded), then dependents from
+/// their coupling. Depends only on (family, seed, index). Throws InputError for an unknown family.
+COHANDLE_EXPORT std::map<std::string, double> sample_parameters(const std::string& family, unsigned long long seed,
+                                                                std::size_t index);
+
 /// Builds one model from a full parameter set (as found in ModelTruth::parameters). The mesh is
-/// in family units (metres), not normalised. Throws InputError for missing parameters.
+/// in family units (metres), not normalised; `face_surface` (may be null) receives #F ids into
+/// the family's surface table. Throws InputError for missing, non-finite or non-positive length
+/// parameters and for a density that is not positive.
 COHANDLE_EXPORT Mesh build_model(const std::string& family, const std::map<std::string, double>& parameters,
                                  double density, std::vector<int>* face_surface);
 
