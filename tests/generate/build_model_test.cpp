@@ -47,11 +47,13 @@ TEST(BuildModel, every_family_builds_finite_closed_labelled_meshes) {
       o.count = 1;
       return generate_collection(o).truth->surface_names.size();
     }();
-    for (std::size_t index = 0; index < 4; ++index) {
+    for (std::size_t index = 0; index < 6; ++index) {
       const auto parameters = sample_parameters(family, 11, index);
+      // The coarsest tessellation, the default, and one with odd counts everywhere.
+      const double density = index < 2 ? 0.01 : index < 4 ? 1.0 : 2.7;
       std::vector<int> face_surface;
-      const Mesh mesh = build_model(family, parameters, 1.0, &face_surface);
-      const std::string what = family + " #" + std::to_string(index);
+      const Mesh mesh = build_model(family, parameters, density, &face_surface);
+      const std::string what = family + " #" + std::to_string(index) + " density " + std::to_string(density);
       ASSERT_GT(mesh.F.rows(), 0) << what;
       ASSERT_EQ(face_surface.size(), static_cast<std::size_t>(mesh.F.rows())) << what;
       ASSERT_EQ(mesh.labels.size(), static_cast<std::size_t>(mesh.F.rows())) << what;

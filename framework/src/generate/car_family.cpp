@@ -84,8 +84,9 @@ FamilyDefinition make_car_family() {
     for (int k = 0; k < 4; ++k) {
       const double side = (k % 2 == 0) ? 1.0 : -1.0;  // left = +x
       const double z = k < 2 ? half_base : -half_base;
-      const double x_outer = side * (W / 2);
-      const double x_inner = side * (W / 2 - ww);
+      // The tread stands slightly proud of the body side, as on real cars.
+      const double x_outer = side * (W / 2 + 0.02);
+      const double x_inner = side * (W / 2 + 0.02 - ww);
       m.begin_part(std::string("wheel-") + kCorners[k]);
       add_cylinder(m, {x_inner, r, z}, {x_outer, r, z}, r, resolution(density, 20, 6), resolution(density, 1, 1),
                    resolution(density, 1, 1), m.surface("tread"), m.surface("inner-cap"), m.surface("outer-cap"));

@@ -21,7 +21,7 @@ FamilyDefinition make_scooter_family() {
       "seat, front and rear wheels, optional kickstand and top case.";
   d.info.parameters = {
       length_parameter("wheelbase", 1.3, 0.08, 1.1, 1.6, "distance between the axles"),
-      coupled_parameter("deck_length", 0.5, 1.0, "length of the foot deck"),
+      coupled_parameter("deck_length", 0.55, 1.15, "length of the foot deck"),
       coupled_parameter("seat_length", 0.4, 0.85, "seat length"),
       length_parameter("front_wheel_radius", 0.2, 0.025, 0.14, 0.28, "front wheel radius"),
       coupled_parameter("rear_wheel_radius", 0.13, 0.3, "rear wheel radius; close to the front one"),
@@ -38,7 +38,7 @@ FamilyDefinition make_scooter_family() {
       flag_parameter("has_top_case", 0.3, "1 when a top case sits behind the seat"),
   };
   d.info.couplings = {
-      {"deck_length", "wheelbase", 0.55, 0.0, 0.04, "the deck spans about half the wheelbase"},
+      {"deck_length", "wheelbase", 0.62, 0.0, 0.04, "the deck spans most of the wheelbase"},
       {"seat_length", "wheelbase", 0.45, 0.02, 0.03, "seat length with wheelbase"},
       {"rear_wheel_radius", "front_wheel_radius", 1.0, 0.0, 0.012, "both wheels about the same size"},
       {"seat_height", "rear_body_height", 1.0, 0.46, 0.015, "the seat sits on the rear cowl"},
@@ -62,7 +62,8 @@ FamilyDefinition make_scooter_family() {
     const double cowl_h = p["rear_body_height"], tilt = p["steering_tilt"] * kPi / 180.0;
 
     m.begin_part("body");
-    const double deck_z = 0.05 * wb;
+    // The deck runs from under the seat cowl to the foot of the leg shield.
+    const double deck_z = wb / 2 - 0.02 - p["deck_length"] / 2;
     add_superellipsoid(m, {0, deck_y - 0.05, deck_z}, {0.32 * bw, 0.05, p["deck_length"] / 2}, 0.3, 0.35,
                        resolution(density, 8, 4), resolution(density, 28, 8),
                        {m.surface("deck-left"), m.surface("deck-right"), m.surface("deck-top"),
@@ -87,7 +88,7 @@ FamilyDefinition make_scooter_family() {
         const double half_width = (1.0 - t) * 0.45 * bw + t * 0.07;
         for (int j = 0; j < around; ++j) {
           const double a = 2 * kPi * j / around;
-          rings[i][j] = c + half_width * std::cos(a) * Eigen::Vector3d::UnitX() + 0.05 * std::sin(a) * forward;
+          rings[i][j] = c + half_width * std::cos(a) * Eigen::Vector3d::UnitX() + 0.07 * std::sin(a) * forward;
         }
       }
       const int front = m.surface("shield-front"), back = m.surface("shield-back"), ends = m.surface("shield-ends");

@@ -40,7 +40,7 @@ struct COHANDLE_EXPORT GenerateOptions {
   std::string family = "cars";
   int count = 10;               ///< models to make, >= 1
   unsigned long long seed = 1;  ///< same seed, same models
-  double density = 1.0;         ///< tessellation multiplier: 1 ≈ 2k vertices a model, 100 ≈ 200k
+  double density = 1.0;         ///< tessellation multiplier in (0, 1000]: 1 ≈ 2k vertices a model, 100 ≈ 200k
   int threads = 0;              ///< <= 0: all cores; results do not depend on it
   bool is_valid(std::string* why) const;
 };
