@@ -26,7 +26,8 @@ int main() {
     }
   }
   std::printf("%-10s %8s %10s %10s %10s\n", "family", "density", "vertices", "faces", "ms");
-  for (const Row& r : rows) std::printf("%-10s %8d %10ld %10ld %10.2f\n", r.family.c_str(), r.density, r.vertices, r.faces, r.ms);
+  for (const Row& r : rows)
+    std::printf("%-10s %8d %10ld %10ld %10.2f\n", r.family.c_str(), r.density, r.vertices, r.faces, r.ms);
   for (const Row& r : rows) {
     const std::string key = "generate." + r.family + ".d" + std::to_string(r.density);
     std::printf("%s.vertices=%ld\n%s.faces=%ld\n%s.ms=%.3f\n", key.c_str(), r.vertices, key.c_str(), r.faces,

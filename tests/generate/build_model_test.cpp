@@ -1,12 +1,12 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 #include <string>
 #include <utility>
-
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 #include "cohandle/error.h"
 #include "cohandle/generate/generator.h"
@@ -140,4 +140,20 @@ TEST(BuildModel, missing_or_invalid_parameters_throw) {
   EXPECT_THROW(build_model("cars", negative, 1.0, nullptr), InputError);
   EXPECT_THROW(build_model("cars", sample_parameters("cars", 1, 0), 0.0, nullptr), InputError);
   EXPECT_THROW(build_model("boats", {}, 1.0, nullptr), InputError);
+}
+
+TEST(BuildModel, edited_parameters_still_give_closed_meshes) {
+  for (const std::string& family : family_names()) {
+    const auto original = sample_parameters(family, 21, 0);
+    for (const FamilyParameter& p : family_info(family).parameters) {
+      if (p.unit == "flag" || p.unit == "count") continue;
+      for (double factor : {0.8, 1.2}) {
+        const auto edited = rebuild_parameters(family, original, {{p.name, factor * original.at(p.name)}});
+        const Mesh mesh = build_model(family, edited, 0.5, nullptr);
+        const std::string what = family + " " + p.name + " x" + std::to_string(factor);
+        EXPECT_TRUE(mesh.V.allFinite()) << what;
+        expect_parts_closed_and_outward(mesh, what);
+      }
+    }
+  }
 }

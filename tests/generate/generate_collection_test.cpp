@@ -1,14 +1,13 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
-
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "cohandle/error.h"
 #include "cohandle/generate/generator.h"
@@ -41,9 +40,7 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-std::set<std::string> labels_of(const Shape& shape) {
-  return {shape.mesh.labels.begin(), shape.mesh.labels.end()};
-}
+std::set<std::string> labels_of(const Shape& shape) { return {shape.mesh.labels.begin(), shape.mesh.labels.end()}; }
 
 GenerateOptions options(const std::string& family, int count, unsigned long long seed = 1) {
   GenerateOptions o;
@@ -84,7 +81,8 @@ TEST(GenerateCollection, ids_get_more_digits_for_large_collections) {
 
 TEST(GenerateCollection, optional_parts_vary_across_a_collection) {
   auto count_with = [](const Collection& c, const std::string& part) {
-    return std::count_if(c.shapes.begin(), c.shapes.end(), [&](const Shape& s) { return labels_of(s).count(part) > 0; });
+    return std::count_if(c.shapes.begin(), c.shapes.end(),
+                         [&](const Shape& s) { return labels_of(s).count(part) > 0; });
   };
   const Collection cars = generate_collection(options("cars", 20));
   for (const char* part : {"spoiler", "roof-box"}) {
@@ -96,7 +94,8 @@ TEST(GenerateCollection, optional_parts_vary_across_a_collection) {
   std::set<long> engines;
   for (const Shape& s : planes.shapes) {
     const auto labels = labels_of(s);
-    engines.insert(std::count_if(labels.begin(), labels.end(), [](const std::string& l) { return l.rfind("engine-", 0) == 0; }));
+    engines.insert(
+        std::count_if(labels.begin(), labels.end(), [](const std::string& l) { return l.rfind("engine-", 0) == 0; }));
   }
   EXPECT_EQ(engines, (std::set<long>{0, 2, 4}));
   const Collection scooters = generate_collection(options("scooters", 20));

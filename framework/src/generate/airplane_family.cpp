@@ -49,8 +49,8 @@ FamilyDefinition make_airplane_family() {
       length_parameter("wing_taper", 0.3, 0.06, 0.15, 0.6, "tip chord / root chord", "1"),
       length_parameter("wing_sweep", 27.0, 6.0, 0.0, 40.0, "leading-edge sweep angle", "deg"),
       length_parameter("wing_dihedral", 5.0, 1.5, 0.0, 9.0, "dihedral angle", "deg"),
-      length_parameter("wing_position", 0.42, 0.03, 0.33, 0.5, "root leading edge, as a share of the length from the nose",
-                       "1"),
+      length_parameter("wing_position", 0.42, 0.03, 0.33, 0.5,
+                       "root leading edge, as a share of the length from the nose", "1"),
       coupled_parameter("stabilizer_span", 5.0, 24.0, "horizontal stabiliser span, tip to tip"),
       coupled_parameter("stabilizer_root_chord", 1.0, 7.0, "horizontal stabiliser root chord"),
       coupled_parameter("fin_height", 2.0, 14.0, "vertical fin height above the fuselage centre line"),
@@ -200,7 +200,8 @@ FamilyDefinition make_airplane_family() {
         }
       }
       const int nacelle = m.surface("nacelle"), intake = m.surface("intake"), exhaust = m.surface("exhaust");
-      m.add_grid(rings, false, GridEnd::flat_cap(resolution(density, 1, 1)), GridEnd::flat_cap(resolution(density, 1, 1)),
+      m.add_grid(rings, false, GridEnd::flat_cap(resolution(density, 1, 1)),
+                 GridEnd::flat_cap(resolution(density, 1, 1)),
                  [&](GridRegion region, int, int, const Eigen::Vector3d&) {
                    return region == GridRegion::Side ? nacelle : region == GridRegion::Start ? intake : exhaust;
                  });

@@ -43,8 +43,8 @@ FamilyDefinition make_bicycle_family() {
   };
   auto& S = d.surface_names;
   add_surfaces(S, "frame",
-               {"top-tube", "down-tube", "seat-tube", "head-tube", "chainstay-left", "chainstay-right",
-                "seatstay-left", "seatstay-right", "bottom-bracket"});
+               {"top-tube", "down-tube", "seat-tube", "head-tube", "chainstay-left", "chainstay-right", "seatstay-left",
+                "seatstay-right", "bottom-bracket"});
   add_surfaces(S, "fork", {"blade-left", "blade-right", "crown"});
   add_surfaces(S, "wheel-front", {"tyre", "rim", "hub", "spokes"});
   add_surfaces(S, "wheel-back", {"tyre", "rim", "hub", "spokes"});
@@ -91,7 +91,8 @@ FamilyDefinition make_bicycle_family() {
     for (double side : {1.0, -1.0}) {
       add_cylinder(m, head_bottom + V3(side * 0.05, 0, 0) - 0.01 * head_down, front_axle + V3(side * 0.05, 0, 0),
                    0.6 * tr, around, along, 0, m.surface(side > 0 ? "blade-left" : "blade-right"),
-                   m.surface(side > 0 ? "blade-left" : "blade-right"), m.surface(side > 0 ? "blade-left" : "blade-right"));
+                   m.surface(side > 0 ? "blade-left" : "blade-right"),
+                   m.surface(side > 0 ? "blade-left" : "blade-right"));
     }
     add_superellipsoid(m, head_bottom, {0.07, 0.02, 0.025}, 0.5, 0.5, resolution(density, 4, 3),
                        resolution(density, 12, 6), AxisSurfaces::all(m.surface("crown")));
@@ -139,8 +140,8 @@ FamilyDefinition make_bicycle_family() {
                  m.surface("post"), m.surface("post"));
     add_superellipsoid(m, post_top + V3(0, 0.025, 0.02), {0.07, 0.03, 0.13}, 0.5, 0.8, resolution(density, 6, 4),
                        resolution(density, 20, 8),
-                       {m.surface("left"), m.surface("right"), m.surface("top"), m.surface("bottom"),
-                        m.surface("nose"), m.surface("back")});
+                       {m.surface("left"), m.surface("right"), m.surface("top"), m.surface("bottom"), m.surface("nose"),
+                        m.surface("back")});
 
     m.begin_part("crankset");
     {
@@ -175,7 +176,7 @@ FamilyDefinition make_bicycle_family() {
       m.begin_part("bottle");
       const V3 down = (head_bottom - bb).normalized();
       const V3 lift = V3::UnitX().cross(down).normalized();
-      const V3 base = bb + 0.18 * (head_bottom - bb) + (1.2 * tr + 0.04) * (lift.y() > 0 ? lift : V3(-lift));
+      const V3 base = bb + 0.18 * (head_bottom - bb) + (1.2 * tr + 0.033) * (lift.y() > 0 ? lift : V3(-lift));
       add_cylinder(m, base, base + 0.2 * down, 0.035, resolution(density, 16, 6), resolution(density, 2, 1), 1,
                    m.surface("side"), m.surface("base"), m.surface("cap"));
     }

@@ -53,11 +53,13 @@ FamilyDefinition make_car_family() {
   add_surfaces(S, "body",
                {"deck", "underside", "front", "rear", "left", "right", "roof", "windshield", "rear-window",
                 "window-left", "window-right", "cabin-floor"});
-  for (const char* corner : kCorners) add_surfaces(S, std::string("wheel-") + corner, {"outer-cap", "inner-cap", "tread"});
+  for (const char* corner : kCorners)
+    add_surfaces(S, std::string("wheel-") + corner, {"outer-cap", "inner-cap", "tread"});
   for (const char* corner : kCorners) {
     add_surfaces(S, std::string("housing-") + corner, {"inner", "outer", "outer-side", "inner-side", "ends"});
   }
-  add_surfaces(S, "spoiler", {"wing-upper", "wing-lower", "wing-tip-right", "wing-tip-left", "strut-left", "strut-right"});
+  add_surfaces(S, "spoiler",
+               {"wing-upper", "wing-lower", "wing-tip-right", "wing-tip-left", "strut-left", "strut-right"});
   add_surfaces(S, "roof-box", {"top", "bottom", "front", "back", "left", "right"});
 
   d.build = [](const ParameterReader& p, double density, MeshAssembler& m) {
@@ -112,9 +114,9 @@ FamilyDefinition make_car_family() {
       wing.span = 0.9 * W;
       wing.root_chord = wing.tip_chord = chord;
       wing.thickness = 0.12;
-      add_airfoil_slab(m, wing, resolution(density, 8, 3), resolution(density, 10, 2),
-                       {m.surface("wing-upper"), m.surface("wing-lower"), m.surface("wing-tip-right"),
-                        m.surface("wing-tip-left")});
+      add_airfoil_slab(
+          m, wing, resolution(density, 8, 3), resolution(density, 10, 2),
+          {m.surface("wing-upper"), m.surface("wing-lower"), m.surface("wing-tip-right"), m.surface("wing-tip-left")});
       for (double side : {1.0, -1.0}) {
         const int id = m.surface(side > 0 ? "strut-left" : "strut-right");
         add_superellipsoid(m, {side * 0.3 * W, deck_y + h / 2 - 0.04, z_le - 0.5 * chord},

@@ -76,7 +76,8 @@ FamilyDefinition complete_family(FamilyDefinition family) {
   }
   std::set<std::string> seen;
   for (const std::string& name : family.surface_names) {
-    if (!seen.insert(name).second) throw std::logic_error("family " + family.info.name + ": surface '" + name + "' twice");
+    if (!seen.insert(name).second)
+      throw std::logic_error("family " + family.info.name + ": surface '" + name + "' twice");
   }
   return family;
 }

@@ -36,11 +36,10 @@ struct FamilyDefinition {
 void add_surfaces(std::vector<std::string>& table, const std::string& part, const std::vector<std::string>& tags);
 
 /// Parameter and coupling shorthands used by the family tables.
-FamilyParameter length_parameter(std::string name, double mean, double std, double min, double max,
-                                 std::string doc, std::string unit = "m");
+FamilyParameter length_parameter(std::string name, double mean, double std, double min, double max, std::string doc,
+                                 std::string unit = "m");
 FamilyParameter flag_parameter(std::string name, double probability, std::string doc);
-FamilyParameter count_parameter(std::string name, double mean, double std, double min, double max,
-                                std::string doc);
+FamilyParameter count_parameter(std::string name, double mean, double std, double min, double max, std::string doc);
 /// A dependent parameter: its distribution comes from `coupling`; mean/std are the implied ones
 /// (given the source's), [min, max] still clamps.
 FamilyParameter coupled_parameter(std::string name, double min, double max, std::string doc, std::string unit = "m");

@@ -4,9 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "cohandle/core/parallel.h"
 #include "cohandle/error.h"
@@ -67,8 +66,7 @@ bool GenerateOptions::is_valid(std::string* why) const {
   return true;
 }
 
-std::map<std::string, double> sample_parameters(const std::string& family, unsigned long long seed,
-                                                std::size_t index) {
+std::map<std::string, double> sample_parameters(const std::string& family, unsigned long long seed, std::size_t index) {
   const FamilyInfo& info = family_info(family);
   generate_internal::RandomStream random(seed, index);
   std::map<std::string, double> values;
@@ -96,7 +94,8 @@ Mesh build_model(const std::string& family, const std::map<std::string, double>&
   }
   const generate_internal::ParameterReader reader(d.info.name, parameters);
   for (const FamilyParameter& p : d.info.parameters) {
-    if (p.unit == "m" && reader[p.name] <= 0.0) {
+    // Lengths and ratios of zero would collapse primitives into degenerate triangles.
+    if ((p.unit == "m" || p.unit == "1") && reader[p.name] <= 0.0) {
       throw InputError("parameter '" + p.name + "' of family '" + family + "' must be positive, got " +
                        std::to_string(reader[p.name]));
     }
@@ -183,7 +182,8 @@ void write_generated_collection(const Collection& collection, const std::string&
   const GroundTruth& truth = *collection.truth;
   if (truth.models.size() != collection.shapes.size()) {
     throw InputError("ground truth has " + std::to_string(truth.models.size()) + " models but the collection " +
-                     std::to_string(collection.shapes.size()) + " shapes", {folder});
+                         std::to_string(collection.shapes.size()) + " shapes",
+                     {folder});
   }
   for (const Shape& shape : collection.shapes) {
     Mesh original = shape.mesh;

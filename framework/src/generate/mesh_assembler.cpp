@@ -11,7 +11,8 @@ MeshAssembler::MeshAssembler(const std::vector<std::string>& surface_names) {
 
 int MeshAssembler::surface(const std::string& tag) const {
   auto it = ids_.find(part_ + ":" + tag);
-  if (it == ids_.end()) throw std::logic_error("generator: surface '" + part_ + ":" + tag + "' is not in the family table");
+  if (it == ids_.end())
+    throw std::logic_error("generator: surface '" + part_ + ":" + tag + "' is not in the family table");
   return it->second;
 }
 
@@ -34,8 +35,10 @@ void MeshAssembler::close_end(const std::vector<int>& boundary, const GridEnd& e
   auto face = [&](int a, int b, int c, int band, int around) {
     const Eigen::Vector3d centroid = (V_[a] + V_[b] + V_[c]) / 3.0;
     const int id = tag(region, band, around, centroid);
-    if (reverse) add_face(a, c, b, id);
-    else add_face(a, b, c, id);
+    if (reverse)
+      add_face(a, c, b, id);
+    else
+      add_face(a, b, c, id);
   };
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (int v : boundary) centre += V_[v];

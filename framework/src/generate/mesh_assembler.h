@@ -1,12 +1,11 @@
 #pragma once
 // MeshAssembler: collects the closed primitives of a generated model, part by part, with the
 // ground-truth surface id of every face.
+#include <Eigen/Core>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "cohandle/model/mesh.h"
 

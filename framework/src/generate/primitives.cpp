@@ -82,7 +82,8 @@ void add_superellipsoid(MeshAssembler& mesh, const Eigen::Vector3d& centre, cons
   std::vector<double> lon;
   for (int quadrant = 0; quadrant < 4; ++quadrant) {
     const double t0 = quadrant * kPi / 2;
-    const std::vector<double> part = equal_arc_angles(e_horizontal, semi.x(), semi.z(), t0, t0 + kPi / 2, longitudes / 4);
+    const std::vector<double> part =
+        equal_arc_angles(e_horizontal, semi.x(), semi.z(), t0, t0 + kPi / 2, longitudes / 4);
     lon.insert(lon.end(), part.begin(), part.end() - 1);
   }
   std::vector<Ring> rings;
@@ -104,8 +105,8 @@ void add_superellipsoid(MeshAssembler& mesh, const Eigen::Vector3d& centre, cons
                 });
 }
 
-void add_cylinder(MeshAssembler& mesh, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double radius,
-                  int around, int along, int cap_rings, int side, int cap0, int cap1) {
+void add_cylinder(MeshAssembler& mesh, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double radius, int around,
+                  int along, int cap_rings, int side, int cap0, int cap1) {
   const Eigen::Vector3d axis = (p1 - p0).normalized();
   const auto [u, v] = perpendicular_frame(axis);
   std::vector<Ring> rings(along + 1, Ring(around));
@@ -135,11 +136,12 @@ void add_torus(MeshAssembler& mesh, const Eigen::Vector3d& centre, const Eigen::
       rings[i][j] = centre + (major + minor * std::cos(b)) * radial + minor * std::sin(b) * n;
     }
   }
-  mesh.add_grid(rings, true, GridEnd(), GridEnd(), [&](GridRegion, int, int, const Eigen::Vector3d&) { return surface; });
+  mesh.add_grid(rings, true, GridEnd(), GridEnd(),
+                [&](GridRegion, int, int, const Eigen::Vector3d&) { return surface; });
 }
 
-void add_arch(MeshAssembler& mesh, const Eigen::Vector3d& centre, double r_inner, double r_outer, double x0,
-              double x1, int arc, int radial, int across, const ArchSurfaces& surfaces) {
+void add_arch(MeshAssembler& mesh, const Eigen::Vector3d& centre, double r_inner, double r_outer, double x0, double x1,
+              int arc, int radial, int across, const ArchSurfaces& surfaces) {
   // Cross-section: rectangle (r, x) walked inner edge -> side x1 -> outer edge -> side x0.
   struct Corner {
     double r, x;

@@ -1,10 +1,9 @@
 #pragma once
 // Parametric primitives the families are built from. Each adds one closed, outward-oriented
 // surface to a MeshAssembler, tessellated at the resolution given.
+#include <Eigen/Core>
 #include <array>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mesh_assembler.h"
 
@@ -28,8 +27,8 @@ void add_superellipsoid(MeshAssembler& mesh, const Eigen::Vector3d& centre, cons
                         const AxisSurfaces& surfaces);
 
 /// Cylinder from `p0` to `p1`: `side` on the mantle, `cap0` / `cap1` on the discs at p0 / p1.
-void add_cylinder(MeshAssembler& mesh, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double radius,
-                  int around, int along, int cap_rings, int side, int cap0, int cap1);
+void add_cylinder(MeshAssembler& mesh, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double radius, int around,
+                  int along, int cap_rings, int side, int cap0, int cap1);
 
 /// Torus around `axis` through `centre`: `major` radius of the centre line, `minor` of the tube.
 void add_torus(MeshAssembler& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis, double major,
@@ -40,8 +39,8 @@ void add_torus(MeshAssembler& mesh, const Eigen::Vector3d& centre, const Eigen::
 struct ArchSurfaces {
   int inner, outer, side_x0, side_x1, ends;
 };
-void add_arch(MeshAssembler& mesh, const Eigen::Vector3d& centre, double r_inner, double r_outer, double x0,
-              double x1, int arc, int radial, int across, const ArchSurfaces& surfaces);
+void add_arch(MeshAssembler& mesh, const Eigen::Vector3d& centre, double r_inner, double r_outer, double x0, double x1,
+              int arc, int radial, int across, const ArchSurfaces& surfaces);
 
 /// Symmetric NACA 4-digit slab (closed trailing edge), e.g. a wing. The root leading edge is at
 /// `root_le`; the span runs along `span_dir` for `span`; chords run along `chord_dir` and

@@ -32,8 +32,7 @@ FamilyDefinition make_scooter_family() {
       coupled_parameter("seat_height", 0.65, 1.0, "height of the seat's top above the ground"),
       coupled_parameter("handlebar_height", 0.85, 1.3, "height of the handlebar above the ground"),
       length_parameter("handlebar_width", 0.66, 0.05, 0.5, 0.82, "handlebar width, grip end to grip end"),
-      length_parameter("steering_tilt", 22.0, 3.0, 12.0, 32.0, "tilt of the steering column from the vertical",
-                       "deg"),
+      length_parameter("steering_tilt", 22.0, 3.0, 12.0, 32.0, "tilt of the steering column from the vertical", "deg"),
       flag_parameter("has_kickstand", 0.5, "1 when the scooter has a side kickstand"),
       flag_parameter("has_top_case", 0.3, "1 when a top case sits behind the seat"),
   };
@@ -47,10 +46,10 @@ FamilyDefinition make_scooter_family() {
   auto& S = d.surface_names;
   add_surfaces(S, "head", {"top", "bottom", "lamp", "back", "left", "right", "handlebar", "grip-left", "grip-right"});
   add_surfaces(S, "seat", {"top", "bottom", "front", "back", "left", "right"});
-  add_surfaces(S, "body",
-               {"deck-top", "deck-bottom", "deck-front", "deck-back", "deck-left", "deck-right", "cowl-top",
-                "cowl-bottom", "cowl-front", "cowl-back", "cowl-left", "cowl-right", "shield-front", "shield-back",
-                "shield-ends"});
+  add_surfaces(
+      S, "body",
+      {"deck-top", "deck-bottom", "deck-front", "deck-back", "deck-left", "deck-right", "cowl-top", "cowl-bottom",
+       "cowl-front", "cowl-back", "cowl-left", "cowl-right", "shield-front", "shield-back", "shield-ends"});
   add_surfaces(S, "wheel-front", {"left-cap", "right-cap", "tread"});
   add_surfaces(S, "wheel-back", {"left-cap", "right-cap", "tread"});
   add_surfaces(S, "kickstand", {"leg", "foot", "pivot"});
@@ -102,8 +101,8 @@ FamilyDefinition make_scooter_family() {
     m.begin_part("head");
     const Eigen::Vector3d head = top + 0.04 * axis_dir;
     add_superellipsoid(m, head, {0.12, 0.08, 0.11}, 0.5, 0.5, resolution(density, 8, 4), resolution(density, 20, 8),
-                       {m.surface("left"), m.surface("right"), m.surface("top"), m.surface("bottom"),
-                        m.surface("lamp"), m.surface("back")});
+                       {m.surface("left"), m.surface("right"), m.surface("top"), m.surface("bottom"), m.surface("lamp"),
+                        m.surface("back")});
     {
       const double half = p["handlebar_width"] / 2;
       const Eigen::Vector3d bar = head + Eigen::Vector3d(0, 0.05, -0.06);
@@ -115,8 +114,8 @@ FamilyDefinition make_scooter_family() {
     m.begin_part("seat");
     const double seat_len = p["seat_length"], seat_top = p["seat_height"];
     const double seat_z = cowl_z + 0.08;
-    add_superellipsoid(m, {0, seat_top - 0.06, seat_z}, {0.15, 0.06, seat_len / 2}, 0.4, 0.7, resolution(density, 10, 4),
-                       resolution(density, 28, 8),
+    add_superellipsoid(m, {0, seat_top - 0.06, seat_z}, {0.15, 0.06, seat_len / 2}, 0.4, 0.7,
+                       resolution(density, 10, 4), resolution(density, 28, 8),
                        {m.surface("left"), m.surface("right"), m.surface("top"), m.surface("bottom"),
                         m.surface("front"), m.surface("back")});
 

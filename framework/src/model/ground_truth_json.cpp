@@ -29,8 +29,11 @@ void from_json(const nlohmann::json& j, ModelTruth& m) {
 }
 
 void to_json(nlohmann::json& j, const GroundTruth& t) {
-  j = nlohmann::json{{"family", t.family},       {"seed", t.seed},     {"surface_names", t.surface_names},
-                     {"couplings", t.couplings}, {"models", t.models}};
+  j = nlohmann::json{{"family", t.family},
+                     {"seed", t.seed},
+                     {"surface_names", t.surface_names},
+                     {"couplings", t.couplings},
+                     {"models", t.models}};
 }
 
 void from_json(const nlohmann::json& j, GroundTruth& t) {

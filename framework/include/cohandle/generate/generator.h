@@ -58,8 +58,8 @@ COHANDLE_EXPORT std::map<std::string, double> sample_parameters(const std::strin
 
 /// Builds one model from a full parameter set (as found in ModelTruth::parameters). The mesh is
 /// in family units (metres), not normalised; `face_surface` (may be null) receives #F ids into
-/// the family's surface table. Throws InputError for missing, non-finite or non-positive length
-/// parameters and for a density that is not positive.
+/// the family's surface table. Throws InputError for missing, non-finite or non-positive length (m)
+/// or ratio (unit "1") parameters and for a density that is not positive.
 COHANDLE_EXPORT Mesh build_model(const std::string& family, const std::map<std::string, double>& parameters,
                                  double density, std::vector<int>* face_surface);
 
