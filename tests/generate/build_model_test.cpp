@@ -157,3 +157,60 @@ TEST(BuildModel, edited_parameters_still_give_closed_meshes) {
     }
   }
 }
+
+namespace {
+
+// Area-weighted mean outward normal of the faces with surface `name`.
+Eigen::Vector3d mean_normal(const Mesh& mesh, const std::vector<int>& face_surface,
+                            const std::vector<std::string>& names, const std::string& name) {
+  const int id = static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    if (face_surface[f] != id) continue;
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    sum += (b - a).cross(c - a);
+  }
+  return sum.normalized();
+}
+
+}  // namespace
+
+TEST(BuildModel, surface_ids_match_the_geometry) {
+  struct Expectation {
+    std::string family, surface;
+    Eigen::Vector3d direction;
+  };
+  const std::vector<Expectation> expectations = {
+      {"cars", "body:roof", {0, 1, 0}},
+      {"cars", "body:underside", {0, -1, 0}},
+      {"cars", "body:front", {0, 0, 1}},
+      {"cars", "body:left", {1, 0, 0}},
+      {"cars", "wheel-front-left:outer-cap", {1, 0, 0}},
+      {"cars", "wheel-back-right:outer-cap", {-1, 0, 0}},
+      {"cars", "wheel-back-right:inner-cap", {1, 0, 0}},
+      {"cars", "spoiler:wing-upper", {0, 1, 0}},
+      {"airplanes", "wing-left:upper", {0, 1, 0}},
+      {"airplanes", "wing-right:tip", {-1, 0, 0}},
+      {"airplanes", "fuselage:nose", {0, 0, 1}},
+      {"airplanes", "fin:left", {1, 0, 0}},
+      {"scooters", "seat:top", {0, 1, 0}},
+      {"scooters", "head:lamp", {0, 0, 1}},
+      {"scooters", "wheel-front:left-cap", {1, 0, 0}},
+      {"bicycles", "saddle:top", {0, 1, 0}},
+      {"bicycles", "bottle:cap", {0, 0.95, 0.31}},
+  };
+  for (const Expectation& e : expectations) {
+    GenerateOptions o;
+    o.family = e.family;
+    o.count = 1;
+    const auto names = generate_collection(o).truth->surface_names;
+    auto parameters = sample_parameters(e.family, 2, 0);
+    for (const char* flag : {"has_spoiler", "has_bottle"}) {
+      if (parameters.count(flag)) parameters[flag] = 1.0;
+    }
+    std::vector<int> face_surface;
+    const Mesh mesh = build_model(e.family, parameters, 1.0, &face_surface);
+    EXPECT_GT(mean_normal(mesh, face_surface, names, e.surface).dot(e.direction.normalized()), 0.7)
+        << e.family << " " << e.surface;
+  }
+}
