@@ -21,7 +21,8 @@ struct AxisSurfaces {
 
 /// Superellipsoid with semi-axes `semi` around `centre`, poles on the y axis. `e_vertical`
 /// and `e_horizontal` are the shape exponents (1 = ellipsoid, towards 0 = box). Rings are
-/// spaced by arc length so boxy shapes keep even triangles.
+/// spaced by arc length so boxy shapes keep even triangles; `latitudes` is rounded up to an
+/// even number and `longitudes` to a multiple of 4.
 void add_superellipsoid(MeshAssembler& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& semi,
                         double e_vertical, double e_horizontal, int latitudes, int longitudes,
                         const AxisSurfaces& surfaces);
