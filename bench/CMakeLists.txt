@@ -5,6 +5,7 @@ foreach(source ${COHANDLE_BENCH_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE cohandle::core)
   # Lets a benchmark find the shared data next to the source tree when run without arguments.
-  target_compile_definitions(${name} PRIVATE COHANDLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE COHANDLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    COHANDLE_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()

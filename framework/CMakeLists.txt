@@ -35,3 +35,16 @@ install(TARGETS cohandle_core cohandle_cli EXPORT cohandleTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/cohandle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/cohandle/export.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cohandle)
+set_target_properties(cohandle_core PROPERTIES EXPORT_NAME core)
+set_target_properties(cohandle_cli PROPERTIES EXPORT_NAME cohandle)
+
+# CMake package: find_package(cohandle) gives cohandle::core and cohandle_add_plugin().
+include(CMakePackageConfigHelpers)
+set(COHANDLE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cohandle)
+install(EXPORT cohandleTargets NAMESPACE cohandle:: DESTINATION ${COHANDLE_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/cohandleConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/cohandleConfig.cmake INSTALL_DESTINATION ${COHANDLE_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/cohandleConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/cohandleConfig.cmake ${PROJECT_BINARY_DIR}/cohandleConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/cohandle_plugin.cmake DESTINATION ${COHANDLE_CMAKE_DIR})

@@ -1,12 +1,209 @@
+// The cohandle command: plugins, validate, run, generate, schema.
+//
+// Exit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error.
 #include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "cohandle/error.h"
+#include "cohandle/generate/generator.h"
+#include "cohandle/pipeline/pipeline.h"
+#include "cohandle/pipeline/run_pipeline.h"
+#include "cohandle/params/resolve_params.h"
+#include "cohandle/plugin/plugin_host.h"
+#include "cohandle/plugin/plugin_report.h"
 #include "cohandle/version.h"
 
-int main(int argc, char** argv) {
-  if (argc > 1 && std::string(argv[1]) == "--version") {
-    std::printf("cohandle %s (plugin ABI %d.%d)\n", cohandle::version().c_str(), COHANDLE_PLUGIN_ABI_MAJOR,
-                COHANDLE_PLUGIN_ABI_MINOR);
-    return 0;
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitInput = 2;
+constexpr int kExitPlugin = 3;
+
+struct Settings {
+  std::vector<std::string> plugin_paths;
+  bool json = false;
+  std::string name;
+  std::string pipeline;
+  std::vector<std::string> overrides;
+  std::string out;
+  int threads = 0;
+  bool quiet = false;
+  cohandle::GenerateOptions generate;
+};
+
+std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
+  cohandle::PluginHost::Options options;
+  options.search_path = cohandle::plugin_search_path(s.plugin_paths);
+  return std::make_unique<cohandle::PluginHost>(options);
+}
+
+void print_warnings(const cohandle::PluginHost& host) {
+  for (const std::string& w : host.warnings()) std::cerr << "warning: " << w << "\n";
+}
+
+int plugins_list(const Settings& s) {
+  auto host = make_host(s);
+  if (s.json) {
+    nlohmann::json j = {{"plugins", host->plugins()}, {"broken", host->broken()}, {"warnings", host->warnings()}};
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << cohandle::format_plugin_list(*host);
   }
-  return 0;
+  return kExitOk;
+}
+
+int plugins_inspect(const Settings& s) {
+  auto host = make_host(s);
+  const cohandle::PluginInfo* plugin = host->find_plugin_by_name(s.name);
+  if (plugin == nullptr) {
+    // A stage name is accepted too: it is what pipelines name.
+    for (cohandle::StageKind k : {cohandle::StageKind::Segment, cohandle::StageKind::Abstract,
+                                  cohandle::StageKind::Cluster, cohandle::StageKind::Propagate,
+                                  cohandle::StageKind::Deform}) {
+      if (!plugin) plugin = host->find_plugin(k, s.name);
+    }
+  }
+  if (plugin == nullptr) {
+    std::vector<std::string> names;
+    for (const auto& p : host->plugins()) names.push_back(p.name);
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw cohandle::InputError("no plugin named '" + s.name + "'" + cohandle::did_you_mean(s.name, names) +
+                               "; installed: " + (known.empty() ? std::string("none") : known) +
+                               " (cohandle plugins list shows them all)");
+  }
+  if (s.json) {
+    std::cout << nlohmann::json(*plugin).dump(2) << "\n";
+  } else {
+    std::cout << cohandle::format_plugin_inspect(*plugin);
+  }
+  return kExitOk;
+}
+
+int validate(const Settings& s) {
+  auto host = make_host(s);
+  print_warnings(*host);
+  cohandle::load_pipeline(s.pipeline, s.overrides, *host);
+  std::cout << "ok\n";
+  return kExitOk;
+}
+
+int run(const Settings& s) {
+  auto host = make_host(s);
+  print_warnings(*host);
+  cohandle::Pipeline pipeline = cohandle::load_pipeline(s.pipeline, s.overrides, *host);
+  cohandle::RunOptions options;
+  options.out_dir = s.out;
+  options.threads = s.threads;
+  options.quiet = s.quiet;
+  cohandle::RunSummary summary = cohandle::run_pipeline(pipeline, *host, options);
+  std::cout << "results in " << summary.out_dir << "\n";
+  return kExitOk;
+}
+
+int generate(const Settings& s) {
+  std::string why;
+  if (!s.generate.is_valid(&why)) throw cohandle::InputError(why);
+  cohandle::Collection c = cohandle::generate_collection(s.generate);
+  cohandle::write_generated_collection(c, s.out);
+  std::cout << "wrote " << c.shapes.size() << " " << s.generate.family << " models and truth.json to " << s.out << "\n";
+  return kExitOk;
+}
+
+int schema(const Settings& s) {
+  auto host = make_host(s);
+  std::cout << cohandle::pipeline_json_schema(*host).dump(2) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cohandle: learn co-constrained deformation handles from a collection of 3D models, and deform "
+               "models through them.\nExit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error."};
+  app.require_subcommand(0, 1);
+  Settings s;
+  bool show_version = false;
+  app.add_flag("--version", show_version, "print the version and the plugin ABI, then exit");
+  app.add_option("--plugin-path", s.plugin_paths,
+                 "folder or library to search for plugins first (repeatable; then COHANDLE_PLUGIN_PATH, then the "
+                 "build and install plugin folders)");
+
+  CLI::App* plugins = app.add_subcommand("plugins", "list and inspect the installed plugins");
+  plugins->require_subcommand(1);
+  CLI::App* list = plugins->add_subcommand("list", "list plugins, their stages, and libraries that failed to load");
+  list->add_flag("--json", s.json, "print JSON instead of a table");
+  CLI::App* inspect = plugins->add_subcommand("inspect", "show a plugin's library, version, ABI, stages and parameters");
+  inspect->add_option("NAME", s.name, "plugin or stage name")->required();
+  inspect->add_flag("--json", s.json, "print JSON instead of tables");
+
+  auto add_pipeline_options = [&s](CLI::App* cmd) {
+    cmd->add_option("PIPELINE", s.pipeline, "pipeline YAML file")->required();
+    cmd->add_option("--set", s.overrides, "override a key: --set stages.segment.plugin=given-labels (repeatable)");
+  };
+  CLI::App* validate_cmd = app.add_subcommand("validate", "check a pipeline without running it; prints ok or the errors");
+  add_pipeline_options(validate_cmd);
+  CLI::App* run_cmd = app.add_subcommand("run", "run a pipeline and write its results");
+  add_pipeline_options(run_cmd);
+  run_cmd->add_option("--out", s.out, "output folder (default: output.dir of the pipeline, else out/<name>)");
+  run_cmd->add_option("--threads", s.threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  run_cmd->add_flag("--quiet", s.quiet, "no progress output");
+
+  CLI::App* generate_cmd = app.add_subcommand("generate", "make a collection of a built-in family, with ground truth");
+  generate_cmd->add_option("FAMILY", s.generate.family, "family: " + [] {
+    std::string names;
+    for (const auto& n : cohandle::family_names()) names += (names.empty() ? "" : ", ") + n;
+    return names;
+  }())->required();
+  generate_cmd->add_option("--count", s.generate.count, "number of models")->default_val(10);
+  generate_cmd->add_option("--seed", s.generate.seed, "random seed; same seed, same bytes")->default_val(1);
+  generate_cmd->add_option("--density", s.generate.density, "tessellation multiplier (1: about 2k vertices a model)")
+      ->default_val(1.0);
+  generate_cmd->add_option("--threads", s.generate.threads, "worker threads (default: all cores)");
+  generate_cmd->add_option("--out", s.out, "output folder (must not exist or be empty)")->required();
+
+  CLI::App* schema_cmd = app.add_subcommand("schema", "print the JSON Schema of pipeline files, with every plugin's parameters");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitInput;
+  }
+
+  try {
+    if (show_version) {
+      std::printf("cohandle %s (plugin ABI %d.%d)\n", cohandle::version().c_str(), COHANDLE_PLUGIN_ABI_MAJOR,
+                  COHANDLE_PLUGIN_ABI_MINOR);
+      return kExitOk;
+    }
+    if (list->parsed()) return plugins_list(s);
+    if (inspect->parsed()) return plugins_inspect(s);
+    if (validate_cmd->parsed()) return validate(s);
+    if (run_cmd->parsed()) return run(s);
+    if (generate_cmd->parsed()) return generate(s);
+    if (schema_cmd->parsed()) return schema(s);
+    std::cout << app.help();
+    return kExitOk;
+  } catch (const cohandle::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitInput;
+  } catch (const cohandle::PluginError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitPlugin;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitInput;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
 }

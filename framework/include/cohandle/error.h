@@ -40,6 +40,11 @@ class COHANDLE_EXPORT InputError : public Error {
   const std::string& key_path() const { return key_path_; }
   const std::string& message() const { return message_; }
 
+ protected:
+  /// For errors that format their own text (several diagnostics at once): `what` is used as is.
+  struct Preformatted {};
+  InputError(Preformatted, const std::string& what, SourceLocation where);
+
  private:
   SourceLocation where_;
   std::string key_path_;

@@ -23,6 +23,8 @@ InputError::InputError(const std::string& message, SourceLocation where, std::st
       where_(std::move(where)),
       key_path_(std::move(key_path)),
       message_(message) {}
+InputError::InputError(Preformatted, const std::string& what, SourceLocation where)
+    : Error(what), where_(std::move(where)), message_(what) {}
 InputError::~InputError() = default;
 
 PluginError::PluginError(std::string plugin, std::string stage, const std::string& message)

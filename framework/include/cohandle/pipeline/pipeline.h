@@ -1,0 +1,64 @@
+#pragma once
+// Pipeline: a validated, fully resolved pipeline description (docs/pipelines.md).
+//
+// load_pipeline reads the YAML file, applies `--set` overrides, and validates the whole
+// pipeline — every key, every stage's plugin and parameters — before anything runs. Every
+// problem found is reported at once, as a PipelineError whose diagnostics point into the file.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cohandle/pipeline/diagnostics.h"
+#include "cohandle/stages/stage.h"
+
+namespace cohandle {
+
+class PluginHost;
+
+struct CollectionSpec {
+  // Exactly one source: a built-in generated family, or a folder of mesh files.
+  std::string generate;           ///< family name, or empty
+  int count = 10;                 ///< generate only: models to make
+  unsigned long long seed = 1;    ///< generate only
+  double density = 1.0;           ///< generate only: tessellation multiplier
+  std::string path;               ///< folder, absolute (resolved against the pipeline's folder)
+  std::string labels = "auto";    ///< auto | obj-groups | gltf-nodes | label-files | none
+};
+
+struct StageSpec {
+  StageKind kind = StageKind::Segment;
+  std::string plugin;     ///< the stage's name among the plugins' stages, e.g. "given-labels"
+  nlohmann::json params;  ///< validated, every default filled in
+};
+
+struct OutputSpec {
+  std::string dir;              ///< absolute; default "out/<name>" under the working directory
+  bool segments = true;         ///< write one mesh per segment of each shape
+  std::string format = "obj";   ///< obj | ply | glb, for written meshes
+};
+
+struct Pipeline {
+  std::string file;  ///< the YAML file it came from
+  int version = 1;
+  std::string name;
+  unsigned long long seed = 1;
+  CollectionSpec collection;
+  std::vector<StageSpec> stages;  ///< in run order
+  OutputSpec output;
+};
+
+/// `overrides` are "key.path=value" strings (value in YAML syntax). Throws PipelineError (an
+/// InputError) with every problem found, or InputError when the file cannot be read.
+COHANDLE_EXPORT Pipeline load_pipeline(const std::string& file, const std::vector<std::string>& overrides,
+                                       const PluginHost& host);
+
+/// The resolved pipeline as JSON, with every default filled in (written as resolved.yaml).
+COHANDLE_EXPORT nlohmann::json to_json(const Pipeline& pipeline);
+/// The same, as YAML text.
+COHANDLE_EXPORT std::string to_yaml(const Pipeline& pipeline);
+
+/// The JSON Schema (draft-07) of pipeline files, including every installed plugin's parameters.
+COHANDLE_EXPORT nlohmann::json pipeline_json_schema(const PluginHost& host);
+
+}  // namespace cohandle

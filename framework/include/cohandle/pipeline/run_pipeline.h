@@ -1,0 +1,33 @@
+#pragma once
+// run_pipeline: runs a validated pipeline and writes its results.
+//
+// Everything is written into a temporary folder next to the output folder, which is renamed
+// into place only when the run succeeds: a failed run leaves nothing behind. Per-shape work
+// runs on `threads` threads with results that do not depend on the thread count.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cohandle/model/collection.h"
+#include "cohandle/pipeline/pipeline.h"
+
+namespace cohandle {
+
+struct RunOptions {
+  std::string out_dir;  ///< overrides Pipeline::output.dir when not empty
+  int threads = 0;      ///< <= 0: all cores
+  bool quiet = false;   ///< no progress output
+};
+
+struct RunSummary {
+  std::string out_dir;   ///< where the results are
+  nlohmann::json results;  ///< the content of results.json
+};
+
+/// Throws InputError (bad collection, output folder not usable), PluginError (a stage failed).
+COHANDLE_EXPORT RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOptions& options);
+
+/// Loads the pipeline's collection (generated or read from its folder), shapes normalised.
+COHANDLE_EXPORT Collection load_collection(const CollectionSpec& spec, int threads, bool quiet);
+
+}  // namespace cohandle

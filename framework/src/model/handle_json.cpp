@@ -1,0 +1,208 @@
+// JSON for the learned-model types: segmentation, surfaces, abstraction, clustering, handle
+// model, edits and plans.
+#include <nlohmann/json.hpp>
+
+#include "cohandle/model/abstraction.h"
+#include "cohandle/model/clustering.h"
+#include "cohandle/model/edit.h"
+#include "cohandle/model/handle_model.h"
+#include "cohandle/model/segmentation.h"
+#include "cohandle/model/surface.h"
+#include "eigen_json.h"
+
+namespace cohandle {
+
+void to_json(nlohmann::json& j, const ShapeSegmentation& s) {
+  j = nlohmann::json{{"shape_id", s.shape_id}, {"face_segment", s.face_segment}};
+}
+void from_json(const nlohmann::json& j, ShapeSegmentation& s) {
+  s.shape_id = j.at("shape_id").get<std::string>();
+  s.face_segment = j.at("face_segment").get<std::vector<int>>();
+}
+
+void to_json(nlohmann::json& j, const Segmentation& s) {
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const auto& [a, b] : s.symmetric_pairs) pairs.push_back({a, b});
+  j = nlohmann::json{{"segment_names", s.segment_names}, {"shapes", s.shapes}, {"symmetric_pairs", pairs}};
+}
+void from_json(const nlohmann::json& j, Segmentation& s) {
+  s.segment_names = j.at("segment_names").get<std::vector<std::string>>();
+  s.shapes = j.at("shapes").get<std::vector<ShapeSegmentation>>();
+  s.symmetric_pairs.clear();
+  for (const auto& p : j.value("symmetric_pairs", nlohmann::json::array())) {
+    s.symmetric_pairs.emplace_back(p.at(0).get<int>(), p.at(1).get<int>());
+  }
+}
+
+void to_json(nlohmann::json& j, const Surface& s) {
+  j = nlohmann::json{{"name", s.name},
+                     {"segment", s.segment},
+                     {"family", to_string(s.family)},
+                     {"parameters", s.parameters},
+                     {"faces", s.faces},
+                     {"samples", detail::matrix_to_json(s.samples)},
+                     {"area", s.area},
+                     {"normal", detail::vec3_to_json(s.normal)},
+                     {"centroid", detail::vec3_to_json(s.centroid)},
+                     {"pca_frame", detail::matrix_to_json(s.pca_frame)}};
+}
+void from_json(const nlohmann::json& j, Surface& s) {
+  s.name = j.at("name").get<std::string>();
+  s.segment = j.at("segment").get<int>();
+  s.family = surface_family_from_string(j.at("family").get<std::string>());
+  s.parameters = j.at("parameters").get<std::vector<double>>();
+  s.faces = j.at("faces").get<std::vector<int>>();
+  detail::matrix_from_json(j.at("samples"), s.samples);
+  s.area = j.at("area").get<double>();
+  s.normal = detail::vec3_from_json(j.at("normal"));
+  s.centroid = detail::vec3_from_json(j.at("centroid"));
+  detail::matrix_from_json(j.at("pca_frame"), s.pca_frame);
+}
+
+void to_json(nlohmann::json& j, const SegmentAbstraction& s) {
+  j = nlohmann::json{{"segment", s.segment}, {"volume", s.volume}, {"surfaces", s.surfaces}, {"coverage", s.coverage}};
+}
+void from_json(const nlohmann::json& j, SegmentAbstraction& s) {
+  s.segment = j.at("segment").get<int>();
+  s.volume = j.at("volume").get<Mesh>();
+  s.surfaces = j.at("surfaces").get<std::vector<Surface>>();
+  s.coverage = j.at("coverage").get<double>();
+}
+
+void to_json(nlohmann::json& j, const Abstraction& a) {
+  j = nlohmann::json{{"shape_id", a.shape_id}, {"segments", a.segments}};
+}
+void from_json(const nlohmann::json& j, Abstraction& a) {
+  a.shape_id = j.at("shape_id").get<std::string>();
+  a.segments = j.at("segments").get<std::vector<SegmentAbstraction>>();
+}
+
+void to_json(nlohmann::json& j, const SurfaceRef& s) { j = nlohmann::json{s.shape, s.segment, s.surface}; }
+void from_json(const nlohmann::json& j, SurfaceRef& s) {
+  s.shape = j.at(0).get<int>();
+  s.segment = j.at(1).get<int>();
+  s.surface = j.at(2).get<int>();
+}
+
+void to_json(nlohmann::json& j, const Clustering& c) {
+  j = nlohmann::json{{"surfaces", c.surfaces},
+                     {"cluster", c.cluster},
+                     {"seed_clusters", c.seed_clusters},
+                     {"cluster_count", c.cluster_count}};
+}
+void from_json(const nlohmann::json& j, Clustering& c) {
+  c.surfaces = j.at("surfaces").get<std::vector<SurfaceRef>>();
+  c.cluster = j.at("cluster").get<std::vector<int>>();
+  c.seed_clusters = j.at("seed_clusters").get<std::vector<int>>();
+  c.cluster_count = j.at("cluster_count").get<int>();
+}
+
+void to_json(nlohmann::json& j, const DofStatistics& d) {
+  j = nlohmann::json{{"dof", to_string(d.dof)}, {"state", to_string(d.state)}, {"mean", d.mean},
+                     {"std", d.std},            {"min", d.min},                {"max", d.max}};
+}
+void from_json(const nlohmann::json& j, DofStatistics& d) {
+  d.dof = dof_from_string(j.at("dof").get<std::string>());
+  d.state = dof_state_from_string(j.at("state").get<std::string>());
+  d.mean = j.at("mean").get<double>();
+  d.std = j.at("std").get<double>();
+  d.min = j.at("min").get<double>();
+  d.max = j.at("max").get<double>();
+}
+
+void to_json(nlohmann::json& j, const Handle& h) {
+  j = nlohmann::json{{"cluster", h.cluster}, {"name", h.name}, {"family", to_string(h.family)}, {"dofs", h.dofs}};
+}
+void from_json(const nlohmann::json& j, Handle& h) {
+  h.cluster = j.at("cluster").get<int>();
+  h.name = j.at("name").get<std::string>();
+  h.family = surface_family_from_string(j.at("family").get<std::string>());
+  h.dofs = j.at("dofs").get<std::vector<DofStatistics>>();
+}
+
+void to_json(nlohmann::json& j, const Conditional& c) {
+  j = nlohmann::json{{"dependent_handle", c.dependent_handle},
+                     {"dependent_dof", to_string(c.dependent_dof)},
+                     {"source_handle", c.source_handle},
+                     {"source_dof", to_string(c.source_dof)},
+                     {"mean_dependent", c.mean_dependent},
+                     {"mean_source", c.mean_source},
+                     {"slope", c.slope},
+                     {"residual_std", c.residual_std},
+                     {"correlation", c.correlation}};
+}
+void from_json(const nlohmann::json& j, Conditional& c) {
+  c.dependent_handle = j.at("dependent_handle").get<int>();
+  c.dependent_dof = dof_from_string(j.at("dependent_dof").get<std::string>());
+  c.source_handle = j.at("source_handle").get<int>();
+  c.source_dof = dof_from_string(j.at("source_dof").get<std::string>());
+  c.mean_dependent = j.at("mean_dependent").get<double>();
+  c.mean_source = j.at("mean_source").get<double>();
+  c.slope = j.at("slope").get<double>();
+  c.residual_std = j.at("residual_std").get<double>();
+  c.correlation = j.at("correlation").get<double>();
+}
+
+void to_json(nlohmann::json& j, const ContactEdge& e) { j = nlohmann::json{e.a, e.b}; }
+void from_json(const nlohmann::json& j, ContactEdge& e) {
+  e.a = j.at(0).get<int>();
+  e.b = j.at(1).get<int>();
+}
+
+void to_json(nlohmann::json& j, const HandleModel& m) {
+  j = nlohmann::json{{"category", m.category},
+                     {"handles", m.handles},
+                     {"conditionals", m.conditionals},
+                     {"contacts", m.contacts},
+                     {"anchors", m.anchors}};
+}
+void from_json(const nlohmann::json& j, HandleModel& m) {
+  m.category = j.at("category").get<std::string>();
+  m.handles = j.at("handles").get<std::vector<Handle>>();
+  m.conditionals = j.at("conditionals").get<std::vector<Conditional>>();
+  m.contacts = j.at("contacts").get<std::vector<ContactEdge>>();
+  m.anchors = j.at("anchors").get<std::vector<int>>();
+}
+
+void to_json(nlohmann::json& j, const DofTarget& t) {
+  j = nlohmann::json{{"dof", to_string(t.dof)}, {"value", t.value}, {"relative", t.relative}};
+}
+void from_json(const nlohmann::json& j, DofTarget& t) {
+  t.dof = dof_from_string(j.at("dof").get<std::string>());
+  t.value = j.at("value").get<double>();
+  t.relative = j.value("relative", false);
+}
+
+void to_json(nlohmann::json& j, const Edit& e) {
+  j = nlohmann::json{{"shape_id", e.shape_id}, {"handle", e.handle}, {"targets", e.targets}};
+}
+void from_json(const nlohmann::json& j, Edit& e) {
+  e.shape_id = j.at("shape_id").get<std::string>();
+  e.handle = j.at("handle").get<std::string>();
+  e.targets = j.at("targets").get<std::vector<DofTarget>>();
+}
+
+void to_json(nlohmann::json& j, const PlannedHandle& p) {
+  j = nlohmann::json{{"handle", p.handle}, {"role", to_string(p.role)}, {"values", p.values}, {"reason", p.reason}};
+}
+void from_json(const nlohmann::json& j, PlannedHandle& p) {
+  p.handle = j.at("handle").get<int>();
+  p.role = handle_role_from_string(j.at("role").get<std::string>());
+  p.values = j.at("values").get<std::map<std::string, double>>();
+  p.reason = j.value("reason", "");
+}
+
+void to_json(nlohmann::json& j, const EditPlan& p) {
+  j = nlohmann::json{{"shape_id", p.shape_id},     {"handles", p.handles},     {"converged", p.converged},
+                     {"iterations", p.iterations}, {"objective", p.objective}, {"message", p.message}};
+}
+void from_json(const nlohmann::json& j, EditPlan& p) {
+  p.shape_id = j.at("shape_id").get<std::string>();
+  p.handles = j.at("handles").get<std::vector<PlannedHandle>>();
+  p.converged = j.at("converged").get<bool>();
+  p.iterations = j.at("iterations").get<int>();
+  p.objective = j.at("objective").get<double>();
+  p.message = j.value("message", "");
+}
+
+}  // namespace cohandle

@@ -1,0 +1,349 @@
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "cohandle/generate/generator.h"
+#include "cohandle/params/resolve_params.h"
+#include "cohandle/pipeline/pipeline.h"
+#include "cohandle/plugin/plugin_host.h"
+#include "yaml_tree.h"
+
+namespace fs = std::filesystem;
+
+namespace cohandle {
+
+namespace {
+
+const std::vector<std::string> kTopKeys = {"version", "name", "seed", "collection", "stages", "tasks", "output"};
+const std::vector<std::string> kCollectionKeys = {"generate", "count", "seed", "density", "path", "labels"};
+const std::vector<std::string> kLabelModes = {"auto", "obj-groups", "gltf-nodes", "label-files", "none"};
+const std::vector<std::string> kStageKeys = {"plugin", "params"};
+const std::vector<std::string> kOutputKeys = {"dir", "segments", "format"};
+const std::vector<std::string> kOutputFormats = {"obj", "ply", "glb"};
+
+std::string join(const std::vector<std::string>& items) {
+  std::string text;
+  for (const auto& s : items) text += (text.empty() ? "" : ", ") + s;
+  return text;
+}
+
+std::string describe(const nlohmann::json& v) {
+  if (v.is_string()) return "'" + v.get<std::string>() + "'";
+  if (v.is_null()) return "nothing";
+  return v.dump();
+}
+
+class Validator {
+ public:
+  Validator(detail::YamlTree& tree, const PluginHost& host, const std::string& file)
+      : tree_(tree), host_(host), file_(file) {}
+
+  Pipeline run() {
+    Pipeline p;
+    p.file = file_;
+    const nlohmann::json& root = tree_.root();
+    if (!root.is_object()) return p;
+    check_keys(root, "", kTopKeys);
+
+    if (!root.contains("version")) {
+      tree_.error("version", "missing; add 'version: 1' as the first line");
+    } else if (!is_int(root["version"]) || root["version"].get<long long>() != 1) {
+      tree_.error("version", "unsupported pipeline version " + describe(root["version"]) +
+                                 "; this cohandle reads version 1");
+    }
+
+    p.name = fs::path(file_).stem().string();
+    if (root.contains("name")) {
+      const auto& v = root["name"];
+      static const std::regex name_re("[A-Za-z0-9][A-Za-z0-9._-]*");
+      if (!v.is_string() || !std::regex_match(v.get<std::string>(), name_re)) {
+        tree_.error("name", "expected a name made of letters, digits, '.', '_' and '-' (it names the output "
+                            "folder), got " + describe(v));
+      } else {
+        p.name = v.get<std::string>();
+      }
+    }
+
+    if (root.contains("seed")) p.seed = get_seed(root["seed"], "seed");
+
+    if (!root.contains("collection")) {
+      tree_.error("collection", "missing; add e.g. 'collection: { generate: cars, count: 10, seed: 1 }' or "
+                                "'collection: { path: models/ }'");
+    } else {
+      p.collection = collection(root["collection"]);
+    }
+
+    if (!root.contains("stages")) {
+      tree_.error("stages", "missing; add at least 'stages: { segment: { plugin: given-labels } }'");
+    } else {
+      p.stages = stages(root["stages"]);
+    }
+
+    if (root.contains("tasks")) tasks(root["tasks"]);
+
+    p.output.dir = (fs::current_path() / "out" / p.name).string();
+    if (root.contains("output")) output(root["output"], &p.output);
+    return p;
+  }
+
+ private:
+  static bool is_int(const nlohmann::json& v) { return v.is_number_integer() || v.is_number_unsigned(); }
+
+  void check_keys(const nlohmann::json& object, const std::string& path, const std::vector<std::string>& valid) {
+    for (const auto& [key, value] : object.items()) {
+      if (std::find(valid.begin(), valid.end(), key) == valid.end()) {
+        tree_.error(detail::join_key(path, key),
+                    "unknown key" + did_you_mean(key, valid) + "; valid keys here: " + join(valid), true);
+      }
+    }
+  }
+
+  bool expect_object(const nlohmann::json& v, const std::string& path, const std::string& example) {
+    if (v.is_object()) return true;
+    tree_.error(path, "expected a mapping (" + example + "), got " + describe(v));
+    return false;
+  }
+
+  unsigned long long get_seed(const nlohmann::json& v, const std::string& path) {
+    if (!is_int(v) || v.get<long long>() < 0) {
+      tree_.error(path, "expected a non-negative integer seed, got " + describe(v));
+      return 1;
+    }
+    return v.get<unsigned long long>();
+  }
+
+  CollectionSpec collection(const nlohmann::json& c) {
+    CollectionSpec spec;
+    if (!expect_object(c, "collection", "{ generate: cars, count: 10 } or { path: folder }")) return spec;
+    check_keys(c, "collection", kCollectionKeys);
+    bool has_generate = c.contains("generate");
+    bool has_path = c.contains("path");
+    if (has_generate == has_path) {
+      tree_.error("collection", has_generate ? "give either 'generate' or 'path', not both"
+                                             : "missing the source: add 'generate: FAMILY' (one of " +
+                                                   join(family_names()) + ") or 'path: FOLDER'");
+      return spec;
+    }
+    if (has_generate) {
+      const auto& family = c["generate"];
+      std::vector<std::string> families = family_names();
+      if (!family.is_string() || std::find(families.begin(), families.end(), family.get<std::string>()) ==
+                                     families.end()) {
+        std::string word = family.is_string() ? family.get<std::string>() : family.dump();
+        tree_.error("collection.generate", "unknown family " + describe(family) + did_you_mean(word, families) +
+                                               "; built-in families: " + join(families));
+      } else {
+        spec.generate = family.get<std::string>();
+      }
+      if (c.contains("count")) {
+        const auto& v = c["count"];
+        if (!is_int(v) || v.get<long long>() < 1 || v.get<long long>() > 100000) {
+          tree_.error("collection.count", "expected an integer in [1, 100000], got " + describe(v));
+        } else {
+          spec.count = v.get<int>();
+        }
+      }
+      if (c.contains("seed")) spec.seed = get_seed(c["seed"], "collection.seed");
+      if (c.contains("density")) {
+        const auto& v = c["density"];
+        if (!v.is_number() || v.get<double>() <= 0 || v.get<double>() > 1000) {
+          tree_.error("collection.density", "expected a number in (0, 1000], got " + describe(v));
+        } else {
+          spec.density = v.get<double>();
+        }
+      }
+      if (c.contains("labels")) tree_.error("collection.labels", "only for 'path' collections; generated models "
+                                                                 "always carry their part labels", true);
+    } else {
+      const auto& v = c["path"];
+      if (!v.is_string() || v.get<std::string>().empty()) {
+        tree_.error("collection.path", "expected a folder path, got " + describe(v));
+      } else {
+        fs::path folder = v.get<std::string>();
+        if (folder.is_relative()) folder = fs::absolute(fs::path(file_).parent_path()) / folder;
+        folder = folder.lexically_normal();
+        std::error_code ec;
+        if (!fs::is_directory(folder, ec)) {
+          tree_.error("collection.path", "folder " + folder.string() + " does not exist (a relative path is read "
+                                         "from the pipeline file's folder)");
+        }
+        spec.path = folder.string();
+      }
+      if (c.contains("labels")) {
+        const auto& l = c["labels"];
+        if (!l.is_string() || std::find(kLabelModes.begin(), kLabelModes.end(), l.get<std::string>()) ==
+                                  kLabelModes.end()) {
+          std::string word = l.is_string() ? l.get<std::string>() : l.dump();
+          tree_.error("collection.labels", describe(l) + " is not one of: " + join(kLabelModes) +
+                                               did_you_mean(word, kLabelModes));
+        } else {
+          spec.labels = l.get<std::string>();
+        }
+      }
+      for (const char* key : {"count", "seed", "density"}) {
+        if (c.contains(key)) {
+          tree_.error(std::string("collection.") + key, "only for 'generate' collections", true);
+        }
+      }
+    }
+    return spec;
+  }
+
+  std::vector<StageSpec> stages(const nlohmann::json& s) {
+    std::vector<StageSpec> result;
+    if (!expect_object(s, "stages", "{ segment: { plugin: given-labels } }")) return result;
+    std::vector<std::string> kinds;
+    for (StageKind k : {StageKind::Segment, StageKind::Abstract, StageKind::Cluster, StageKind::Propagate,
+                        StageKind::Deform}) {
+      kinds.push_back(to_string(k));
+    }
+    for (const auto& [key, value] : s.items()) {
+      std::string path = "stages." + key;
+      auto kind = stage_kind_from_string(key);
+      if (!kind) {
+        tree_.error(path, "unknown stage" + did_you_mean(key, kinds) + "; stages: " + join(kinds), true);
+        continue;
+      }
+      if (!expect_object(value, path, "{ plugin: NAME, params: { ... } }")) continue;
+      check_keys(value, path, kStageKeys);
+      if (!value.contains("plugin") || !value["plugin"].is_string()) {
+        std::vector<std::string> names = host_.stage_names(*kind);
+        tree_.error(path + ".plugin", std::string(value.contains("plugin") ? "expected a plugin name" : "missing") +
+                                          "; installed " + key + " stages: " +
+                                          (names.empty() ? std::string("none") : join(names)));
+        continue;
+      }
+      std::string name = value["plugin"].get<std::string>();
+      const StageInfo* info = host_.find_stage(*kind, name);
+      if (info == nullptr) {
+        std::vector<std::string> names = host_.stage_names(*kind);
+        std::string hint = names.empty() ? "no " + key + " stage is installed" : "installed " + key + " stages: " + join(names);
+        if (!host_.broken().empty()) {
+          hint += "; " + std::to_string(host_.broken().size()) +
+                  " plugin libraries failed to load (cohandle plugins list shows why)";
+        }
+        tree_.error(path + ".plugin", "no " + key + " stage named '" + name + "'" + did_you_mean(name, names) + "; " +
+                                          hint);
+        continue;
+      }
+      std::vector<ParamIssue> issues;
+      nlohmann::json params = resolve_params(info->schema, value.contains("params") ? value["params"] : nlohmann::json(),
+                                             &issues);
+      for (const ParamIssue& issue : issues) {
+        std::string key_path = path + ".params";
+        bool at_key = false;
+        if (!issue.key.empty()) {
+          std::size_t bracket = issue.key.find('[');
+          std::string param = issue.key.substr(0, bracket);
+          key_path = detail::join_key(key_path, param) + (bracket == std::string::npos ? "" : issue.key.substr(bracket));
+          at_key = issue.message.rfind("unknown parameter", 0) == 0;
+        }
+        tree_.error(key_path, issue.message, at_key);
+      }
+      result.push_back({*kind, name, params});
+    }
+    std::sort(result.begin(), result.end(),
+              [](const StageSpec& a, const StageSpec& b) { return static_cast<int>(a.kind) < static_cast<int>(b.kind); });
+    if (std::none_of(result.begin(), result.end(), [](const StageSpec& st) { return st.kind == StageKind::Segment; }) &&
+        !s.contains("segment")) {
+      tree_.error("stages", "missing the 'segment' stage, which every pipeline starts with; add "
+                            "'segment: { plugin: given-labels }'");
+    }
+    return result;
+  }
+
+  void tasks(const nlohmann::json& t) {
+    if (t.is_null()) return;
+    if (!t.is_array()) {
+      tree_.error("tasks", "expected a list of tasks, got " + describe(t));
+      return;
+    }
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      std::string path = detail::join_index("tasks", i);
+      const auto& task = t[i];
+      if (!task.is_object() || task.size() != 1) {
+        tree_.error(path, "expected a task as a one-key mapping, e.g. '- edit: { ... }'");
+        continue;
+      }
+      std::string kind = task.begin().key();
+      tree_.error(detail::join_key(path, kind),
+                  "task kind '" + kind + "' is not available: this version of cohandle runs no tasks yet; remove it "
+                  "or leave 'tasks' empty", true);
+    }
+  }
+
+  void output(const nlohmann::json& o, OutputSpec* spec) {
+    if (!expect_object(o, "output", "{ dir: out/run, segments: true, format: obj }")) return;
+    check_keys(o, "output", kOutputKeys);
+    if (o.contains("dir")) {
+      const auto& v = o["dir"];
+      if (!v.is_string() || v.get<std::string>().empty()) {
+        tree_.error("output.dir", "expected a folder path, got " + describe(v));
+      } else {
+        spec->dir = fs::absolute(v.get<std::string>()).lexically_normal().string();
+      }
+    }
+    if (o.contains("segments")) {
+      if (!o["segments"].is_boolean()) {
+        tree_.error("output.segments", "expected true or false, got " + describe(o["segments"]));
+      } else {
+        spec->segments = o["segments"].get<bool>();
+      }
+    }
+    if (o.contains("format")) {
+      const auto& v = o["format"];
+      if (!v.is_string() || std::find(kOutputFormats.begin(), kOutputFormats.end(), v.get<std::string>()) ==
+                                kOutputFormats.end()) {
+        std::string word = v.is_string() ? v.get<std::string>() : v.dump();
+        tree_.error("output.format", describe(v) + " is not one of: " + join(kOutputFormats) +
+                                         did_you_mean(word, kOutputFormats));
+      } else {
+        spec->format = v.get<std::string>();
+      }
+    }
+  }
+
+  detail::YamlTree& tree_;
+  const PluginHost& host_;
+  std::string file_;
+};
+
+}  // namespace
+
+Pipeline load_pipeline(const std::string& file, const std::vector<std::string>& overrides, const PluginHost& host) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError("cannot read the pipeline file (does it exist?)", {file});
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  detail::YamlTree tree(file, buffer.str());
+  if (!tree.diagnostics().empty()) throw PipelineError(tree.diagnostics());
+  for (const std::string& o : overrides) tree.apply_override(o);
+  Validator validator(tree, host, file);
+  Pipeline pipeline = validator.run();
+  if (!tree.diagnostics().empty()) throw PipelineError(tree.diagnostics());
+  return pipeline;
+}
+
+nlohmann::json to_json(const Pipeline& p) {
+  nlohmann::json collection;
+  if (!p.collection.generate.empty()) {
+    collection = {{"generate", p.collection.generate},
+                  {"count", p.collection.count},
+                  {"seed", p.collection.seed},
+                  {"density", p.collection.density}};
+  } else {
+    collection = {{"path", p.collection.path}, {"labels", p.collection.labels}};
+  }
+  nlohmann::json stages = nlohmann::json::object();
+  for (const StageSpec& s : p.stages) stages[to_string(s.kind)] = {{"plugin", s.plugin}, {"params", s.params}};
+  return nlohmann::json{{"version", p.version},
+                        {"name", p.name},
+                        {"seed", p.seed},
+                        {"collection", collection},
+                        {"stages", stages},
+                        {"tasks", nlohmann::json::array()},
+                        {"output", {{"dir", p.output.dir}, {"segments", p.output.segments}, {"format", p.output.format}}}};
+}
+
+}  // namespace cohandle

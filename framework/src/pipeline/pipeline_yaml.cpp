@@ -1,0 +1,146 @@
+// The resolved pipeline as YAML, and the JSON Schema of pipeline files.
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "cohandle/generate/generator.h"
+#include "cohandle/pipeline/pipeline.h"
+#include "cohandle/plugin/plugin_host.h"
+#include "cohandle/version.h"
+
+namespace cohandle {
+
+namespace {
+
+void emit(YAML::Emitter& out, const nlohmann::json& v) {
+  if (v.is_object()) {
+    out << YAML::BeginMap;
+    for (const auto& [key, value] : v.items()) {
+      out << YAML::Key << key << YAML::Value;
+      emit(out, value);
+    }
+    out << YAML::EndMap;
+  } else if (v.is_array()) {
+    bool flat = true;
+    for (const auto& e : v) flat = flat && e.is_primitive();
+    out << (flat ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
+    for (const auto& e : v) emit(out, e);
+    out << YAML::EndSeq;
+  } else if (v.is_string()) {
+    out << YAML::DoubleQuoted << v.get<std::string>();
+  } else if (v.is_boolean()) {
+    out << v.get<bool>();
+  } else if (v.is_number_unsigned()) {
+    out << v.get<unsigned long long>();
+  } else if (v.is_number_integer()) {
+    out << v.get<long long>();
+  } else if (v.is_number_float()) {
+    // Enough digits that reading it back gives the same double.
+    out << YAML::Precision(17) << v.get<double>();
+  } else {
+    out << YAML::Null;
+  }
+}
+
+nlohmann::json param_schema_to_json_schema(const ParamSchema& schema) {
+  nlohmann::json props = nlohmann::json::object();
+  for (const ParamSpec& p : schema.params) {
+    nlohmann::json s;
+    auto bounded = [&](nlohmann::json t) {
+      if (p.min) t["minimum"] = *p.min;
+      if (p.max) t["maximum"] = *p.max;
+      return t;
+    };
+    switch (p.type) {
+      case ParamType::Bool: s = {{"type", "boolean"}}; break;
+      case ParamType::Int: s = bounded({{"type", "integer"}}); break;
+      case ParamType::Double: s = bounded({{"type", "number"}}); break;
+      case ParamType::String: s = {{"type", "string"}}; break;
+      case ParamType::Enum: s = {{"type", "string"}, {"enum", p.choices}}; break;
+      case ParamType::Vec3:
+        s = {{"type", "array"}, {"items", bounded({{"type", "number"}})}, {"minItems", 3}, {"maxItems", 3}};
+        break;
+      case ParamType::List: {
+        static const std::map<ParamType, const char*> names = {{ParamType::Bool, "boolean"},
+                                                               {ParamType::Int, "integer"},
+                                                               {ParamType::Double, "number"},
+                                                               {ParamType::String, "string"}};
+        auto it = names.find(p.element_type);
+        s = {{"type", "array"}, {"items", bounded({{"type", it == names.end() ? "string" : it->second}})}};
+        break;
+      }
+    }
+    s["default"] = p.default_value;
+    s["description"] = p.doc + (p.unit.empty() ? "" : " [" + p.unit + "]");
+    props[p.name] = s;
+  }
+  return {{"type", "object"}, {"properties", props}, {"additionalProperties", false}};
+}
+
+}  // namespace
+
+std::string to_yaml(const Pipeline& pipeline) {
+  YAML::Emitter out;
+  emit(out, to_json(pipeline));
+  return std::string("# resolved by cohandle ") + version() + ": every default filled in\n" + out.c_str() + "\n";
+}
+
+nlohmann::json pipeline_json_schema(const PluginHost& host) {
+  nlohmann::json stages = nlohmann::json::object();
+  for (StageKind kind : {StageKind::Segment, StageKind::Abstract, StageKind::Cluster, StageKind::Propagate,
+                         StageKind::Deform}) {
+    nlohmann::json variants = nlohmann::json::array();
+    for (const std::string& name : host.stage_names(kind)) {
+      const StageInfo* info = host.find_stage(kind, name);
+      variants.push_back({{"type", "object"},
+                          {"description", info->description},
+                          {"properties", {{"plugin", {{"const", name}}}, {"params", param_schema_to_json_schema(info->schema)}}},
+                          {"required", {"plugin"}},
+                          {"additionalProperties", false}});
+    }
+    if (variants.empty()) continue;
+    stages[to_string(kind)] = {{"oneOf", variants}};
+  }
+  nlohmann::json generate = {
+      {"type", "object"},
+      {"properties",
+       {{"generate", {{"type", "string"}, {"enum", family_names()}, {"description", "built-in family"}}},
+        {"count", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}, {"default", 10}}},
+        {"seed", {{"type", "integer"}, {"minimum", 0}, {"default", 1}}},
+        {"density", {{"type", "number"}, {"exclusiveMinimum", 0}, {"maximum", 1000}, {"default", 1.0},
+                     {"description", "tessellation multiplier: 1 is about 2k vertices a model"}}}}},
+      {"required", {"generate"}},
+      {"additionalProperties", false}};
+  nlohmann::json folder = {
+      {"type", "object"},
+      {"properties",
+       {{"path", {{"type", "string"}, {"description", "folder of mesh files, relative to the pipeline file"}}},
+        {"labels",
+         {{"type", "string"},
+          {"enum", {"auto", "obj-groups", "gltf-nodes", "label-files", "none"}},
+          {"default", "auto"}}}}},
+      {"required", {"path"}},
+      {"additionalProperties", false}};
+  return {
+      {"$schema", "http://json-schema.org/draft-07/schema#"},
+      {"title", "cohandle pipeline"},
+      {"type", "object"},
+      {"properties",
+       {{"version", {{"const", 1}}},
+        {"name", {{"type", "string"}, {"pattern", "^[A-Za-z0-9][A-Za-z0-9._-]*$"}}},
+        {"seed", {{"type", "integer"}, {"minimum", 0}, {"default", 1}}},
+        {"collection", {{"oneOf", {generate, folder}}}},
+        {"stages", {{"type", "object"}, {"properties", stages}, {"required", {"segment"}}, {"additionalProperties", false}}},
+        {"tasks", {{"type", "array"}, {"maxItems", 0}, {"description", "no task kinds are defined in this version"}}},
+        {"output",
+         {{"type", "object"},
+          {"properties",
+           {{"dir", {{"type", "string"}}},
+            {"segments", {{"type", "boolean"}, {"default", true}}},
+            {"format", {{"type", "string"}, {"enum", {"obj", "ply", "glb"}}, {"default", "obj"}}}}},
+          {"additionalProperties", false}}}}},
+      {"required", {"version", "collection", "stages"}},
+      {"additionalProperties", false}};
+}
+
+}  // namespace cohandle

@@ -1,0 +1,248 @@
+#include "yaml_tree.h"
+
+#include <cmath>
+#include <regex>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace cohandle::detail {
+
+std::string join_key(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+std::string join_index(const std::string& parent, std::size_t index) {
+  return parent + "[" + std::to_string(index) + "]";
+}
+
+namespace {
+
+SourceLocation location_of(const std::string& file, const YAML::Mark& mark) {
+  if (mark.is_null()) return {file, 0, 0};
+  return {file, mark.line + 1, mark.column + 1};
+}
+
+// Plain (unquoted) scalars are typed the way YAML 1.2's core schema types them; quoted ones
+// are always strings.
+nlohmann::json scalar_to_json(const YAML::Node& node) {
+  const std::string& text = node.Scalar();
+  if (node.Tag() == "!") return text;
+  static const std::regex int_re("[-+]?[0-9]+");
+  static const std::regex float_re("[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?");
+  if (text == "true" || text == "True" || text == "TRUE") return true;
+  if (text == "false" || text == "False" || text == "FALSE") return false;
+  if (text == "null" || text == "~" || text.empty()) return nullptr;
+  if (std::regex_match(text, int_re)) {
+    try {
+      return std::stoll(text);
+    } catch (const std::out_of_range&) {
+      return text;
+    }
+  }
+  if (std::regex_match(text, float_re)) return std::stod(text);
+  return text;
+}
+
+struct Converter {
+  const std::string& file;
+  std::map<std::string, SourceLocation>& value_at;
+  std::map<std::string, SourceLocation>& key_at;
+  std::vector<std::pair<std::string, SourceLocation>>& duplicates;
+
+  nlohmann::json convert(const YAML::Node& node, const std::string& path) {
+    value_at[path] = location_of(file, node.Mark());
+    switch (node.Type()) {
+      case YAML::NodeType::Null:
+      case YAML::NodeType::Undefined:
+        return nullptr;
+      case YAML::NodeType::Scalar:
+        return scalar_to_json(node);
+      case YAML::NodeType::Sequence: {
+        nlohmann::json array = nlohmann::json::array();
+        std::size_t i = 0;
+        for (const YAML::Node& item : node) array.push_back(convert(item, join_index(path, i++)));
+        return array;
+      }
+      case YAML::NodeType::Map: {
+        nlohmann::json object = nlohmann::json::object();
+        for (auto it = node.begin(); it != node.end(); ++it) {
+          std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("<complex key>");
+          std::string child = join_key(path, key);
+          if (object.contains(key)) {
+            duplicates.emplace_back(child, location_of(file, it->first.Mark()));
+            continue;
+          }
+          key_at[child] = location_of(file, it->first.Mark());
+          object[key] = convert(it->second, child);
+        }
+        return object;
+      }
+    }
+    return nullptr;
+  }
+};
+
+// Splits "stages.segment.params.x" / "tasks[0].edit" into steps; an index step is "[n]".
+bool split_key_path(const std::string& path, std::vector<std::string>* steps) {
+  std::string current;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    char c = path[i];
+    if (c == '.') {
+      if (current.empty()) return false;
+      steps->push_back(current);
+      current.clear();
+    } else if (c == '[') {
+      if (!current.empty()) steps->push_back(current);
+      current.clear();
+      std::size_t close = path.find(']', i);
+      if (close == std::string::npos || close == i + 1) return false;
+      std::string digits = path.substr(i + 1, close - i - 1);
+      for (char d : digits) {
+        if (d < '0' || d > '9') return false;
+      }
+      steps->push_back("[" + digits + "]");
+      i = close;
+      if (i + 1 < path.size() && path[i + 1] == '.') ++i;
+    } else {
+      current += c;
+    }
+  }
+  if (!current.empty()) steps->push_back(current);
+  return !steps->empty();
+}
+
+}  // namespace
+
+void YamlTree::add_plain(SourceLocation where, std::string key_path, std::string message) {
+  Diagnostic d;
+  d.where = std::move(where);
+  d.key_path = std::move(key_path);
+  d.message = std::move(message);
+  diagnostics_.push_back(std::move(d));
+}
+
+YamlTree::YamlTree(const std::string& file, const std::string& text) : file_(file) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines_.push_back(line);
+  root_ = nlohmann::json::object();
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    SourceLocation where = location_of(file_, e.mark);
+    Diagnostic d;
+    d.where = where;
+    d.message = "YAML syntax: " + e.msg;
+    if (where.line > 0 && where.line <= static_cast<int>(lines_.size())) d.source_line = lines_[where.line - 1];
+    diagnostics_.push_back(d);
+    return;
+  }
+  if (!doc.IsDefined() || doc.IsNull()) {
+    add_plain(SourceLocation{file_, 1, 1}, "", "the file is empty; a pipeline needs at least version, collection "
+                                                "and stages (see docs/pipelines.md)");
+    return;
+  }
+  if (!doc.IsMap()) {
+    error("", "a pipeline must be a mapping of keys (version, name, collection, stages, ...)");
+    value_at_[""] = location_of(file_, doc.Mark());
+    return;
+  }
+  std::vector<std::pair<std::string, SourceLocation>> duplicates;
+  Converter converter{file_, value_at_, key_at_, duplicates};
+  root_ = converter.convert(doc, "");
+  for (const auto& [path, where] : duplicates) {
+    Diagnostic d;
+    d.where = where;
+    d.key_path = path;
+    d.message = "duplicate key; each key may appear once in a mapping (the first one is at line " +
+                std::to_string(key_at_[path].line) + ")";
+    if (where.line > 0 && where.line <= static_cast<int>(lines_.size())) d.source_line = lines_[where.line - 1];
+    diagnostics_.push_back(d);
+  }
+}
+
+void YamlTree::apply_override(const std::string& assignment) {
+  std::size_t eq = assignment.find('=');
+  std::vector<std::string> steps;
+  if (eq == std::string::npos || eq == 0 || !split_key_path(assignment.substr(0, eq), &steps)) {
+    add_plain(SourceLocation{"--set " + assignment, 0, 0}, "",
+              "expected --set key.path=value, e.g. --set stages.segment.plugin=given-labels");
+    return;
+  }
+  std::string key_path = assignment.substr(0, eq);
+  nlohmann::json value;
+  try {
+    YAML::Node node = YAML::Load(assignment.substr(eq + 1));
+    std::map<std::string, SourceLocation> ignored_values, ignored_keys;
+    std::vector<std::pair<std::string, SourceLocation>> duplicates;
+    Converter converter{file_, ignored_values, ignored_keys, duplicates};
+    value = converter.convert(node, "");
+  } catch (const YAML::Exception& e) {
+    add_plain(SourceLocation{"--set " + assignment, 0, 0}, key_path, "value is not valid YAML: " + e.msg);
+    return;
+  }
+  nlohmann::json* target = &root_;
+  std::string walked;
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const std::string& step = steps[s];
+    if (step.front() == '[') {
+      std::size_t index = std::stoul(step.substr(1, step.size() - 2));
+      walked = join_index(walked, index);
+      if (!target->is_array() || index >= target->size()) {
+        add_plain(SourceLocation{"--set " + assignment, 0, 0}, key_path,
+                  "'" + walked + "' does not exist (a list index must refer to an existing element)");
+        return;
+      }
+      target = &(*target)[index];
+    } else {
+      walked = join_key(walked, step);
+      if (target->is_null()) *target = nlohmann::json::object();
+      if (!target->is_object()) {
+        add_plain(SourceLocation{"--set " + assignment, 0, 0}, key_path,
+                  "cannot set a key inside a value that is not a mapping");
+        return;
+      }
+      target = &(*target)[step];
+    }
+  }
+  *target = value;
+  overrides_[key_path] = assignment;
+}
+
+SourceLocation YamlTree::locate(const std::string& key_path, bool at_key, std::string* override_arg) const {
+  // A value that came from --set (or lies inside one) is reported against that argument.
+  for (const auto& [path, arg] : overrides_) {
+    if (key_path == path || key_path.rfind(path + ".", 0) == 0 || key_path.rfind(path + "[", 0) == 0) {
+      *override_arg = arg;
+      return {"--set " + arg, 0, 0};
+    }
+  }
+  const auto& primary = at_key ? key_at_ : value_at_;
+  const auto& secondary = at_key ? value_at_ : key_at_;
+  // Fall back to the closest enclosing key that exists in the file (e.g. for a missing key).
+  std::string path = key_path;
+  for (;;) {
+    if (auto it = primary.find(path); it != primary.end() && it->second.line > 0) return it->second;
+    if (auto it = secondary.find(path); it != secondary.end() && it->second.line > 0) return it->second;
+    if (path.empty()) break;
+    std::size_t cut = path.find_last_of(".[");
+    path = cut == std::string::npos ? std::string() : path.substr(0, cut);
+  }
+  return {file_, 1, 1};
+}
+
+void YamlTree::error(const std::string& key_path, const std::string& message, bool at_key) {
+  std::string override_arg;
+  SourceLocation where = locate(key_path, at_key, &override_arg);
+  Diagnostic d;
+  d.where = where;
+  d.key_path = key_path;
+  d.message = message;
+  if (override_arg.empty() && where.line > 0 && where.line <= static_cast<int>(lines_.size())) {
+    d.source_line = lines_[where.line - 1];
+  }
+  diagnostics_.push_back(d);
+}
+
+}  // namespace cohandle::detail

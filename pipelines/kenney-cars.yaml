@@ -1,0 +1,9 @@
+# The 20 real low-poly cars of the shared data set, segmented by their OBJ groups.
+# The path is relative to this file: the data sits beside the repository, in ../shared/data.
+version: 1
+name: kenney-cars
+collection: { path: ../../shared/data/kenney-cars, labels: obj-groups }
+stages:
+  segment: { plugin: given-labels }
+output:
+  segments: true

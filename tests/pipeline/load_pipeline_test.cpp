@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include "cohandle/pipeline/pipeline.h"
+#include "cohandle/plugin/plugin_host.h"
+#include "support/test_support.h"
+
+using namespace cohandle;
+using cohandle::test::TempDir;
+using cohandle::test::write_file;
+
+namespace {
+
+PluginHost& host() {
+  static PluginHost h([] {
+    PluginHost::Options o;
+    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
+    return o;
+  }());
+  return h;
+}
+
+// Loads `yaml` from a file in a temp folder and returns the error text ("" when it loads).
+std::string load_errors(const std::string& yaml, const std::vector<std::string>& overrides = {},
+                        Pipeline* out = nullptr) {
+  TempDir dir;
+  write_file(dir / "p.yaml", yaml);
+  try {
+    Pipeline p = load_pipeline(dir / "p.yaml", overrides, host());
+    if (out) *out = p;
+    return "";
+  } catch (const PipelineError& e) {
+    std::string text = e.what();
+    // Make file names stable for the assertions.
+    for (std::size_t at; (at = text.find(dir / "p.yaml")) != std::string::npos;) text.replace(at, (dir / "p.yaml").size(), "p.yaml");
+    return text;
+  }
+}
+
+const char* kGood =
+    "version: 1\n"
+    "name: t\n"
+    "collection: { generate: cars, count: 3, seed: 2 }\n"
+    "stages:\n"
+    "  segment: { plugin: given-labels }\n";
+
+}  // namespace
+
+TEST(LoadPipeline, good_pipeline_resolves_defaults) {
+  Pipeline p;
+  ASSERT_EQ(load_errors(kGood, {}, &p), "");
+  EXPECT_EQ(p.name, "t");
+  EXPECT_EQ(p.collection.generate, "cars");
+  EXPECT_EQ(p.collection.count, 3);
+  ASSERT_EQ(p.stages.size(), 1u);
+  EXPECT_EQ(p.stages[0].params["missing"], "error");
+  EXPECT_EQ(p.output.format, "obj");
+}
+
+TEST(LoadPipeline, unknown_key_points_at_it_with_caret_and_suggestion) {
+  std::string e = load_errors(std::string(kGood) + "outptu: { dir: x }\n");
+  EXPECT_NE(e.find("p.yaml:6:1: error: outptu: unknown key (did you mean 'output'?)"), std::string::npos) << e;
+  EXPECT_NE(e.find("\n  outptu: { dir: x }\n  ^"), std::string::npos) << e;
+}
+
+TEST(LoadPipeline, duplicate_key_is_rejected) {
+  std::string e = load_errors(std::string(kGood) + "name: again\n");
+  EXPECT_NE(e.find("p.yaml:6:1: error: name: duplicate key"), std::string::npos) << e;
+}
+
+TEST(LoadPipeline, syntax_error_names_line) {
+  std::string e = load_errors("version: 1\ncollection: [a, b\nstages: {}\n");
+  EXPECT_NE(e.find("p.yaml:"), std::string::npos);
+  EXPECT_NE(e.find("YAML syntax"), std::string::npos) << e;
+}
+
+TEST(LoadPipeline, unknown_plugin_suggests_installed_one) {
+  std::string yaml = kGood;
+  yaml.replace(yaml.find("given-labels"), 12, "given-label");
+  std::string e = load_errors(yaml);
+  EXPECT_NE(e.find("p.yaml:5:22: error: stages.segment.plugin: no segment stage named 'given-label' (did you mean "
+                   "'given-labels'?)"),
+            std::string::npos)
+      << e;
+}
+
+TEST(LoadPipeline, bad_plugin_param_names_key_path_value_and_choices) {
+  std::string yaml = std::string(kGood);
+  yaml.replace(yaml.find("{ plugin: given-labels }"), 24, "{ plugin: given-labels, params: { missing: skip } }");
+  std::string e = load_errors(yaml);
+  EXPECT_NE(e.find("error: stages.segment.params.missing: 'skip' is not one of: error, single-segment"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("p.yaml:5:"), std::string::npos) << e;
+}
+
+TEST(LoadPipeline, reports_every_problem_at_once) {
+  std::string e = load_errors(
+      "version: 2\n"
+      "collection: { generate: carz, count: 0 }\n"
+      "stages: { segmnt: { plugin: given-labels } }\n");
+  EXPECT_NE(e.find("version: unsupported pipeline version 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("collection.generate: unknown family 'carz' (did you mean 'cars'?)"), std::string::npos) << e;
+  EXPECT_NE(e.find("collection.count: expected an integer in [1, 100000], got 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("stages.segmnt: unknown stage (did you mean 'segment'?)"), std::string::npos) << e;
+}
+
+TEST(LoadPipeline, set_overrides_and_is_blamed_for_its_errors) {
+  Pipeline p;
+  ASSERT_EQ(load_errors(kGood, {"collection.count=5", "stages.segment.params.missing=single-segment"}, &p), "");
+  EXPECT_EQ(p.collection.count, 5);
+  EXPECT_EQ(p.stages[0].params["missing"], "single-segment");
+  std::string e = load_errors(kGood, {"collection.count=-1"});
+  EXPECT_NE(e.find("--set collection.count=-1: error: collection.count: expected an integer"), std::string::npos) << e;
+  e = load_errors(kGood, {"nonsense"});
+  EXPECT_NE(e.find("expected --set key.path=value"), std::string::npos) << e;
+}
+
+TEST(LoadPipeline, missing_collection_folder_is_reported) {
+  std::string e = load_errors("version: 1\ncollection: { path: no-such-folder }\nstages: { segment: { plugin: given-labels } }\n");
+  EXPECT_NE(e.find("p.yaml:2:21: error: collection.path: folder"), std::string::npos) << e;
+  EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
+}
+
+TEST(LoadPipeline, tasks_are_rejected_until_task_kinds_exist) {
+  std::string e = load_errors(std::string(kGood) + "tasks:\n  - edit: { shape: car-01 }\n");
+  EXPECT_NE(e.find("p.yaml:7:5: error: tasks[0].edit: task kind 'edit' is not available"), std::string::npos) << e;
+}
+
+TEST(LoadPipeline, resolved_yaml_loads_back_to_the_same_pipeline) {
+  Pipeline p;
+  ASSERT_EQ(load_errors(kGood, {}, &p), "");
+  std::string resolved = to_yaml(p);
+  Pipeline again;
+  ASSERT_EQ(load_errors(resolved, {}, &again), "") << resolved;
+  EXPECT_EQ(to_json(again), to_json(p));
+}
+
+TEST(PipelineSchema, lists_plugin_parameters) {
+  nlohmann::json s = pipeline_json_schema(host());
+  std::string text = s.dump();
+  EXPECT_NE(text.find("given-labels"), std::string::npos);
+  EXPECT_NE(text.find("single-segment"), std::string::npos);
+  EXPECT_EQ(s["properties"]["version"]["const"], 1);
+}
