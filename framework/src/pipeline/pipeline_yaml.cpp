@@ -1,4 +1,5 @@
 // The resolved pipeline as YAML, and the JSON Schema of pipeline files.
+#include <algorithm>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -12,12 +13,24 @@ namespace cohandle {
 
 namespace {
 
+// Keys a reader expects first, in the order docs/pipelines.md lists them; others follow sorted.
+const std::vector<std::string> kKeyOrder = {
+    "version", "name",    "generate", "path",      "labels", "count",  "seed",   "density", "collection", "stages",
+    "segment", "abstract", "cluster", "propagate", "deform", "plugin", "params", "tasks",   "output",     "dir"};
+
 void emit(YAML::Emitter& out, const nlohmann::json& v) {
   if (v.is_object()) {
-    out << YAML::BeginMap;
+    std::vector<std::string> keys;
+    for (const std::string& k : kKeyOrder) {
+      if (v.contains(k)) keys.push_back(k);
+    }
     for (const auto& [key, value] : v.items()) {
+      if (std::find(kKeyOrder.begin(), kKeyOrder.end(), key) == kKeyOrder.end()) keys.push_back(key);
+    }
+    out << YAML::BeginMap;
+    for (const std::string& key : keys) {
       out << YAML::Key << key << YAML::Value;
-      emit(out, value);
+      emit(out, v.at(key));
     }
     out << YAML::EndMap;
   } else if (v.is_array()) {

@@ -24,11 +24,13 @@ COHANDLE_EXPORT std::string format_diagnostic(const Diagnostic& d);
 /// another. An InputError, so the command exits with code 2.
 class COHANDLE_EXPORT PipelineError : public InputError {
  public:
+  /// Diagnostics are kept in file order (line, column), those from --set values last.
   explicit PipelineError(std::vector<Diagnostic> diagnostics);
   ~PipelineError() override;
   const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
 
  private:
+  PipelineError(std::vector<Diagnostic> sorted, int);
   std::vector<Diagnostic> diagnostics_;
 };
 
