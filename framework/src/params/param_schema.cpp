@@ -40,6 +40,17 @@ ParamSpec& append(std::vector<ParamSpec>& params, ParamSpec spec) {
   return params.back();
 }
 
+ParamSpec make_spec(const std::string& name, ParamType type, nlohmann::json def, const std::string& doc,
+                    const std::string& unit = {}) {
+  ParamSpec s;
+  s.name = name;
+  s.type = type;
+  s.default_value = std::move(def);
+  s.doc = doc;
+  s.unit = unit;
+  return s;
+}
+
 bool is_integer(const nlohmann::json& v) { return v.is_number_integer() || v.is_number_unsigned(); }
 
 bool value_has_type(const nlohmann::json& v, ParamType type, ParamType element_type) {
@@ -68,80 +79,47 @@ bool value_has_type(const nlohmann::json& v, ParamType type, ParamType element_t
 }  // namespace
 
 ParamSpec& ParamSchema::add_bool(const std::string& name, bool def, const std::string& doc) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::Bool;
-  s.default_value = def;
-  s.doc = doc;
-  return append(params, std::move(s));
+  return append(params, make_spec(name, ParamType::Bool, def, doc));
 }
 
 ParamSpec& ParamSchema::add_int(const std::string& name, long long def, const std::string& doc,
                                 std::optional<double> min, std::optional<double> max, const std::string& unit) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::Int;
-  s.default_value = def;
-  s.doc = doc;
+  ParamSpec& s = append(params, make_spec(name, ParamType::Int, def, doc, unit));
   s.min = min;
   s.max = max;
-  s.unit = unit;
-  return append(params, std::move(s));
+  return s;
 }
 
 ParamSpec& ParamSchema::add_double(const std::string& name, double def, const std::string& doc,
                                    std::optional<double> min, std::optional<double> max, const std::string& unit) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::Double;
-  s.default_value = def;
-  s.doc = doc;
+  ParamSpec& s = append(params, make_spec(name, ParamType::Double, def, doc, unit));
   s.min = min;
   s.max = max;
-  s.unit = unit;
-  return append(params, std::move(s));
+  return s;
 }
 
 ParamSpec& ParamSchema::add_string(const std::string& name, const std::string& def, const std::string& doc) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::String;
-  s.default_value = def;
-  s.doc = doc;
-  return append(params, std::move(s));
+  return append(params, make_spec(name, ParamType::String, def, doc));
 }
 
 ParamSpec& ParamSchema::add_enum(const std::string& name, const std::string& def, std::vector<std::string> choices,
                                  const std::string& doc) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::Enum;
-  s.default_value = def;
+  ParamSpec& s = append(params, make_spec(name, ParamType::Enum, def, doc));
   s.choices = std::move(choices);
-  s.doc = doc;
-  return append(params, std::move(s));
+  return s;
 }
 
 ParamSpec& ParamSchema::add_list(const std::string& name, ParamType element_type, nlohmann::json def,
                                  const std::string& doc) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::List;
+  ParamSpec& s =
+      append(params, make_spec(name, ParamType::List, def.is_null() ? nlohmann::json::array() : std::move(def), doc));
   s.element_type = element_type;
-  s.default_value = def.is_null() ? nlohmann::json::array() : std::move(def);
-  s.doc = doc;
-  return append(params, std::move(s));
+  return s;
 }
 
 ParamSpec& ParamSchema::add_vec3(const std::string& name, std::vector<double> def, const std::string& doc,
                                  const std::string& unit) {
-  ParamSpec s;
-  s.name = name;
-  s.type = ParamType::Vec3;
-  s.default_value = def;
-  s.doc = doc;
-  s.unit = unit;
-  return append(params, std::move(s));
+  return append(params, make_spec(name, ParamType::Vec3, def, doc, unit));
 }
 
 bool ParamSchema::is_valid(std::string* why) const {

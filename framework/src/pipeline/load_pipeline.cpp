@@ -105,6 +105,17 @@ class Validator {
     return false;
   }
 
+  // Sets *out to v when it is one of `choices`, else reports it with the valid ones.
+  void choice(const nlohmann::json& v, const std::string& path, const std::vector<std::string>& choices,
+              std::string* out) {
+    std::string word = v.is_string() ? v.get<std::string>() : v.dump();
+    if (v.is_string() && std::find(choices.begin(), choices.end(), word) != choices.end()) {
+      *out = word;
+      return;
+    }
+    tree_.error(path, describe(v) + " is not one of: " + join(choices) + did_you_mean(word, choices));
+  }
+
   unsigned long long get_seed(const nlohmann::json& v, const std::string& path) {
     if (!is_int(v) || v.get<long long>() < 0) {
       tree_.error(path, "expected a non-negative integer seed, got " + describe(v));
@@ -170,17 +181,7 @@ class Validator {
         }
         spec.path = folder.string();
       }
-      if (c.contains("labels")) {
-        const auto& l = c["labels"];
-        if (!l.is_string() || std::find(kLabelModes.begin(), kLabelModes.end(), l.get<std::string>()) ==
-                                  kLabelModes.end()) {
-          std::string word = l.is_string() ? l.get<std::string>() : l.dump();
-          tree_.error("collection.labels", describe(l) + " is not one of: " + join(kLabelModes) +
-                                               did_you_mean(word, kLabelModes));
-        } else {
-          spec.labels = l.get<std::string>();
-        }
-      }
+      if (c.contains("labels")) choice(c["labels"], "collection.labels", kLabelModes, &spec.labels);
       for (const char* key : {"count", "seed", "density"}) {
         if (c.contains(key)) {
           tree_.error(std::string("collection.") + key, "only for 'generate' collections", true);
@@ -291,17 +292,7 @@ class Validator {
         spec->segments = o["segments"].get<bool>();
       }
     }
-    if (o.contains("format")) {
-      const auto& v = o["format"];
-      if (!v.is_string() || std::find(kOutputFormats.begin(), kOutputFormats.end(), v.get<std::string>()) ==
-                                kOutputFormats.end()) {
-        std::string word = v.is_string() ? v.get<std::string>() : v.dump();
-        tree_.error("output.format", describe(v) + " is not one of: " + join(kOutputFormats) +
-                                         did_you_mean(word, kOutputFormats));
-      } else {
-        spec->format = v.get<std::string>();
-      }
-    }
+    if (o.contains("format")) choice(o["format"], "output.format", kOutputFormats, &spec->format);
   }
 
   detail::YamlTree& tree_;
