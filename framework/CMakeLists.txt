@@ -22,7 +22,7 @@ target_compile_definitions(cohandle_core PRIVATE
 target_link_libraries(cohandle_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads
-          tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF CGAL::CGAL)
+          tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF)
 
 add_executable(cohandle_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 file(GLOB COHANDLE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
