@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cohandle/version.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -27,7 +28,9 @@ TEST(Cli, version_names_the_plugin_abi) {
   auto r = run_cohandle("--version");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("cohandle 0."), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("(plugin ABI 1.0)"), std::string::npos) << r.out;
+  std::string abi = "(plugin ABI " + std::to_string(COHANDLE_PLUGIN_ABI_MAJOR) + "." +
+                    std::to_string(COHANDLE_PLUGIN_ABI_MINOR) + ")";
+  EXPECT_NE(r.out.find(abi), std::string::npos) << r.out;
 }
 
 TEST(Cli, every_command_has_help) {

@@ -5,12 +5,14 @@
 // (plugin/manifest.h), the stage interfaces and the value types they exchange.
 // The host loads a plugin when its ABI major equals COHANDLE_PLUGIN_ABI_MAJOR and
 // its minor is not newer than COHANDLE_PLUGIN_ABI_MINOR.
+//
+// 1.0: Segmenter. 1.1: Abstractor and Clusterer.
 #include <string>
 
 #include "cohandle/export.h"
 
 #define COHANDLE_PLUGIN_ABI_MAJOR 1
-#define COHANDLE_PLUGIN_ABI_MINOR 0
+#define COHANDLE_PLUGIN_ABI_MINOR 1
 
 namespace cohandle {
 

@@ -1,3 +1,5 @@
+#include "cohandle/stages/abstractor.h"
+#include "cohandle/stages/clusterer.h"
 #include "cohandle/stages/segmenter.h"
 #include "cohandle/stages/stage.h"
 
@@ -7,6 +9,8 @@ namespace cohandle {
 // information, so that dynamic_cast works on objects created inside plugins.
 Stage::~Stage() = default;
 Segmenter::~Segmenter() = default;
+Abstractor::~Abstractor() = default;
+Clusterer::~Clusterer() = default;
 
 std::string to_string(StageKind kind) {
   switch (kind) {

@@ -40,6 +40,8 @@ void to_json(nlohmann::json& j, const Surface& s) {
                      {"family", to_string(s.family)},
                      {"parameters", s.parameters},
                      {"faces", s.faces},
+                     {"primitive", s.primitive},
+                     {"support_faces", s.support_faces},
                      {"samples", detail::matrix_to_json(s.samples)},
                      {"area", s.area},
                      {"normal", detail::vec3_to_json(s.normal)},
@@ -52,6 +54,8 @@ void from_json(const nlohmann::json& j, Surface& s) {
   s.family = surface_family_from_string(j.at("family").get<std::string>());
   s.parameters = j.at("parameters").get<std::vector<double>>();
   s.faces = j.at("faces").get<std::vector<int>>();
+  s.primitive = j.value("primitive", "");
+  s.support_faces = j.value("support_faces", std::vector<int>{});
   detail::matrix_from_json(j.at("samples"), s.samples);
   s.area = j.at("area").get<double>();
   s.normal = detail::vec3_from_json(j.at("normal"));

@@ -20,7 +20,10 @@ struct Surface {
   int segment = -1;                    ///< index into Segmentation::segment_names
   SurfaceFamily family = SurfaceFamily::FreeForm;
   std::vector<double> parameters;      ///< fitted family parameters (plane: n, d; sphere: c, r; cylinder: axis point, axis, r, l)
-  std::vector<int> faces;              ///< faces of the abstraction mesh that make this surface
+  std::vector<int> faces;              ///< faces of the abstraction volume that make this surface
+  std::string primitive;               ///< what produced it: "box", "cylinder", "sphere" or "wrap"
+  std::vector<int> support_faces;      ///< faces of the original shape this surface accounts for
+                                       ///< (nearest surface of the segment's abstraction); used to refit
   MatrixX3d samples;                   ///< #S x 3 point samples
   double area = 0.0;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< mean outward normal

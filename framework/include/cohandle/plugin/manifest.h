@@ -37,6 +37,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cohandle/params/param_schema.h"
+#include "cohandle/stages/abstractor.h"
+#include "cohandle/stages/clusterer.h"
 #include "cohandle/stages/segmenter.h"
 #include "cohandle/stages/stage.h"
 #include "cohandle/version.h"
@@ -79,9 +81,17 @@ namespace detail {
 
 template <class T>
 constexpr StageKind stage_kind_of() {
-  static_assert(std::is_base_of_v<Segmenter, T>,
-                "a stage class must derive from one of the stage interfaces (cohandle::Segmenter, ...)");
-  return StageKind::Segment;
+  static_assert(std::is_base_of_v<Segmenter, T> || std::is_base_of_v<Abstractor, T> ||
+                    std::is_base_of_v<Clusterer, T>,
+                "a stage class must derive from one of the stage interfaces (cohandle::Segmenter, "
+                "cohandle::Abstractor, cohandle::Clusterer)");
+  if constexpr (std::is_base_of_v<Segmenter, T>) {
+    return StageKind::Segment;
+  } else if constexpr (std::is_base_of_v<Abstractor, T>) {
+    return StageKind::Abstract;
+  } else {
+    return StageKind::Cluster;
+  }
 }
 
 struct StageRecord {

@@ -1,0 +1,49 @@
+#pragma once
+// Seed clusters and surface features (YK14 §4.2), computed by the host before a clusterer runs.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cohandle/model/abstraction.h"
+#include "cohandle/model/clustering.h"
+#include "cohandle/model/collection.h"
+#include "cohandle/model/segmentation.h"
+#include "cohandle/stages/clusterer.h"
+
+namespace cohandle {
+
+struct SeedOptions {
+  double distance_factor = 0.1;   ///< YK14 Eq. 1 rule: D_IJ <= factor * sqrt(2 Area(I) + 2 Area(J)); > 0
+  int samples_per_surface = 128;  ///< points sampled uniformly (by area) on each surface for D_IJ; >= 8
+  int curvature_bins = 16;        ///< bins of the normal-curvature histogram (YK14: 16); >= 3
+  bool is_valid(std::string* why) const;
+};
+
+/// Every surface of every abstraction, in (shape, segment, surface) order.
+COHANDLE_EXPORT std::vector<SurfaceRef> list_surfaces(const std::vector<Abstraction>& abstractions);
+
+/// Seed clusters (YK14 §4.2): abstractions of equivalent segments (same segment name) of all
+/// shapes are aligned by translating and anisotropically scaling their bounding boxes onto each
+/// other; surfaces I, J of equivalent segments are joined when D_IJ (Eq. 1, mean closest-point
+/// distances both ways over uniform samples) <= distance_factor * sqrt(2 Area(I) + 2 Area(J)).
+/// Joins are transitive (connected components). Returns a seed id per entry of `surfaces`, ids
+/// numbered in order of first appearance, and their count in *seed_count.
+COHANDLE_EXPORT std::vector<int> seed_clusters(const std::vector<Abstraction>& abstractions,
+                                               const std::vector<SurfaceRef>& surfaces, const SeedOptions& options,
+                                               int threads, int* seed_count);
+
+/// The 15-D feature of every surface (YK14 §4.2) on the unscaled surfaces: the three PCA vectors
+/// e1 e2 e3 of its samples (each scaled by the square root of its eigenvalue and sign-fixed so
+/// that its largest component is positive), the area-weighted outward normal n, and κ1 κ2 κ3,
+/// the projection of its `curvature_bins`-bin normal-curvature histogram onto the top three
+/// principal vectors of its seed cluster's histograms. Returns #surfaces x 15.
+COHANDLE_EXPORT Eigen::MatrixXd surface_features(const std::vector<Abstraction>& abstractions,
+                                                 const std::vector<SurfaceRef>& surfaces, const std::vector<int>& seed,
+                                                 int seed_count, const SeedOptions& options, int threads);
+
+/// list_surfaces + seed_clusters + surface_features, packed for a Clusterer.
+COHANDLE_EXPORT ClusteringInput prepare_clustering(const Collection& collection, const Segmentation& segmentation,
+                                                   const std::vector<Abstraction>& abstractions,
+                                                   const SeedOptions& options, int threads);
+
+}  // namespace cohandle
