@@ -1,2 +1,4 @@
 cohandle_add_plugin(cohandle_plugin_given_labels given_labels.cpp)
 set_target_properties(cohandle_plugin_given_labels PROPERTIES OUTPUT_NAME given-labels)
+cohandle_add_plugin(cohandle_plugin_components_creases components_creases.cpp)
+set_target_properties(cohandle_plugin_components_creases PROPERTIES OUTPUT_NAME components-creases)
