@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "cohandle/io/mesh_io.h"
 #include "cohandle/segment/components_creases.h"
 #include "segment_fixtures.h"
+#include "support/test_support.h"
 
 using namespace cohandle;
 using cohandle::test::MeshBuilder;
@@ -128,4 +130,30 @@ TEST(ComponentsCreases, rejects_invalid_options) {
   o.min_segment_area = 1.0;
   EXPECT_FALSE(o.is_valid(&why));
   EXPECT_THROW(segment_components_creases(test::fused_blocks(), o), std::invalid_argument);
+}
+
+TEST(ComponentsCreases, a_split_vertex_obj_file_is_one_part) {
+  // A cube written the way exporters with per-face normals write it: four vertices of its own
+  // for every side.
+  test::TempDir dir;
+  std::string obj;
+  const int sides[6][4][3] = {{{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}, {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
+                              {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}}, {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}, {1, 1, 0}},
+                              {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {0, 1, 0}}, {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}}};
+  for (int s = 0; s < 6; ++s) {
+    for (int k = 0; k < 4; ++k) {
+      obj += "v " + std::to_string(sides[s][k][0]) + " " + std::to_string(sides[s][k][1]) + " " +
+             std::to_string(sides[s][k][2]) + "\n";
+    }
+  }
+  for (int s = 0; s < 6; ++s) {
+    obj += "f " + std::to_string(4 * s + 1) + " " + std::to_string(4 * s + 2) + " " + std::to_string(4 * s + 3) + " " +
+           std::to_string(4 * s + 4) + "\n";
+  }
+  test::write_file(dir / "cube.obj", obj);
+  const Mesh mesh = read_mesh(dir / "cube.obj");
+  ASSERT_EQ(mesh.V.rows(), 24);
+  const ComponentsCreasesResult r = segment_components_creases(mesh, {});
+  EXPECT_EQ(r.component_count, 1);
+  EXPECT_EQ(r.segment_count, 1);
 }

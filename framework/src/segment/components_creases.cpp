@@ -157,6 +157,23 @@ ComponentsCreasesResult segment_components_creases(const Mesh& mesh, const Compo
   std::stable_sort(roots.begin(), roots.end(), [&](int x, int y) { return region_area[x] < region_area[y]; });
   std::vector<int> all_faces(nf);
   std::iota(all_faces.begin(), all_faces.end(), 0);
+  // Per-face neighbours (compressed rows) and per-region member faces, so that each merge
+  // looks only at the faces of the region being merged.
+  std::vector<int> neighbour_start(nf + 1, 0), neighbours(2 * adjacent.size());
+  for (const auto& [f, g] : adjacent) {
+    ++neighbour_start[f + 1];
+    ++neighbour_start[g + 1];
+  }
+  for (int f = 0; f < nf; ++f) neighbour_start[f + 1] += neighbour_start[f];
+  {
+    std::vector<int> fill(neighbour_start.begin(), neighbour_start.end() - 1);
+    for (const auto& [f, g] : adjacent) {
+      neighbours[fill[f]++] = g;
+      neighbours[fill[g]++] = f;
+    }
+  }
+  std::vector<std::vector<int>> members(nf);
+  for (int f = 0; f < nf; ++f) members[regions.find(f)].push_back(f);
   std::unique_ptr<segment_internal::ClosestTriangleGrid> grid;
   int live_regions = static_cast<int>(roots.size());
   for (int root : roots) {
@@ -164,21 +181,21 @@ ComponentsCreasesResult segment_components_creases(const Mesh& mesh, const Compo
     if (live_regions <= 1 || region_area[r] >= min_area) continue;
     // Largest neighbour across an edge.
     int target = -1;
-    for (const auto& [f, g] : adjacent) {
-      const int rf = regions.find(f), rg = regions.find(g);
-      if (rf == rg || (rf != r && rg != r)) continue;
-      const int other = rf == r ? rg : rf;
-      if (target < 0 || region_area[other] > region_area[target] ||
-          (region_area[other] == region_area[target] && other < target)) {
-        target = other;
+    for (int f : members[r]) {
+      for (int i = neighbour_start[f]; i < neighbour_start[f + 1]; ++i) {
+        const int other = regions.find(neighbours[i]);
+        if (other == r) continue;
+        if (target < 0 || region_area[other] > region_area[target] ||
+            (region_area[other] == region_area[target] && other < target)) {
+          target = other;
+        }
       }
     }
     if (target < 0) {
       // A separate small part: the region whose surface comes nearest to its vertices.
       if (!grid) grid = std::make_unique<segment_internal::ClosestTriangleGrid>(V, F, all_faces);
       double best = 2.0 * diag + 1.0;
-      for (int f = 0; f < nf; ++f) {
-        if (regions.find(f) != r) continue;
+      for (int f : members[r]) {
         for (int k = 0; k < 3; ++k) {
           const auto hit = grid->closest(V.row(F(f, k)).transpose(), best,
                                          [&](int g) { return regions.find(g) == r; });
@@ -192,7 +209,10 @@ ComponentsCreasesResult segment_components_creases(const Mesh& mesh, const Compo
     if (target < 0) continue;
     const double merged = region_area[r] + region_area[target];
     regions.unite(r, target);
-    region_area[regions.find(r)] = merged;
+    const int kept = regions.find(r), gone = kept == r ? target : r;
+    region_area[kept] = merged;
+    members[kept].insert(members[kept].end(), members[gone].begin(), members[gone].end());
+    members[gone].clear();
     --live_regions;
     ++result.merged_count;
   }
