@@ -21,10 +21,10 @@ struct Cars {
   std::vector<std::vector<std::string>> truth;  // per shape, the generator's part labels
 };
 
-Cars unlabelled_cars() {
+Cars unlabelled_cars(int count = 6) {
   GenerateOptions g;
   g.family = "cars";
-  g.count = 6;
+  g.count = count;
   g.seed = 7;
   g.threads = 1;
   Cars cars;
@@ -112,7 +112,7 @@ TEST(CompatibleSegmentation, finds_body_and_four_wheels_with_names_shared_across
 }
 
 TEST(CompatibleSegmentation, does_not_depend_on_the_thread_count) {
-  const Cars cars = unlabelled_cars();
+  const Cars cars = unlabelled_cars(4);
   std::size_t calls = 0;
   const Segmentation one = compatible_segmentation(cars.collection, {}, 1, [&](std::size_t, std::size_t total) {
     ++calls;
@@ -127,7 +127,7 @@ TEST(CompatibleSegmentation, does_not_depend_on_the_thread_count) {
 }
 
 TEST(CompatibleSegmentation, names_the_shape_without_faces) {
-  Cars cars = unlabelled_cars();
+  Cars cars = unlabelled_cars(3);
   cars.collection.shapes[2].mesh.F.resize(0, 3);
   try {
     compatible_segmentation(cars.collection, {}, 1);
