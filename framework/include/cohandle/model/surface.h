@@ -19,14 +19,19 @@ struct Surface {
   std::string name;                    ///< "<segment>:<tag>", tag the dominant outward axis or "radial"
   int segment = -1;                    ///< index into Segmentation::segment_names
   SurfaceFamily family = SurfaceFamily::FreeForm;
-  std::vector<double> parameters;      ///< fitted family parameters (plane: n, d; sphere: c, r; cylinder: axis point, axis, r, l)
+  /// Fitted family parameters. Plane: nx, ny, nz, d (unit outward n, points x with n·x = d);
+  /// sphere: cx, cy, cz, r; cylinder: px, py, pz, ax, ay, az, r, l (p the midpoint of the axis
+  /// segment, a the unit axis, l the length cap to cap).
+  std::vector<double> parameters;
   std::vector<int> faces;              ///< faces of the abstraction volume that make this surface
   std::string primitive;               ///< what produced it: "box", "cylinder", "sphere" or "wrap"
   std::vector<int> support_faces;      ///< faces of the original shape this surface accounts for
                                        ///< (nearest surface of the segment's abstraction); used to refit
   MatrixX3d samples;                   ///< #S x 3 point samples
   double area = 0.0;
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< mean outward normal
+  /// Mean outward normal: the area-weighted mean of the unit outward normals, not renormalised
+  /// (unit for a plane, near zero for a closed radial surface).
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Matrix3d pca_frame = Eigen::Matrix3d::Identity();  ///< columns: principal axes
 };

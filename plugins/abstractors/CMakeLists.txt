@@ -1,0 +1,2 @@
+cohandle_add_plugin(cohandle_plugin_primitive_fit primitive_fit.cpp)
+set_target_properties(cohandle_plugin_primitive_fit PROPERTIES OUTPUT_NAME primitive-fit)

@@ -1,0 +1,302 @@
+// primitive-fit: every segment abstracted by the box, cylinder or sphere that fits its surface
+// best while covering a share of it (YK14 §4.1 "segment abstraction", coverage 90 %). A box
+// gives 6 planar surfaces, a cylinder 2 planar caps and a radial surface, a sphere one radial
+// surface; each is named "<segment>:<tag>", the tag being the dominant axis of its outward
+// normal ("+x", "-z", ...) or "radial".
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "cohandle/error.h"
+#include "cohandle/geometry/dominant_axis_tags.h"
+#include "cohandle/geometry/fit_primitives.h"
+#include "cohandle/geometry/pca.h"
+#include "cohandle/geometry/primitive_mesh.h"
+#include "cohandle/geometry/sample_surface.h"
+#include "cohandle/plugin/manifest.h"
+
+namespace {
+
+struct PrimitiveFitOptions {
+  double coverage = 0.9;           ///< share of a segment's samples its primitive covers, [0.5, 1] (YK14 §4.1)
+  int samples = 2000;              ///< points sampled per segment for the fit, [100, 100000]
+  int cylinder_segments = 32;      ///< vertices around a cylinder's rim, [8, 256]
+  int sphere_subdivisions = 2;     ///< icosphere subdivisions (20 * 4^n triangles), [0, 5]
+  std::vector<std::string> primitives = {"box", "cylinder", "sphere"};  ///< kinds to try, non-empty subset
+  double tolerance = 0.01;         ///< covered distance outside, fraction of the segment's diagonal, [0, 0.1]
+  int surface_samples = 128;       ///< points sampled on each abstraction surface, [16, 4096]
+
+  bool is_valid(std::string* why) const {
+    auto fail = [why](const std::string& message) {
+      if (why != nullptr) *why = message;
+      return false;
+    };
+    auto num = [](double v) {
+      std::ostringstream s;
+      s << v;
+      return s.str();
+    };
+    if (!(coverage >= 0.5 && coverage <= 1.0)) return fail("coverage is " + num(coverage) + ", must be in [0.5, 1]");
+    if (samples < 100 || samples > 100000) return fail("samples is " + num(samples) + ", must be in [100, 100000]");
+    if (cylinder_segments < 8 || cylinder_segments > 256) {
+      return fail("cylinder_segments is " + num(cylinder_segments) + ", must be in [8, 256]");
+    }
+    if (sphere_subdivisions < 0 || sphere_subdivisions > 5) {
+      return fail("sphere_subdivisions is " + num(sphere_subdivisions) + ", must be in [0, 5]");
+    }
+    if (primitives.empty()) return fail("primitives is empty; list at least one of box, cylinder, sphere");
+    std::set<std::string> seen;
+    for (const std::string& p : primitives) {
+      if (!cohandle::primitive_kind_from_string(p)) {
+        return fail("primitives has '" + p + "'; the known primitives are box, cylinder, sphere");
+      }
+      if (!seen.insert(p).second) return fail("primitives lists '" + p + "' twice");
+    }
+    if (!(tolerance >= 0.0 && tolerance <= 0.1)) return fail("tolerance is " + num(tolerance) + ", must be in [0, 0.1]");
+    if (surface_samples < 16 || surface_samples > 4096) {
+      return fail("surface_samples is " + num(surface_samples) + ", must be in [16, 4096]");
+    }
+    return true;
+  }
+};
+
+// FNV-1a (64 bit): a fixed, portable hash to derive each segment's random stream from the
+// run's seed, so that results depend neither on the thread nor on the order of work.
+class Fnv1a {
+ public:
+  Fnv1a& add(const void* data, std::size_t size) {
+    const unsigned char* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) {
+      hash_ ^= bytes[i];
+      hash_ *= 0x100000001b3ULL;
+    }
+    return *this;
+  }
+  Fnv1a& add(std::uint64_t value) {
+    unsigned char bytes[8];
+    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<unsigned char>(value >> (8 * i));
+    return add(bytes, 8);
+  }
+  Fnv1a& add(const std::string& text) { return add(text.data(), text.size()).add(text.size()); }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+std::string segment_label(const cohandle::Shape& shape, const std::string& segment) {
+  return "shape '" + shape.id + "', segment '" + segment + "'";
+}
+
+class PrimitiveFit : public cohandle::Abstractor {
+ public:
+  explicit PrimitiveFit(const nlohmann::json& params) {
+    options_.coverage = params.value("coverage", options_.coverage);
+    options_.samples = params.value("samples", options_.samples);
+    options_.cylinder_segments = params.value("cylinder_segments", options_.cylinder_segments);
+    options_.sphere_subdivisions = params.value("sphere_subdivisions", options_.sphere_subdivisions);
+    options_.primitives = params.value("primitives", options_.primitives);
+    options_.tolerance = params.value("tolerance", options_.tolerance);
+    options_.surface_samples = params.value("surface_samples", options_.surface_samples);
+    std::string why;
+    if (!options_.is_valid(&why)) {
+      throw cohandle::InputError("primitive-fit: " + why, {}, "stages.abstract.params");
+    }
+    fit_options_.coverage = options_.coverage;
+    fit_options_.tolerance = options_.tolerance;
+    fit_options_.kinds.clear();
+    for (const std::string& p : options_.primitives) fit_options_.kinds.push_back(*cohandle::primitive_kind_from_string(p));
+  }
+
+  cohandle::Abstraction abstract(const cohandle::Shape& shape, const cohandle::ShapeSegmentation& segmentation,
+                                 const std::vector<std::string>& segment_names,
+                                 const cohandle::StageContext& context) override {
+    const cohandle::Mesh& mesh = shape.mesh;
+    if (segmentation.face_segment.size() != static_cast<std::size_t>(mesh.F.rows())) {
+      throw cohandle::InputError("shape '" + shape.id + "' has " + std::to_string(mesh.F.rows()) +
+                                     " faces but its segmentation labels " +
+                                     std::to_string(segmentation.face_segment.size()) +
+                                     "; segment the shape again",
+                                 {shape.source});
+    }
+    std::vector<std::vector<int>> faces_of(segment_names.size());
+    for (std::size_t f = 0; f < segmentation.face_segment.size(); ++f) {
+      const int s = segmentation.face_segment[f];
+      if (s < 0 || static_cast<std::size_t>(s) >= segment_names.size()) {
+        throw cohandle::InputError("shape '" + shape.id + "': face " + std::to_string(f) + " has segment " +
+                                       std::to_string(s) + " but there are " +
+                                       std::to_string(segment_names.size()) + " segment names",
+                                   {shape.source});
+      }
+      faces_of[static_cast<std::size_t>(s)].push_back(static_cast<int>(f));
+    }
+    cohandle::Abstraction out;
+    out.shape_id = shape.id;
+    for (std::size_t s = 0; s < faces_of.size(); ++s) {
+      if (faces_of[s].empty()) continue;
+      out.segments.push_back(abstract_segment(shape, static_cast<int>(s), segment_names[s], faces_of[s], context));
+    }
+    return out;
+  }
+
+ private:
+  cohandle::SegmentAbstraction abstract_segment(const cohandle::Shape& shape, int segment, const std::string& name,
+                                                const std::vector<int>& faces,
+                                                const cohandle::StageContext& context) const {
+    const cohandle::Mesh& mesh = shape.mesh;
+    const std::string what = segment_label(shape, name);
+    // Zero area relative to the segment's own size, so that tiny but sound parts still pass.
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d hi = -lo;
+    for (int f : faces) {
+      for (int k = 0; k < 3; ++k) {
+        lo = lo.cwiseMin(mesh.V.row(mesh.F(f, k)).transpose());
+        hi = hi.cwiseMax(mesh.V.row(mesh.F(f, k)).transpose());
+      }
+    }
+    const double diagonal = (hi - lo).norm();
+    const double area = cohandle::faces_area(mesh.V, mesh.F, faces);
+    if (!(diagonal > 0.0) || !(area > 1e-12 * diagonal * diagonal)) {
+      throw cohandle::InputError(what + " has no area (its " + std::to_string(faces.size()) +
+                                     " faces are degenerate); remove those faces or give them the label of a "
+                                     "neighbouring segment",
+                                 {shape.source});
+    }
+    const std::uint64_t seed = Fnv1a().add(context.seed).add(shape.id).add(static_cast<std::uint64_t>(segment)).value();
+    cohandle::SurfaceSamples samples = cohandle::sample_surface(mesh.V, mesh.F, faces, options_.samples, seed);
+    cohandle::Pca spread = cohandle::pca(samples.points);
+    if (std::sqrt(spread.sigma[1]) <= 1e-6 * std::sqrt(spread.sigma[0])) {
+      throw cohandle::InputError(what + " is degenerate: its surface lies on a line or at a point, so no volume "
+                                        "can abstract it; remove its sliver faces or merge it into a neighbouring "
+                                        "segment",
+                                 {shape.source});
+    }
+    cohandle::PrimitiveChoice choice = cohandle::fit_primitive(samples, fit_options_);
+    const cohandle::Primitive& primitive = choice.chosen.primitive;
+    cohandle::PrimitiveMesh volume =
+        cohandle::primitive_mesh(primitive, options_.cylinder_segments, options_.sphere_subdivisions);
+
+    cohandle::SegmentAbstraction result;
+    result.segment = segment;
+    result.coverage = choice.chosen.coverage;
+    result.volume = volume.mesh;
+
+    const int parts = cohandle::primitive_part_count(primitive.kind);
+    std::vector<std::string> tags(static_cast<std::size_t>(parts), "radial");
+    if (primitive.kind != cohandle::PrimitiveKind::Sphere) {
+      const int planar = primitive.kind == cohandle::PrimitiveKind::Box ? 6 : 2;
+      std::vector<Eigen::Vector3d> normals;
+      for (int p = 0; p < planar; ++p) normals.push_back(cohandle::primitive_part_normal(primitive, p));
+      std::vector<std::string> axis_tags = cohandle::dominant_axis_tags(normals);
+      for (int p = 0; p < planar; ++p) tags[static_cast<std::size_t>(p)] = axis_tags[static_cast<std::size_t>(p)];
+    }
+
+    result.surfaces.resize(static_cast<std::size_t>(parts));
+    for (int f = 0; f < volume.mesh.F.rows(); ++f) {
+      result.surfaces[static_cast<std::size_t>(volume.face_part[static_cast<std::size_t>(f)])].faces.push_back(f);
+    }
+    for (int p = 0; p < parts; ++p) {
+      cohandle::Surface& surface = result.surfaces[static_cast<std::size_t>(p)];
+      surface.name = name + ":" + tags[static_cast<std::size_t>(p)];
+      surface.segment = segment;
+      surface.primitive = cohandle::to_string(primitive.kind);
+      describe_family(primitive, p, surface);
+      fill_geometry(volume.mesh, Fnv1a().add(seed).add(static_cast<std::uint64_t>(p)).value(), surface);
+    }
+    for (int f : faces) {
+      Eigen::Vector3d centroid = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))).transpose() / 3.0;
+      result.surfaces[static_cast<std::size_t>(cohandle::nearest_primitive_part(primitive, centroid))]
+          .support_faces.push_back(f);
+    }
+    return result;
+  }
+
+  // Family and parameters in the layout documented in surface.h.
+  static void describe_family(const cohandle::Primitive& primitive, int part, cohandle::Surface& surface) {
+    auto plane = [&](const Eigen::Vector3d& point) {
+      Eigen::Vector3d n = cohandle::primitive_part_normal(primitive, part);
+      surface.family = cohandle::SurfaceFamily::Plane;
+      surface.parameters = {n.x(), n.y(), n.z(), n.dot(point)};
+    };
+    switch (primitive.kind) {
+      case cohandle::PrimitiveKind::Box: {
+        const cohandle::OrientedBox& b = primitive.box;
+        plane(b.center + primitive_part_normal(primitive, part) * b.half_extents[part / 2]);
+        break;
+      }
+      case cohandle::PrimitiveKind::Cylinder: {
+        const cohandle::Cylinder& c = primitive.cylinder;
+        if (part < 2) {
+          plane(c.center + primitive_part_normal(primitive, part) * (0.5 * c.length));
+        } else {
+          surface.family = cohandle::SurfaceFamily::Cylinder;
+          surface.parameters = {c.center.x(), c.center.y(), c.center.z(), c.axis.x(), c.axis.y(), c.axis.z(),
+                                c.radius, c.length};
+        }
+        break;
+      }
+      case cohandle::PrimitiveKind::Sphere: {
+        const cohandle::Sphere& s = primitive.sphere;
+        surface.family = cohandle::SurfaceFamily::Sphere;
+        surface.parameters = {s.center.x(), s.center.y(), s.center.z(), s.radius};
+        break;
+      }
+    }
+  }
+
+  void fill_geometry(const cohandle::Mesh& volume, std::uint64_t seed, cohandle::Surface& surface) const {
+    double area = 0.0;
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int f : surface.faces) {
+      Eigen::Vector3d a = volume.V.row(volume.F(f, 0)).transpose();
+      Eigen::Vector3d b = volume.V.row(volume.F(f, 1)).transpose();
+      Eigen::Vector3d c = volume.V.row(volume.F(f, 2)).transpose();
+      Eigen::Vector3d cross = (b - a).cross(c - a);
+      const double face_area = 0.5 * cross.norm();
+      area += face_area;
+      normal += 0.5 * cross;  // area times unit normal
+      centroid += face_area * (a + b + c) / 3.0;
+    }
+    surface.area = area;
+    surface.normal = normal / area;
+    surface.centroid = centroid / area;
+    surface.samples = cohandle::sample_surface(volume.V, volume.F, surface.faces, options_.surface_samples, seed).points;
+    surface.pca_frame = cohandle::pca(surface.samples).axes;
+  }
+
+  PrimitiveFitOptions options_;
+  cohandle::FitPrimitiveOptions fit_options_;
+};
+
+}  // namespace
+
+COHANDLE_PLUGIN("primitive-fit", "1.0.0", "Segment abstraction by fitted boxes, cylinders and spheres") {
+  PrimitiveFitOptions defaults;
+  cohandle::ParamSchema schema;
+  schema.add_double("coverage", defaults.coverage,
+                    "share of a segment's surface samples its primitive must cover (inside or within tolerance)",
+                    0.5, 1.0, "fraction");
+  schema.add_int("samples", defaults.samples, "points sampled uniformly on each segment for the fit", 100, 100000);
+  schema.add_int("cylinder_segments", defaults.cylinder_segments, "vertices around each rim of a cylinder volume", 8,
+                 256);
+  schema.add_int("sphere_subdivisions", defaults.sphere_subdivisions,
+                 "subdivisions of the icosahedron of a sphere volume (20 * 4^n triangles)", 0, 5);
+  schema.add_list("primitives", cohandle::ParamType::String, defaults.primitives,
+                  "primitives to try: box, cylinder, sphere; the box wins ties");
+  schema.add_double("tolerance", defaults.tolerance,
+                    "how far outside its primitive a sample still counts as covered", 0.0, 0.1,
+                    "fraction of the segment's bbox diagonal");
+  schema.add_int("surface_samples", defaults.surface_samples, "points sampled on each abstraction surface", 16,
+                 4096);
+  registrar.add<PrimitiveFit>("primitive-fit",
+                              "each segment becomes the box, cylinder or sphere that fits it best while covering "
+                              "`coverage` of it; box faces and cylinder caps are planes, the rest radial",
+                              schema);
+}
