@@ -8,6 +8,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -105,9 +106,9 @@ class PrimitiveFit : public cohandle::Abstractor {
     options_.tolerance = params.value("tolerance", options_.tolerance);
     options_.surface_samples = params.value("surface_samples", options_.surface_samples);
     std::string why;
-    if (!options_.is_valid(&why)) {
-      throw cohandle::InputError("primitive-fit: " + why, {}, "stages.abstract.params");
-    }
+    // The host has checked types and ranges against the schema; what is left (the names in
+    // `primitives`) fails construction, which the host reports as a PluginError.
+    if (!options_.is_valid(&why)) throw std::invalid_argument("primitive-fit: " + why);
     fit_options_.coverage = options_.coverage;
     fit_options_.tolerance = options_.tolerance;
     fit_options_.kinds.clear();
@@ -227,13 +228,13 @@ class PrimitiveFit : public cohandle::Abstractor {
     switch (primitive.kind) {
       case cohandle::PrimitiveKind::Box: {
         const cohandle::OrientedBox& b = primitive.box;
-        plane(b.center + primitive_part_normal(primitive, part) * b.half_extents[part / 2]);
+        plane(b.center + cohandle::primitive_part_normal(primitive, part) * b.half_extents[part / 2]);
         break;
       }
       case cohandle::PrimitiveKind::Cylinder: {
         const cohandle::Cylinder& c = primitive.cylinder;
         if (part < 2) {
-          plane(c.center + primitive_part_normal(primitive, part) * (0.5 * c.length));
+          plane(c.center + cohandle::primitive_part_normal(primitive, part) * (0.5 * c.length));
         } else {
           surface.family = cohandle::SurfaceFamily::Cylinder;
           surface.parameters = {c.center.x(), c.center.y(), c.center.z(), c.axis.x(), c.axis.y(), c.axis.z(),

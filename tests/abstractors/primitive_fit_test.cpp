@@ -204,7 +204,12 @@ TEST(PrimitiveFitAbstractor, honours_the_coverage_and_primitive_options) {
   }
   Abstraction c = make_abstractor({{"cylinder_segments", 12}})->abstract(toy.shape, toy.segmentation, toy.names, context());
   EXPECT_EQ(segment_named(c, toy, "wheel-front-left").volume.F.rows(), 4 * 12);
-  EXPECT_THROW(make_abstractor({{"primitives", {"cone"}}}), PluginError);
+  try {
+    make_abstractor({{"primitives", {"box", "cone"}}});
+    FAIL() << "expected a PluginError";
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("'cone'"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(make_abstractor({{"primitives", nlohmann::json::array()}}), PluginError);
 }
 
@@ -216,7 +221,7 @@ TEST(PrimitiveFitAbstractor, same_seed_same_result_whatever_the_threads) {
   Collection cars = generate_collection(g);
   std::vector<Labelled> shapes;
   for (const Shape& s : cars.shapes) shapes.push_back(segment_by_labels(s));
-  std::shared_ptr<Abstractor> abstractor = make_abstractor();
+  std::shared_ptr<Abstractor> abstractor = make_abstractor({{"samples", 500}, {"surface_samples", 32}});
   auto run = [&](int threads, unsigned long long seed) {
     std::vector<nlohmann::json> out(shapes.size());
     parallel_for(shapes.size(), threads, [&](std::size_t i) {
