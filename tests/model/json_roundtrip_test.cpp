@@ -135,14 +135,28 @@ TEST(ModelJson, handle_model_round_trips) {
   h.cluster = 3;
   h.name = "wheel-front-left:radial";
   h.family = SurfaceFamily::Cylinder;
-  h.dofs = {{Dof::R, DofState::Ranged, 0.3, 0.02, 0.25, 0.36}, {Dof::Tx, DofState::Fixed, 0, 0, 0, 0}};
+  h.p_cylinder = 0.95;
+  h.centroid = {0.25, 0.18, -0.1};
+  h.normal = {0, 1, 0};
+  h.symmetric_pair = 1;
+  h.dofs = {{Dof::R, DofState::Ranged, 0.3, 0.02, 0.25, 0.36, 0.24, 0.36, 0.018, 12},
+            {Dof::Tx, DofState::Fixed, 0, 0, 0, 0}};
+  h.instances.push_back({4, "car-04", 1, 0, {{Dof::R, 0.31}, {Dof::Rx, -12.5}}});
   m.handles = {h, h};
-  m.conditionals.push_back({1, Dof::R, 0, Dof::R, 0.3, 0.3, 1.0, 0.01, 0.97});
-  m.contacts = {{0, 1}};
-  m.anchors = {1};
+  m.conditionals.push_back({1, Dof::R, 0, Dof::R, 0.3, 0.3, 1.0, 0.01, 0.97, 12});
+  m.contacts = {{0, 1, 7, true}};
+  m.anchors = {1, 0};
   HandleModel copy = round_trip(m);
   EXPECT_EQ(copy.handles.at(0).dofs.at(0).state, DofState::Ranged);
+  EXPECT_EQ(copy.handles.at(0).dofs.at(0).range_min, 0.24);
+  EXPECT_EQ(copy.handles.at(0).dofs.at(0).count, 12);
+  EXPECT_EQ(copy.handles.at(0).instances.at(0).values.at(Dof::Rx), -12.5);
+  EXPECT_EQ(copy.handles.at(0).symmetric_pair, 1);
+  EXPECT_EQ(copy.handles.at(1).centroid, h.centroid);
   EXPECT_EQ(copy.conditionals.at(0).correlation, 0.97);
+  EXPECT_EQ(copy.conditionals.at(0).count, 12);
+  EXPECT_TRUE(copy.contacts.at(0).same_segment);
+  EXPECT_EQ(copy.contacts.at(0).count, 7);
 }
 
 TEST(ModelJson, edit_plan_and_result_round_trip) {

@@ -102,8 +102,10 @@ void from_json(const nlohmann::json& j, Clustering& c) {
 }
 
 void to_json(nlohmann::json& j, const DofStatistics& d) {
-  j = nlohmann::json{{"dof", to_string(d.dof)}, {"state", to_string(d.state)}, {"mean", d.mean},
-                     {"std", d.std},            {"min", d.min},                {"max", d.max}};
+  j = nlohmann::json{{"dof", to_string(d.dof)},     {"state", to_string(d.state)}, {"mean", d.mean},
+                     {"std", d.std},                {"min", d.min},                {"max", d.max},
+                     {"range_min", d.range_min},    {"range_max", d.range_max},    {"threshold", d.threshold},
+                     {"count", d.count}};
 }
 void from_json(const nlohmann::json& j, DofStatistics& d) {
   d.dof = dof_from_string(j.at("dof").get<std::string>());
@@ -112,16 +114,55 @@ void from_json(const nlohmann::json& j, DofStatistics& d) {
   d.std = j.at("std").get<double>();
   d.min = j.at("min").get<double>();
   d.max = j.at("max").get<double>();
+  d.range_min = j.value("range_min", d.mean);
+  d.range_max = j.value("range_max", d.mean);
+  d.threshold = j.value("threshold", 0.0);
+  d.count = j.value("count", 0);
+}
+
+void to_json(nlohmann::json& j, const HandleInstance& h) {
+  nlohmann::json values = nlohmann::json::object();
+  for (const auto& [dof, value] : h.values) values[to_string(dof)] = value;
+  j = nlohmann::json{{"shape", h.shape},
+                     {"shape_id", h.shape_id},
+                     {"segment", h.segment},
+                     {"surface", h.surface},
+                     {"values", values}};
+}
+void from_json(const nlohmann::json& j, HandleInstance& h) {
+  h.shape = j.at("shape").get<int>();
+  h.shape_id = j.at("shape_id").get<std::string>();
+  h.segment = j.at("segment").get<int>();
+  h.surface = j.at("surface").get<int>();
+  h.values.clear();
+  for (const auto& [name, value] : j.at("values").items()) h.values[dof_from_string(name)] = value.get<double>();
 }
 
 void to_json(nlohmann::json& j, const Handle& h) {
-  j = nlohmann::json{{"cluster", h.cluster}, {"name", h.name}, {"family", to_string(h.family)}, {"dofs", h.dofs}};
+  j = nlohmann::json{{"cluster", h.cluster},
+                     {"name", h.name},
+                     {"family", to_string(h.family)},
+                     {"p_plane", h.p_plane},
+                     {"p_sphere", h.p_sphere},
+                     {"p_cylinder", h.p_cylinder},
+                     {"centroid", detail::vec3_to_json(h.centroid)},
+                     {"normal", detail::vec3_to_json(h.normal)},
+                     {"symmetric_pair", h.symmetric_pair},
+                     {"dofs", h.dofs},
+                     {"instances", h.instances}};
 }
 void from_json(const nlohmann::json& j, Handle& h) {
   h.cluster = j.at("cluster").get<int>();
   h.name = j.at("name").get<std::string>();
   h.family = surface_family_from_string(j.at("family").get<std::string>());
+  h.p_plane = j.value("p_plane", 0.0);
+  h.p_sphere = j.value("p_sphere", 0.0);
+  h.p_cylinder = j.value("p_cylinder", 0.0);
+  h.centroid = j.contains("centroid") ? detail::vec3_from_json(j.at("centroid")) : Eigen::Vector3d::Zero();
+  h.normal = j.contains("normal") ? detail::vec3_from_json(j.at("normal")) : Eigen::Vector3d::Zero();
+  h.symmetric_pair = j.value("symmetric_pair", -1);
   h.dofs = j.at("dofs").get<std::vector<DofStatistics>>();
+  h.instances = j.value("instances", std::vector<HandleInstance>{});
 }
 
 void to_json(nlohmann::json& j, const Conditional& c) {
@@ -133,7 +174,8 @@ void to_json(nlohmann::json& j, const Conditional& c) {
                      {"mean_source", c.mean_source},
                      {"slope", c.slope},
                      {"residual_std", c.residual_std},
-                     {"correlation", c.correlation}};
+                     {"correlation", c.correlation},
+                     {"count", c.count}};
 }
 void from_json(const nlohmann::json& j, Conditional& c) {
   c.dependent_handle = j.at("dependent_handle").get<int>();
@@ -145,12 +187,17 @@ void from_json(const nlohmann::json& j, Conditional& c) {
   c.slope = j.at("slope").get<double>();
   c.residual_std = j.at("residual_std").get<double>();
   c.correlation = j.at("correlation").get<double>();
+  c.count = j.value("count", 0);
 }
 
-void to_json(nlohmann::json& j, const ContactEdge& e) { j = nlohmann::json{e.a, e.b}; }
+void to_json(nlohmann::json& j, const ContactEdge& e) {
+  j = nlohmann::json{{"a", e.a}, {"b", e.b}, {"count", e.count}, {"same_segment", e.same_segment}};
+}
 void from_json(const nlohmann::json& j, ContactEdge& e) {
-  e.a = j.at(0).get<int>();
-  e.b = j.at(1).get<int>();
+  e.a = j.at("a").get<int>();
+  e.b = j.at("b").get<int>();
+  e.count = j.value("count", 0);
+  e.same_segment = j.value("same_segment", false);
 }
 
 void to_json(nlohmann::json& j, const HandleModel& m) {

@@ -14,12 +14,25 @@
 namespace cohandle {
 
 /// The pipeline keys of `stages.learn` are these field names.
-struct LearnOptions {
+/// See docs/learning.md for the formulas each field enters.
+struct COHANDLE_EXPORT LearnOptions {
   double translation_std = 0.05;   ///< t fixed below this std, in units of the unit-diagonal box; > 0
   double rotation_std_deg = 10.0;  ///< θ fixed below this std, degrees; > 0
-  double scale_std = 0.05;         ///< s fixed below this std, as a fraction of the largest span; > 0
-  double family_threshold = 0.9;   ///< a cluster takes a family when its probability exceeds this; (0, 1]
+  double scale_std = 0.05;         ///< s, r, l fixed below this std, as a fraction of the largest span; > 0
+  double family_threshold = 0.9;   ///< a cluster takes a family when its probability reaches this; (0, 1]
   double range_sigmas = 3.0;       ///< half-width of a ranged DOF's admissible range, in std; > 0
+  /// "relative": C^p = 1 - σ3/σ2 on standard deviations (any flat patch scores ~1);
+  /// "printed": YK14's C^p = 2(λ2 - λ3)/(λ1 + λ2 + λ3) on eigenvalues (needs λ1 ≈ λ2).
+  std::string planarity = "relative";
+  /// "constrained": fixed below the threshold, else free (YK14 default); "ranged": every DOF
+  /// ranged to mean ± range_sigmas·std; "unconstrained": every DOF free.
+  std::string dof_mode = "constrained";
+  int min_shared_models = 4;         ///< a conditional needs both handles in this many models; >= 4
+  double min_correlation = 0.5;      ///< conditionals with |ρ| below this are dropped; [0, 1]
+  double significance = 0.05;        ///< family-wise level of the correlation test (Bonferroni); (0, 1]
+  int max_conditionals_per_handle = 8;  ///< strongest conditionals kept per dependent handle; >= 1
+  double contact_distance = 0.01;    ///< surfaces closer than this touch, unit-diagonal box units; >= 0
+  double cubic_gain = 0.5;           ///< a free-form patch is cubic when that scales the quadratic's rms by <= this; (0, 1]
   bool is_valid(std::string* why) const;
 };
 
@@ -30,12 +43,17 @@ COHANDLE_EXPORT LearnOptions learn_options_from_json(const nlohmann::json& param
 
 struct LearnResult {
   HandleModel model;
-  std::vector<Abstraction> co_constrained;  ///< the abstractions with categorised surfaces refit (YK14 §4.3)
+  std::vector<Abstraction> co_constrained;  ///< the abstractions with clustered surfaces refit (YK14 §4.3)
+  std::vector<std::string> notes;           ///< the fallbacks taken (one model, degenerate surfaces, ...)
 };
 
-/// Learns the handle model. `abstractions` has one entry per shape of `collection`; `clustering`
-/// covers their surfaces. Degenerate input (one model, a cluster of one surface, zero variance)
-/// gives documented fallbacks, never NaN. Throws InputError for inconsistent input.
+/// Learns the handle model. `abstractions` has one entry per shape of `collection`, in the
+/// collection's order and in its normalised frame; `clustering` covers their surfaces (surfaces it
+/// leaves out are copied unchanged and get no handle). Every non-empty cluster becomes one
+/// handle, in cluster-id order. Degenerate input (one model, a cluster of one surface, zero
+/// variance, zero-area surfaces) gives documented fallbacks recorded in `notes`, never NaN.
+/// Throws InputError for inconsistent input (sizes, out-of-range references, non-finite
+/// samples) or invalid options. Deterministic whatever `threads` (<= 0: all hardware threads).
 COHANDLE_EXPORT LearnResult learn_handle_model(const Collection& collection, const Segmentation& segmentation,
                                                const std::vector<Abstraction>& abstractions,
                                                const Clustering& clustering, const LearnOptions& options,

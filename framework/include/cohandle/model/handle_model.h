@@ -1,5 +1,6 @@
 #pragma once
 // HandleModel: what is learned from a collection (YK14 §4.3-4.4).
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,20 +22,42 @@ enum class DofState { Free, Fixed, Ranged };
 COHANDLE_EXPORT std::string to_string(DofState state);
 COHANDLE_EXPORT DofState dof_state_from_string(const std::string& name);
 
+/// Statistics of one DOF over a handle's instances. Angles are in degrees, lengths in units of
+/// the unit-diagonal box.
 struct DofStatistics {
   Dof dof = Dof::Tx;
   DofState state = DofState::Free;
   double mean = 0.0;
-  double std = 0.0;
-  double min = 0.0;  ///< observed range in the collection
+  double std = 0.0;        ///< sample std (n - 1); 0 for a single observation
+  double min = 0.0;        ///< observed range in the collection
   double max = 0.0;
+  double range_min = 0.0;  ///< admissible range of a ranged DOF: mean -/+ range_sigmas * std
+  double range_max = 0.0;
+  double threshold = 0.0;  ///< the std below which the DOF is fixed
+  int count = 0;           ///< instances on which the DOF is defined
+};
+
+/// One surface of one model that realises a handle.
+struct HandleInstance {
+  int shape = -1;  ///< index into Collection::shapes
+  std::string shape_id;
+  int segment = -1;                ///< index into Abstraction::segments
+  int surface = -1;                ///< index into SegmentAbstraction::surfaces
+  std::map<Dof, double> values;    ///< the DOFs defined on this surface (see docs/learning.md)
 };
 
 struct Handle {
   int cluster = -1;
-  std::string name;  ///< the cluster's surfaces' common name, e.g. "wheel-front-left:radial"
+  std::string name;  ///< the cluster's surfaces' most frequent name, e.g. "wheel-front-left:radial"
   SurfaceFamily family = SurfaceFamily::FreeForm;
-  std::vector<DofStatistics> dofs;
+  double p_plane = 0.0;     ///< YK14 §4.3 family probabilities P_p, P_s, P_c
+  double p_sphere = 0.0;
+  double p_cylinder = 0.0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< mean of the instances' centroids
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();    ///< normalised mean outward normal (0 if they cancel)
+  int symmetric_pair = -1;  ///< handle index of its mirror image, or -1
+  std::vector<DofStatistics> dofs;  ///< only DOFs defined on at least one instance, in Dof order
+  std::vector<HandleInstance> instances;
 };
 
 /// Conditional Gaussian of one handle's DOF given another's (YK14 §4.4):
@@ -49,23 +72,29 @@ struct Conditional {
   double slope = 0.0;
   double residual_std = 0.0;
   double correlation = 0.0;
+  int count = 0;  ///< models in which both handles occur
 };
 
+/// Handles whose surfaces touch in at least one model (YK14 Fig. 10a).
 struct ContactEdge {
-  int a = -1;  ///< handle indices
+  int a = -1;  ///< handle indices, a < b
   int b = -1;
+  int count = 0;              ///< models in which they touch
+  bool same_segment = false;  ///< they touch within one segment in at least one model
 };
 
 struct HandleModel {
   std::string category;
   std::vector<Handle> handles;
-  std::vector<Conditional> conditionals;
+  std::vector<Conditional> conditionals;  ///< strongest first (smallest 1 - rho^2)
   std::vector<ContactEdge> contacts;
-  std::vector<int> anchors;  ///< handle indices that stay put by default
+  std::vector<int> anchors;  ///< per handle, the handle kept fixed while it is edited; -1 if none
 };
 
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const DofStatistics& d);
 COHANDLE_EXPORT void from_json(const nlohmann::json& j, DofStatistics& d);
+COHANDLE_EXPORT void to_json(nlohmann::json& j, const HandleInstance& h);
+COHANDLE_EXPORT void from_json(const nlohmann::json& j, HandleInstance& h);
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const Handle& h);
 COHANDLE_EXPORT void from_json(const nlohmann::json& j, Handle& h);
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const Conditional& c);

@@ -1,0 +1,132 @@
+// YK14 §4.3 degree-of-freedom constraints.
+#include "cohandle/learn/dof_statistics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "point_pca.h"
+
+namespace cohandle {
+namespace {
+
+constexpr double kDegrees = 180.0 / 3.14159265358979323846;
+
+bool is_rotation(Dof dof) { return dof == Dof::Rx || dof == Dof::Ry || dof == Dof::Rz; }
+
+}  // namespace
+
+double fold_axial_angle(double degrees) {
+  double a = std::fmod(degrees, 180.0);
+  if (a > 90.0) a -= 180.0;
+  if (a <= -90.0) a += 180.0;
+  return a;
+}
+
+std::map<Dof, double> surface_dof_values(const Surface& surface) {
+  std::map<Dof, double> values;
+  const MatrixX3d& S = surface.samples;
+  const Eigen::Vector3d t = S.rows() > 0 ? Eigen::Vector3d(S.colwise().mean().transpose()) : surface.centroid;
+  values[Dof::Tx] = t.x();
+  values[Dof::Ty] = t.y();
+  values[Dof::Tz] = t.z();
+  if (S.rows() >= 3) {
+    const detail::PointPca pca = detail::point_pca(S);
+    // e1 of a disc or a cylinder's side is any direction in its plane: no angle to compare.
+    if (pca.eigenvalues(0) > 0 && pca.eigenvalues(1) < 0.95 * pca.eigenvalues(0)) {
+      const Eigen::Vector3d e1 = pca.axes.col(0);
+      const auto angle = [&](double along, double across, Dof dof) {
+        if (std::hypot(along, across) >= 0.2) values[dof] = fold_axial_angle(std::atan2(across, along) * kDegrees);
+      };
+      angle(e1.y(), e1.z(), Dof::Rx);  // yz plane, from y towards z
+      angle(e1.z(), e1.x(), Dof::Ry);  // zx plane, from z towards x
+      angle(e1.x(), e1.y(), Dof::Rz);  // xy plane, from x towards y
+    }
+  }
+  if (S.rows() > 0) {
+    const Eigen::RowVector3d span = S.colwise().maxCoeff() - S.colwise().minCoeff();
+    values[Dof::Sx] = span(0);
+    values[Dof::Sy] = span(1);
+    values[Dof::Sz] = span(2);
+  }
+  const std::vector<double>& p = surface.parameters;
+  if (surface.family == SurfaceFamily::Cylinder && p.size() >= 8) {
+    values[Dof::R] = p[6];
+    values[Dof::L] = p[7];
+  } else if (surface.family == SurfaceFamily::Sphere && p.size() >= 4) {
+    values[Dof::R] = p[3];
+  }
+  for (auto it = values.begin(); it != values.end();) it = std::isfinite(it->second) ? std::next(it) : values.erase(it);
+  return values;
+}
+
+DofStatistics dof_statistics(Dof dof, std::vector<double>& values, double threshold, const LearnOptions& options) {
+  DofStatistics d;
+  d.dof = dof;
+  d.count = static_cast<int>(values.size());
+  d.threshold = threshold;
+  if (values.empty()) return d;
+  const double n = static_cast<double>(values.size());
+  if (is_rotation(dof)) {
+    // Axial data: average the doubled angles on the circle; when they cancel exactly any
+    // reference is as good, so take the first value.
+    double c = 0.0, s = 0.0;
+    for (double a : values) {
+      c += std::cos(2.0 * a / kDegrees);
+      s += std::sin(2.0 * a / kDegrees);
+    }
+    const double reference =
+        std::hypot(c, s) > 1e-9 * n ? fold_axial_angle(0.5 * std::atan2(s, c) * kDegrees) : fold_axial_angle(values[0]);
+    for (double& a : values) a = reference + fold_axial_angle(a - reference);
+  }
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  d.mean = sum / n;
+  double sq = 0.0;
+  for (double v : values) sq += (v - d.mean) * (v - d.mean);
+  d.std = values.size() > 1 ? std::sqrt(sq / (n - 1.0)) : 0.0;
+  d.min = *std::min_element(values.begin(), values.end());
+  d.max = *std::max_element(values.begin(), values.end());
+  d.range_min = d.mean - options.range_sigmas * d.std;
+  d.range_max = d.mean + options.range_sigmas * d.std;
+  if (options.dof_mode == "ranged") {
+    d.state = DofState::Ranged;
+  } else if (options.dof_mode == "unconstrained") {
+    d.state = DofState::Free;
+  } else {
+    d.state = (d.std <= 0.0 || d.std < threshold) ? DofState::Fixed : DofState::Free;
+  }
+  return d;
+}
+
+void compute_handle_dofs(Handle& handle, const LearnOptions& options) {
+  double max_span = 0.0, max_r = 0.0, max_l = 0.0;
+  for (const HandleInstance& inst : handle.instances) {
+    for (const auto& [dof, v] : inst.values) {
+      if (dof == Dof::Sx || dof == Dof::Sy || dof == Dof::Sz) max_span = std::max(max_span, v);
+      if (dof == Dof::R) max_r = std::max(max_r, std::abs(v));
+      if (dof == Dof::L) max_l = std::max(max_l, std::abs(v));
+    }
+  }
+  handle.dofs.clear();
+  for (int k = 0; k < kDofCount; ++k) {
+    const Dof dof = static_cast<Dof>(k);
+    std::vector<double> values;
+    std::vector<double*> slots;
+    for (HandleInstance& inst : handle.instances) {
+      auto it = inst.values.find(dof);
+      if (it == inst.values.end()) continue;
+      values.push_back(it->second);
+      slots.push_back(&it->second);
+    }
+    if (values.empty()) continue;
+    double threshold = options.translation_std;
+    if (is_rotation(dof)) threshold = options.rotation_std_deg;
+    if (dof == Dof::Sx || dof == Dof::Sy || dof == Dof::Sz) threshold = options.scale_std * max_span;
+    if (dof == Dof::R) threshold = options.scale_std * max_r;
+    if (dof == Dof::L) threshold = options.scale_std * max_l;
+    handle.dofs.push_back(dof_statistics(dof, values, threshold, options));
+    for (std::size_t i = 0; i < slots.size(); ++i) *slots[i] = values[i];
+  }
+}
+
+}  // namespace cohandle

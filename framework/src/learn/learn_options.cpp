@@ -1,0 +1,99 @@
+// LearnOptions: validation, schema and reading from pipeline parameters.
+#include <sstream>
+
+#include "cohandle/learn/learn_handles.h"
+
+namespace cohandle {
+namespace {
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+std::string show(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+}  // namespace
+
+bool LearnOptions::is_valid(std::string* why) const {
+  // Negated comparisons so that NaN fails them too.
+  if (!(translation_std > 0)) return fail(why, "translation_std is " + show(translation_std) + ", must be > 0");
+  if (!(rotation_std_deg > 0)) return fail(why, "rotation_std_deg is " + show(rotation_std_deg) + ", must be > 0");
+  if (!(scale_std > 0)) return fail(why, "scale_std is " + show(scale_std) + ", must be > 0");
+  if (!(family_threshold > 0 && family_threshold <= 1)) {
+    return fail(why, "family_threshold is " + show(family_threshold) + ", must be in (0, 1]");
+  }
+  if (!(range_sigmas > 0)) return fail(why, "range_sigmas is " + show(range_sigmas) + ", must be > 0");
+  if (planarity != "relative" && planarity != "printed") {
+    return fail(why, "planarity is '" + planarity + "', must be 'relative' or 'printed'");
+  }
+  if (dof_mode != "constrained" && dof_mode != "ranged" && dof_mode != "unconstrained") {
+    return fail(why, "dof_mode is '" + dof_mode + "', must be 'constrained', 'ranged' or 'unconstrained'");
+  }
+  if (min_shared_models < 4) return fail(why, "min_shared_models is " + std::to_string(min_shared_models) + ", must be >= 4");
+  if (!(significance > 0 && significance <= 1)) {
+    return fail(why, "significance is " + show(significance) + ", must be in (0, 1]");
+  }
+  if (!(min_correlation >= 0 && min_correlation <= 1)) {
+    return fail(why, "min_correlation is " + show(min_correlation) + ", must be in [0, 1]");
+  }
+  if (max_conditionals_per_handle < 1) {
+    return fail(why, "max_conditionals_per_handle is " + std::to_string(max_conditionals_per_handle) + ", must be >= 1");
+  }
+  if (!(contact_distance >= 0)) return fail(why, "contact_distance is " + show(contact_distance) + ", must be >= 0");
+  if (!(cubic_gain > 0 && cubic_gain <= 1)) return fail(why, "cubic_gain is " + show(cubic_gain) + ", must be in (0, 1]");
+  return true;
+}
+
+ParamSchema learn_options_schema() {
+  const LearnOptions d;
+  ParamSchema s;
+  s.add_double("translation_std", d.translation_std, "t is fixed when its std across the collection is below this",
+               0.0, {}, "unit-diagonal box");
+  s.add_double("rotation_std_deg", d.rotation_std_deg, "theta is fixed when its std is below this", 0.0, 180.0, "deg");
+  s.add_double("scale_std", d.scale_std, "s, r, l are fixed when their std is below this share of the largest span",
+               0.0, {}, "fraction of largest span");
+  s.add_double("family_threshold", d.family_threshold,
+               "a cluster becomes planar, spherical or cylindrical when that probability reaches this", 0.0, 1.0);
+  s.add_double("range_sigmas", d.range_sigmas, "half-width of a ranged DOF's admissible range", 0.0, {}, "std");
+  s.add_enum("planarity", d.planarity, {"relative", "printed"},
+             "planarity score: 1 - sigma3/sigma2 (relative) or YK14's 2(l2 - l3)/(l1 + l2 + l3) (printed)");
+  s.add_enum("dof_mode", d.dof_mode, {"constrained", "ranged", "unconstrained"},
+             "fixed/free by threshold, every DOF ranged to mean +- range_sigmas std, or every DOF free");
+  s.add_int("min_shared_models", d.min_shared_models, "models two handles must share for a conditional", 4, {},
+            "models");
+  s.add_double("significance", d.significance,
+               "family-wise level of the test that a conditional's correlation is not chance", 0.0, 1.0);
+  s.add_double("min_correlation", d.min_correlation, "conditionals with |rho| below this are dropped", 0.0, 1.0);
+  s.add_int("max_conditionals_per_handle", d.max_conditionals_per_handle,
+            "strongest conditionals kept per dependent handle", 1, {});
+  s.add_double("contact_distance", d.contact_distance, "surfaces closer than this touch", 0.0, {},
+               "unit-diagonal box");
+  s.add_double("cubic_gain", d.cubic_gain,
+               "a free-form patch is cubic when that scales the quadratic's rms by at most this", 0.0, 1.0);
+  return s;
+}
+
+LearnOptions learn_options_from_json(const nlohmann::json& params) {
+  LearnOptions o;
+  o.translation_std = params.value("translation_std", o.translation_std);
+  o.rotation_std_deg = params.value("rotation_std_deg", o.rotation_std_deg);
+  o.scale_std = params.value("scale_std", o.scale_std);
+  o.family_threshold = params.value("family_threshold", o.family_threshold);
+  o.range_sigmas = params.value("range_sigmas", o.range_sigmas);
+  o.planarity = params.value("planarity", o.planarity);
+  o.dof_mode = params.value("dof_mode", o.dof_mode);
+  o.min_shared_models = params.value("min_shared_models", o.min_shared_models);
+  o.min_correlation = params.value("min_correlation", o.min_correlation);
+  o.significance = params.value("significance", o.significance);
+  o.max_conditionals_per_handle = params.value("max_conditionals_per_handle", o.max_conditionals_per_handle);
+  o.contact_distance = params.value("contact_distance", o.contact_distance);
+  o.cubic_gain = params.value("cubic_gain", o.cubic_gain);
+  return o;
+}
+
+}  // namespace cohandle

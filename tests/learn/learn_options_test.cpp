@@ -1,0 +1,72 @@
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cohandle/learn/learn_handles.h"
+
+using namespace cohandle;
+
+TEST(LearnOptions, defaults_are_valid_and_match_the_paper) {
+  const LearnOptions o;
+  std::string why;
+  EXPECT_TRUE(o.is_valid(&why)) << why;
+  EXPECT_EQ(o.translation_std, 0.05);
+  EXPECT_EQ(o.rotation_std_deg, 10.0);
+  EXPECT_EQ(o.scale_std, 0.05);
+  EXPECT_EQ(o.family_threshold, 0.9);
+  EXPECT_EQ(o.range_sigmas, 3.0);
+}
+
+TEST(LearnOptions, invalid_values_name_the_option) {
+  const auto why_for = [](auto change) {
+    LearnOptions o;
+    change(o);
+    std::string why;
+    EXPECT_FALSE(o.is_valid(&why));
+    return why;
+  };
+  EXPECT_NE(why_for([](LearnOptions& o) { o.translation_std = 0; }).find("translation_std"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.rotation_std_deg = std::nan(""); }).find("rotation_std_deg"),
+            std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.family_threshold = 1.2; }).find("(0, 1]"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.planarity = "flat"; }).find("planarity"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.dof_mode = "x"; }).find("dof_mode"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.min_shared_models = 3; }).find("min_shared_models"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.min_correlation = -0.1; }).find("min_correlation"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.max_conditionals_per_handle = 0; }).find("max_conditionals_per_handle"),
+            std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.contact_distance = -1; }).find("contact_distance"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.cubic_gain = 0; }).find("cubic_gain"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.range_sigmas = -3; }).find("range_sigmas"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.scale_std = 0; }).find("scale_std"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.significance = 0; }).find("significance"), std::string::npos);
+}
+
+TEST(LearnOptions, schema_mirrors_the_options) {
+  const ParamSchema schema = learn_options_schema();
+  std::string why;
+  EXPECT_TRUE(schema.is_valid(&why)) << why;
+  EXPECT_EQ(schema.params.size(), 13u);
+  ASSERT_NE(schema.find("rotation_std_deg"), nullptr);
+  EXPECT_EQ(schema.find("rotation_std_deg")->unit, "deg");
+  ASSERT_NE(schema.find("dof_mode"), nullptr);
+  EXPECT_EQ(schema.find("dof_mode")->choices.size(), 3u);
+  // Defaults in the schema read back as the struct's defaults.
+  nlohmann::json params = nlohmann::json::object();
+  for (const ParamSpec& p : schema.params) params[p.name] = p.default_value;
+  const LearnOptions from_schema = learn_options_from_json(params);
+  const LearnOptions defaults;
+  EXPECT_EQ(from_schema.translation_std, defaults.translation_std);
+  EXPECT_EQ(from_schema.planarity, defaults.planarity);
+  EXPECT_EQ(from_schema.min_shared_models, defaults.min_shared_models);
+  EXPECT_EQ(from_schema.cubic_gain, defaults.cubic_gain);
+}
+
+TEST(LearnOptions, parameters_are_read_by_field_name) {
+  const LearnOptions o = learn_options_from_json(
+      {{"translation_std", 0.1}, {"dof_mode", "ranged"}, {"max_conditionals_per_handle", 3}, {"planarity", "printed"}});
+  EXPECT_EQ(o.translation_std, 0.1);
+  EXPECT_EQ(o.dof_mode, "ranged");
+  EXPECT_EQ(o.max_conditionals_per_handle, 3);
+  EXPECT_EQ(o.planarity, "printed");
+  EXPECT_EQ(o.rotation_std_deg, 10.0);
+}
