@@ -40,6 +40,7 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
 struct SurfaceGeometry {
   std::vector<Vec3> points;                   // face vertices and samples
   std::vector<std::array<Vec3, 3>> triangles;
+  std::vector<Eigen::AlignedBox3d> triangle_boxes;
   Eigen::AlignedBox3d box;
 };
 
@@ -47,12 +48,15 @@ SurfaceGeometry geometry(const Mesh& volume, const Surface& s) {
   SurfaceGeometry g;
   for (int f : s.faces) {
     std::array<Vec3, 3> t;
+    Eigen::AlignedBox3d tb;
     for (int k = 0; k < 3; ++k) {
       t[k] = volume.V.row(volume.F(f, k)).transpose();
       g.points.push_back(t[k]);
       g.box.extend(t[k]);
+      tb.extend(t[k]);
     }
     g.triangles.push_back(t);
+    g.triangle_boxes.push_back(tb);
   }
   for (Eigen::Index i = 0; i < s.samples.rows(); ++i) {
     g.points.emplace_back(s.samples.row(i).transpose());
@@ -73,7 +77,9 @@ bool within(const SurfaceGeometry& from, const SurfaceGeometry& to, double dista
   }
   for (const Vec3& p : from.points) {
     if (to.box.exteriorDistance(p) > distance) continue;
-    for (const auto& t : to.triangles) {
+    for (std::size_t k = 0; k < to.triangles.size(); ++k) {
+      if (to.triangle_boxes[k].exteriorDistance(p) > distance) continue;  // cheap rejection first
+      const auto& t = to.triangles[k];
       if ((closest_on_triangle(p, t[0], t[1], t[2]) - p).squaredNorm() <= d2) return true;
     }
   }
