@@ -77,3 +77,20 @@ TEST(DofStatistics, surface_values_skip_undefined_rotations) {
   EXPECT_EQ(v.at(Dof::L), 0.05);
   EXPECT_EQ(v.count(Dof::Sx), 0u);  // no samples, no spans
 }
+
+TEST(DofStatistics, rotation_axis_comes_from_the_faces_when_given) {
+  // A unit square of two triangles whose (few, unlucky) samples happen to lie along x.
+  Mesh volume;
+  volume.V.resize(4, 3);
+  volume.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+  volume.F.resize(2, 3);
+  volume.F << 0, 1, 2, 0, 2, 3;
+  Surface s;
+  s.faces = {0, 1};
+  s.samples.resize(3, 3);
+  s.samples << 0.1, 0.5, 0, 0.5, 0.52, 0, 0.9, 0.5, 0;
+  EXPECT_EQ(surface_dof_values(s).count(Dof::Rz), 1u);         // the samples say e1 = x
+  EXPECT_EQ(surface_dof_values(s, &volume).count(Dof::Rz), 0u);  // the square has no e1
+  EXPECT_NEAR(in_plane_isotropy(s, &volume), 1.0, 1e-12);
+  EXPECT_LT(in_plane_isotropy(s), 0.1);
+}

@@ -81,6 +81,14 @@ TEST(LearnHandles, body_translation_is_fixed_and_wheel_radius_free) {
   ASSERT_NE(l, nullptr);
   EXPECT_EQ(l->state, DofState::Fixed);
   EXPECT_EQ(find_dof(m.handles.at(handle_index(m, "body:+z")), Dof::R), nullptr);
+  // Round surfaces have no principal direction, so no rotation DOFs; elongated ones do.
+  for (const char* round : {"wheel-front-left:radial", "wheel-front-left:+y"}) {
+    for (Dof d : {Dof::Rx, Dof::Ry, Dof::Rz}) EXPECT_EQ(find_dof(m.handles.at(handle_index(m, round)), d), nullptr);
+  }
+  const DofStatistics* top_rz = find_dof(m.handles.at(handle_index(m, "body:+z")), Dof::Rz);
+  ASSERT_NE(top_rz, nullptr);
+  EXPECT_EQ(top_rz->state, DofState::Fixed);
+  EXPECT_NEAR(top_rz->mean, 0.0, 5.0);  // e1 along the body's length
 }
 
 TEST(LearnHandles, front_wheel_radii_are_coupled_at_the_top_of_the_ranking) {

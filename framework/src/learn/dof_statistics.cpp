@@ -13,6 +13,16 @@ constexpr double kDegrees = 180.0 / 3.14159265358979323846;
 
 bool is_rotation(Dof dof) { return dof == Dof::Rx || dof == Dof::Ry || dof == Dof::Rz; }
 
+// count 0 when neither faces of positive area nor 3 samples are there.
+detail::PointPca theta_pca(const Surface& surface, const Mesh* volume) {
+  if (volume && !surface.faces.empty()) {
+    const detail::PointPca pca = detail::triangle_pca(*volume, surface.faces);
+    if (pca.count > 0) return pca;
+  }
+  if (surface.samples.rows() >= 3) return detail::point_pca(surface.samples);
+  return {};
+}
+
 }  // namespace
 
 double fold_axial_angle(double degrees) {
@@ -22,15 +32,14 @@ double fold_axial_angle(double degrees) {
   return a;
 }
 
-std::map<Dof, double> surface_dof_values(const Surface& surface) {
+std::map<Dof, double> surface_dof_values(const Surface& surface, const Mesh* volume) {
   std::map<Dof, double> values;
   const MatrixX3d& S = surface.samples;
   const Eigen::Vector3d t = S.rows() > 0 ? Eigen::Vector3d(S.colwise().mean().transpose()) : surface.centroid;
   values[Dof::Tx] = t.x();
   values[Dof::Ty] = t.y();
   values[Dof::Tz] = t.z();
-  if (S.rows() >= 3) {
-    const detail::PointPca pca = detail::point_pca(S);
+  if (const detail::PointPca pca = theta_pca(surface, volume); pca.count > 0) {
     // e1 of a disc or a cylinder's side is any direction in its plane: no angle to compare.
     if (pca.eigenvalues(0) > 0 && pca.eigenvalues(1) < 0.95 * pca.eigenvalues(0)) {
       const Eigen::Vector3d e1 = pca.axes.col(0);
@@ -57,6 +66,13 @@ std::map<Dof, double> surface_dof_values(const Surface& surface) {
   }
   for (auto it = values.begin(); it != values.end();) it = std::isfinite(it->second) ? std::next(it) : values.erase(it);
   return values;
+}
+
+double in_plane_isotropy(const Surface& surface, const Mesh* volume) {
+  const detail::PointPca pca = theta_pca(surface, volume);
+  if (pca.count == 0) return 0.0;
+  const Eigen::Vector3d l = pca.eigenvalues;
+  return l(0) > 0 ? l(1) / l(0) : 0.0;
 }
 
 DofStatistics dof_statistics(Dof dof, std::vector<double>& values, double threshold, const LearnOptions& options) {

@@ -159,6 +159,7 @@ LearnResult learn_handle_model(const Collection& collection, const Segmentation&
     handle.p_sphere = family.p_sphere;
     handle.p_cylinder = family.p_cylinder;
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    std::vector<double> isotropy;
     for (const SurfaceRef& r : refs) {
       Surface& out = result.co_constrained[r.shape].segments[r.segment].surfaces[r.surface];
       bool ok = false;
@@ -169,12 +170,20 @@ LearnResult learn_handle_model(const Collection& collection, const Segmentation&
       inst.shape_id = abstractions[r.shape].shape_id;
       inst.segment = r.segment;
       inst.surface = r.surface;
-      inst.values = surface_dof_values(out);
+      const Mesh& volume = result.co_constrained[r.shape].segments[r.segment].volume;
+      inst.values = surface_dof_values(out, &volume);
+      isotropy.push_back(in_plane_isotropy(out, &volume));
       handle.centroid += Eigen::Vector3d(inst.values[Dof::Tx], inst.values[Dof::Ty], inst.values[Dof::Tz]);
       normal += out.normal;
       handle.instances.push_back(std::move(inst));
     }
     handle.centroid /= static_cast<double>(refs.size());
+    std::nth_element(isotropy.begin(), isotropy.begin() + isotropy.size() / 2, isotropy.end());
+    if (isotropy[isotropy.size() / 2] >= kRoundHandleIsotropy) {
+      for (HandleInstance& inst : handle.instances) {
+        for (Dof d : {Dof::Rx, Dof::Ry, Dof::Rz}) inst.values.erase(d);
+      }
+    }
     if (normal.norm() > 1e-12) handle.normal = normal.normalized();
     compute_handle_dofs(handle, options);
   });

@@ -1,6 +1,7 @@
 #pragma once
 // PCA of a point set, shared by the learn steps.
 #include <algorithm>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
@@ -16,13 +17,7 @@ struct PointPca {
   int count = 0;
 };
 
-inline PointPca point_pca(const MatrixX3d& P) {
-  PointPca pca;
-  pca.count = static_cast<int>(P.rows());
-  if (P.rows() == 0) return pca;
-  pca.mean = P.colwise().mean().transpose();
-  const Eigen::MatrixXd D = P.rowwise() - pca.mean.transpose();
-  const Eigen::Matrix3d C = (D.transpose() * D) / static_cast<double>(P.rows());
+inline void decompose(const Eigen::Matrix3d& C, PointPca& pca) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(C);
   // The solver sorts ascending; we want e1 the largest.
   for (int k = 0; k < 3; ++k) {
@@ -30,6 +25,39 @@ inline PointPca point_pca(const MatrixX3d& P) {
     pca.axes.col(k) = solver.eigenvectors().col(2 - k);
   }
   if (pca.axes.determinant() < 0) pca.axes.col(2) = -pca.axes.col(2);
+}
+
+inline PointPca point_pca(const MatrixX3d& P) {
+  PointPca pca;
+  pca.count = static_cast<int>(P.rows());
+  if (P.rows() == 0) return pca;
+  pca.mean = P.colwise().mean().transpose();
+  const Eigen::MatrixXd D = P.rowwise() - pca.mean.transpose();
+  decompose((D.transpose() * D) / static_cast<double>(P.rows()), pca);
+  return pca;
+}
+
+/// PCA of the area measure of triangles `faces` of `mesh` (exact second moments, no sampling):
+/// ∫_T x xᵀ dA = A/12 (s sᵀ + a aᵀ + b bᵀ + c cᵀ) with s = a + b + c. `count` is the number of
+/// faces; a zero total area gives count 0.
+inline PointPca triangle_pca(const Mesh& mesh, const std::vector<int>& faces) {
+  PointPca pca;
+  double area = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (int f : faces) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)).transpose(), b = mesh.V.row(mesh.F(f, 1)).transpose(),
+                          c = mesh.V.row(mesh.F(f, 2)).transpose();
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    const Eigen::Vector3d s = a + b + c;
+    area += A;
+    first += A * s / 3.0;
+    second += A / 12.0 * (s * s.transpose() + a * a.transpose() + b * b.transpose() + c * c.transpose());
+  }
+  if (!(area > 0)) return pca;
+  pca.count = static_cast<int>(faces.size());
+  pca.mean = first / area;
+  decompose(second / area - pca.mean * pca.mean.transpose(), pca);
   return pca;
 }
 
