@@ -12,7 +12,7 @@
 
 namespace cohandle {
 
-struct SeedOptions {
+struct COHANDLE_EXPORT SeedOptions {
   double distance_factor = 0.1;   ///< YK14 Eq. 1 rule: D_IJ <= factor * sqrt(2 Area(I) + 2 Area(J)); > 0
   int samples_per_surface = 128;  ///< points sampled uniformly (by area) on each surface for D_IJ; >= 8
   int curvature_bins = 16;        ///< bins of the normal-curvature histogram (YK14: 16); >= 3

@@ -1,0 +1,41 @@
+#pragma once
+// Constrained mean shift (YK14 §4.2, Eq. 2): Gaussian-kernel mean shift on feature vectors
+// whose neighbourhoods grow to whole must-link groups (the seed clusters).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cohandle/export.h"
+
+namespace cohandle {
+
+struct COHANDLE_EXPORT MeanShiftOptions {
+  double bandwidth = 0.25;            ///< h of the kernel K(d) = exp(-c |d|^2), c = 1 / (2 h^2); feature units; > 0
+  double neighbourhood_radius = 0.0;  ///< L2 radius of N(x); 0 = 2.5 h; >= 0
+  int max_iterations = 100;           ///< shifts per starting point; >= 1
+  double tolerance = 1e-6;            ///< a start has converged when its shift is shorter; feature units; > 0
+  double merge_radius = 0.0;          ///< converged points closer than this are one mode; 0 = h / 2; >= 0
+  /// False, naming the option, its value and the bound, when an option is out of range.
+  bool is_valid(std::string* why) const;
+};
+
+struct MeanShiftResult {
+  std::vector<int> label;       ///< #points cluster id, compacted in order of first appearance
+  Eigen::MatrixXd modes;        ///< #clusters x d, mean of the converged points of each cluster
+  int cluster_count = 0;
+  int max_iterations_used = 0;  ///< largest number of shifts any start needed
+  bool converged = true;        ///< every start converged within max_iterations
+};
+
+/// Runs Eq. 2 from every row of `X` (#points x d): m(x) = Σ K(x_i - x) x_i / Σ K(x_i - x) over
+/// x_i in N(x), where N(x) holds the points within neighbourhood_radius of x and, whenever it
+/// holds one member of a group of `group` (#points ids, any integers), every member of that
+/// group. Converged points closer than merge_radius share a mode (transitively); then every
+/// group is put in one cluster, joining the modes its members reached. Deterministic; the
+/// starts run on up to `threads` threads. Throws std::invalid_argument for invalid options or
+/// when group.size() != X.rows(). An empty X gives an empty result.
+COHANDLE_EXPORT MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vector<int>& group,
+                                                       const MeanShiftOptions& options, int threads);
+
+}  // namespace cohandle

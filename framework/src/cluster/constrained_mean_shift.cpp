@@ -1,0 +1,163 @@
+#include "cohandle/cluster/constrained_mean_shift.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "cohandle/cluster/clustering_from_labels.h"
+#include "cohandle/core/parallel.h"
+
+namespace cohandle {
+
+namespace {
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[static_cast<std::size_t>(x)] != x) {
+    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    x = parent[static_cast<std::size_t>(x)];
+  }
+  return x;
+}
+
+}  // namespace
+
+bool MeanShiftOptions::is_valid(std::string* why) const {
+  auto fail = [why](const std::string& text) {
+    if (why) *why = text;
+    return false;
+  };
+  if (!(bandwidth > 0.0) || !std::isfinite(bandwidth)) return fail("bandwidth = " + number(bandwidth) + " must be finite and > 0");
+  if (!(neighbourhood_radius >= 0.0) || !std::isfinite(neighbourhood_radius)) {
+    return fail("neighbourhood_radius = " + number(neighbourhood_radius) + " must be finite and >= 0");
+  }
+  if (max_iterations < 1) return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return fail("tolerance = " + number(tolerance) + " must be finite and > 0");
+  if (!(merge_radius >= 0.0) || !std::isfinite(merge_radius)) {
+    return fail("merge_radius = " + number(merge_radius) + " must be finite and >= 0");
+  }
+  return true;
+}
+
+MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vector<int>& group,
+                                       const MeanShiftOptions& options, int threads) {
+  std::string why;
+  if (!options.is_valid(&why)) throw std::invalid_argument("mean shift: " + why);
+  if (group.size() != static_cast<std::size_t>(X.rows())) {
+    throw std::invalid_argument("mean shift: " + std::to_string(group.size()) + " group ids for " +
+                                std::to_string(X.rows()) + " points");
+  }
+  MeanShiftResult result;
+  const Eigen::Index n = X.rows();
+  if (n == 0) {
+    result.modes = Eigen::MatrixXd(0, X.cols());
+    return result;
+  }
+  const double h = options.bandwidth;
+  const double c = 1.0 / (2.0 * h * h);
+  const double radius = options.neighbourhood_radius > 0.0 ? options.neighbourhood_radius : 2.5 * h;
+  const double merge = options.merge_radius > 0.0 ? options.merge_radius : 0.5 * h;
+
+  // Members of each group, by compact group index.
+  std::map<int, int> group_index;
+  std::vector<int> group_of(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    group_of[static_cast<std::size_t>(i)] =
+        group_index.emplace(group[static_cast<std::size_t>(i)], static_cast<int>(group_index.size())).first->second;
+  }
+  std::vector<std::vector<int>> members(group_index.size());
+  for (Eigen::Index i = 0; i < n; ++i) members[static_cast<std::size_t>(group_of[static_cast<std::size_t>(i)])].push_back(static_cast<int>(i));
+
+  Eigen::MatrixXd end(n, X.cols());
+  std::vector<int> iterations(static_cast<std::size_t>(n), 0);
+  std::vector<char> converged(static_cast<std::size_t>(n), 0);
+  parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t start) {
+    Eigen::VectorXd x = X.row(static_cast<Eigen::Index>(start)).transpose();
+    std::vector<char> in_group(members.size());
+    std::vector<int> neighbourhood;
+    std::vector<double> d2(static_cast<std::size_t>(n));
+    for (int it = 1; it <= options.max_iterations; ++it) {
+      std::fill(in_group.begin(), in_group.end(), 0);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        d2[static_cast<std::size_t>(j)] = (X.row(j).transpose() - x).squaredNorm();
+        if (d2[static_cast<std::size_t>(j)] <= radius * radius) in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])] = 1;
+      }
+      // N(x) grows to every member of a touched group (YK14 §4.2).
+      neighbourhood.clear();
+      double nearest = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])]) {
+          neighbourhood.push_back(static_cast<int>(j));
+          nearest = std::min(nearest, d2[static_cast<std::size_t>(j)]);
+        }
+      }
+      iterations[start] = it;
+      if (neighbourhood.empty()) {
+        converged[start] = 1;
+        break;
+      }
+      // YK14 Eq. 2. The kernel values are scaled by exp(c * nearest) so that far group members
+      // cannot underflow the denominator to zero; the scale cancels in the ratio.
+      Eigen::VectorXd numerator = Eigen::VectorXd::Zero(X.cols());
+      double denominator = 0.0;
+      for (int j : neighbourhood) {
+        const double w = std::exp(-c * (d2[static_cast<std::size_t>(j)] - nearest));
+        numerator += w * X.row(j).transpose();
+        denominator += w;
+      }
+      const Eigen::VectorXd m = numerator / denominator;
+      const double step = (m - x).norm();
+      x = m;
+      if (step < options.tolerance) {
+        converged[start] = 1;
+        break;
+      }
+    }
+    end.row(static_cast<Eigen::Index>(start)) = x.transpose();
+  });
+
+  // Modes: converged points within merge_radius of each other, transitively.
+  std::vector<int> parent(static_cast<std::size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (Eigen::Index a = 0; a < n; ++a) {
+    for (Eigen::Index b = a + 1; b < n; ++b) {
+      if ((end.row(a) - end.row(b)).norm() < merge) {
+        int ra = find_root(parent, static_cast<int>(a)), rb = find_root(parent, static_cast<int>(b));
+        if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+      }
+    }
+  }
+  std::vector<int> raw(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) raw[static_cast<std::size_t>(i)] = find_root(parent, static_cast<int>(i));
+  // Must-link: a group whose members reached different modes joins them.
+  raw = merge_labels_by_group(raw, group);
+
+  std::map<int, int> compact;
+  result.label.resize(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    result.label[static_cast<std::size_t>(i)] =
+        compact.emplace(raw[static_cast<std::size_t>(i)], static_cast<int>(compact.size())).first->second;
+  }
+  result.cluster_count = static_cast<int>(compact.size());
+  result.modes = Eigen::MatrixXd::Zero(result.cluster_count, X.cols());
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(result.cluster_count);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    result.modes.row(result.label[static_cast<std::size_t>(i)]) += end.row(i);
+    count[result.label[static_cast<std::size_t>(i)]] += 1.0;
+  }
+  for (int k = 0; k < result.cluster_count; ++k) result.modes.row(k) /= count[k];
+  result.max_iterations_used = *std::max_element(iterations.begin(), iterations.end());
+  result.converged = std::all_of(converged.begin(), converged.end(), [](char v) { return v != 0; });
+  return result;
+}
+
+}  // namespace cohandle

@@ -1,0 +1,254 @@
+// Seed clusters of YK14 §4.2: surfaces of equivalent segments joined across shapes by the
+// Eq. 1 distance after a bounding-box alignment.
+#include "cohandle/learn/seed_clusters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <tuple>
+#include <utility>
+
+#include "cohandle/core/parallel.h"
+#include "cohandle/error.h"
+#include "surface_geometry.h"
+
+namespace cohandle {
+
+namespace {
+
+using learn_internal::SurfaceTriangles;
+
+std::string format_double(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// One surface in its abstraction's unit-cube frame.
+struct AlignedSurface {
+  SurfaceTriangles triangles;          // empty when the surface lists no usable faces
+  std::vector<Eigen::Vector3d> points;  // uniform samples, or the surface's own samples
+  double area = 0.0;
+};
+
+// The bounding box of an abstraction's volume (or of its surfaces' samples when the volume is
+// empty), as the offset and per-axis scale that map it onto the unit cube. A flat axis keeps
+// scale 1 so that a planar abstraction is translated along it but not blown up.
+void unit_cube_map(const SegmentAbstraction& segment, Eigen::Vector3d* offset, Eigen::Vector3d* scale) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (Eigen::Index v = 0; v < segment.volume.V.rows(); ++v) {
+    lo = lo.cwiseMin(segment.volume.V.row(v).transpose());
+    hi = hi.cwiseMax(segment.volume.V.row(v).transpose());
+  }
+  if (segment.volume.V.rows() == 0) {
+    for (const Surface& s : segment.surfaces) {
+      for (Eigen::Index v = 0; v < s.samples.rows(); ++v) {
+        lo = lo.cwiseMin(s.samples.row(v).transpose());
+        hi = hi.cwiseMax(s.samples.row(v).transpose());
+      }
+    }
+  }
+  if (!(lo.array() <= hi.array()).all()) {
+    *offset = Eigen::Vector3d::Zero();
+    *scale = Eigen::Vector3d::Ones();
+    return;
+  }
+  *offset = lo;
+  *scale = hi - lo;
+  for (int k = 0; k < 3; ++k) {
+    if (!((*scale)[k] > 1e-12)) (*scale)[k] = 1.0;
+  }
+}
+
+std::uint64_t surface_stream(const SurfaceRef& r) {
+  using learn_internal::mix_seed;
+  return mix_seed(mix_seed(mix_seed(static_cast<std::uint64_t>(r.shape)) ^ static_cast<std::uint64_t>(r.segment)) ^
+                  static_cast<std::uint64_t>(r.surface));
+}
+
+AlignedSurface align_surface(const SegmentAbstraction& segment, const Surface& surface, const SurfaceRef& ref,
+                             const SeedOptions& options) {
+  Eigen::Vector3d offset, scale;
+  unit_cube_map(segment, &offset, &scale);
+  AlignedSurface out;
+  out.triangles = learn_internal::surface_triangles(segment, surface, offset, scale);
+  if (out.triangles.total_area > 0.0) {
+    out.points = learn_internal::sample_triangles(out.triangles, options.samples_per_surface, surface_stream(ref));
+    out.area = out.triangles.total_area;
+    return out;
+  }
+  // A surface without faces is represented by its own samples; its area scales by the mean
+  // squared axis scale, an isotropic approximation of the anisotropic map.
+  out.triangles = SurfaceTriangles();
+  for (Eigen::Index v = 0; v < surface.samples.rows(); ++v) {
+    out.points.push_back((surface.samples.row(v).transpose() - offset).cwiseQuotient(scale));
+  }
+  const double mean_square = (scale.array().square().inverse().sum()) / 3.0;
+  out.area = surface.area * mean_square;
+  return out;
+}
+
+double distance_to_surface(const Eigen::Vector3d& p, const AlignedSurface& s) {
+  if (!s.triangles.a.empty()) return learn_internal::distance_to_triangles(p, s.triangles);
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& q : s.points) best = std::min(best, (p - q).norm());
+  return best;
+}
+
+// YK14 Eq. 1: the mean closest-point distance from I to J plus that from J to I.
+double eq1_distance(const AlignedSurface& I, const AlignedSurface& J) {
+  if (I.points.empty() || J.points.empty()) return std::numeric_limits<double>::infinity();
+  double from_i = 0.0, from_j = 0.0;
+  for (const Eigen::Vector3d& p : I.points) from_i += distance_to_surface(p, J);
+  for (const Eigen::Vector3d& p : J.points) from_j += distance_to_surface(p, I);
+  return from_i / static_cast<double>(I.points.size()) + from_j / static_cast<double>(J.points.size());
+}
+
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[static_cast<std::size_t>(x)] != x) {
+    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    x = parent[static_cast<std::size_t>(x)];
+  }
+  return x;
+}
+
+const SegmentAbstraction& segment_of(const std::vector<Abstraction>& abstractions, const SurfaceRef& r) {
+  return abstractions[static_cast<std::size_t>(r.shape)].segments[static_cast<std::size_t>(r.segment)];
+}
+
+void check_refs(const std::vector<Abstraction>& abstractions, const std::vector<SurfaceRef>& surfaces) {
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const SurfaceRef& r = surfaces[i];
+    const bool ok = r.shape >= 0 && static_cast<std::size_t>(r.shape) < abstractions.size() && r.segment >= 0 &&
+                    static_cast<std::size_t>(r.segment) < abstractions[static_cast<std::size_t>(r.shape)].segments.size() &&
+                    r.surface >= 0 &&
+                    static_cast<std::size_t>(r.surface) < segment_of(abstractions, r).surfaces.size();
+    if (!ok) {
+      throw InputError("surface reference " + std::to_string(i) + " (shape " + std::to_string(r.shape) + ", segment " +
+                       std::to_string(r.segment) + ", surface " + std::to_string(r.surface) +
+                       ") does not name a surface of the abstractions");
+    }
+  }
+}
+
+}  // namespace
+
+bool SeedOptions::is_valid(std::string* why) const {
+  auto fail = [why](const std::string& text) {
+    if (why) *why = text;
+    return false;
+  };
+  if (!(distance_factor > 0.0) || !std::isfinite(distance_factor)) {
+    return fail("distance_factor = " + format_double(distance_factor) + " must be finite and > 0");
+  }
+  if (samples_per_surface < 8) {
+    return fail("samples_per_surface = " + std::to_string(samples_per_surface) + " must be >= 8");
+  }
+  if (curvature_bins < 3) return fail("curvature_bins = " + std::to_string(curvature_bins) + " must be >= 3");
+  return true;
+}
+
+std::vector<SurfaceRef> list_surfaces(const std::vector<Abstraction>& abstractions) {
+  std::vector<SurfaceRef> out;
+  for (std::size_t a = 0; a < abstractions.size(); ++a) {
+    for (std::size_t s = 0; s < abstractions[a].segments.size(); ++s) {
+      for (std::size_t f = 0; f < abstractions[a].segments[s].surfaces.size(); ++f) {
+        out.push_back({static_cast<int>(a), static_cast<int>(s), static_cast<int>(f)});
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<int> seed_clusters(const std::vector<Abstraction>& abstractions, const std::vector<SurfaceRef>& surfaces,
+                               const SeedOptions& options, int threads, int* seed_count) {
+  std::string why;
+  if (!options.is_valid(&why)) throw InputError("seed options: " + why);
+  check_refs(abstractions, surfaces);
+  const std::size_t n = surfaces.size();
+
+  std::vector<AlignedSurface> aligned(n);
+  parallel_for(n, threads, [&](std::size_t i) {
+    const SurfaceRef& r = surfaces[i];
+    const SegmentAbstraction& segment = segment_of(abstractions, r);
+    aligned[i] = align_surface(segment, segment.surfaces[static_cast<std::size_t>(r.surface)], r, options);
+  });
+
+  // Abstraction id per entry (one per (shape, segment) pair) and the equivalence class of its
+  // segment (the shared segment name).
+  std::map<std::pair<int, int>, int> abstraction_index;
+  std::vector<int> abstraction_of(n), segment_name_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    auto key = std::make_pair(surfaces[i].shape, surfaces[i].segment);
+    auto it = abstraction_index.emplace(key, static_cast<int>(abstraction_index.size())).first;
+    abstraction_of[i] = it->second;
+    segment_name_of[i] = segment_of(abstractions, surfaces[i]).segment;
+  }
+
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (segment_name_of[i] == segment_name_of[j] && abstraction_of[i] != abstraction_of[j]) {
+        pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+      }
+    }
+  }
+  // D_IJ relative to its threshold; a join is allowed when <= 1.
+  std::vector<double> ratio(pairs.size());
+  parallel_for(pairs.size(), threads, [&](std::size_t p) {
+    const AlignedSurface& I = aligned[static_cast<std::size_t>(pairs[p].first)];
+    const AlignedSurface& J = aligned[static_cast<std::size_t>(pairs[p].second)];
+    const double threshold = options.distance_factor * std::sqrt(2.0 * I.area + 2.0 * J.area);  // YK14 §4.2
+    const double d = eq1_distance(I, J);
+    ratio[p] = threshold > 0.0 ? d / threshold : std::numeric_limits<double>::infinity();
+  });
+
+  // Joins are made closest first, and a join that would put two surfaces of one abstraction in
+  // one seed is refused: a box's +x and -x faces can both be near the same face of a thin
+  // box, but a seed must hold at most one surface of each abstraction. Within a pair of
+  // abstractions this makes the joins a greedy one-to-one matching on D_IJ.
+  std::vector<std::size_t> order;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    if (ratio[p] <= 1.0) order.push_back(p);
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::tie(ratio[a], pairs[a]) < std::tie(ratio[b], pairs[b]);
+  });
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<std::vector<int>> members_abstractions(n);
+  for (std::size_t i = 0; i < n; ++i) members_abstractions[i] = {abstraction_of[i]};
+  for (std::size_t p : order) {
+    int a = find_root(parent, pairs[p].first), b = find_root(parent, pairs[p].second);
+    if (a == b) continue;
+    std::vector<int>& A = members_abstractions[static_cast<std::size_t>(a)];
+    std::vector<int>& B = members_abstractions[static_cast<std::size_t>(b)];
+    std::vector<int> both;
+    std::set_intersection(A.begin(), A.end(), B.begin(), B.end(), std::back_inserter(both));
+    if (!both.empty()) continue;
+    if (b < a) std::swap(a, b);
+    std::vector<int> merged;
+    std::merge(members_abstractions[static_cast<std::size_t>(a)].begin(), members_abstractions[static_cast<std::size_t>(a)].end(),
+               members_abstractions[static_cast<std::size_t>(b)].begin(), members_abstractions[static_cast<std::size_t>(b)].end(),
+               std::back_inserter(merged));
+    members_abstractions[static_cast<std::size_t>(a)] = std::move(merged);
+    members_abstractions[static_cast<std::size_t>(b)].clear();
+    parent[static_cast<std::size_t>(b)] = a;
+  }
+
+  std::vector<int> seed(n, -1);
+  std::map<int, int> id_of_root;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int root = find_root(parent, static_cast<int>(i));
+    auto it = id_of_root.emplace(root, static_cast<int>(id_of_root.size())).first;
+    seed[i] = it->second;
+  }
+  if (seed_count) *seed_count = static_cast<int>(id_of_root.size());
+  return seed;
+}
+
+}  // namespace cohandle

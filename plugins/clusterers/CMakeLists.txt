@@ -1,0 +1,4 @@
+cohandle_add_plugin(cohandle_plugin_constrained_mean_shift constrained_mean_shift.cpp)
+set_target_properties(cohandle_plugin_constrained_mean_shift PROPERTIES OUTPUT_NAME constrained-mean-shift)
+cohandle_add_plugin(cohandle_plugin_gmm gmm.cpp)
+set_target_properties(cohandle_plugin_gmm PROPERTIES OUTPUT_NAME gmm)

@@ -1,0 +1,53 @@
+// constrained-mean-shift: the global clustering of YK14 §4.2 (Eq. 2) over the host's 15-D
+// surface features, with neighbourhoods grown to whole seed clusters.
+#include "cohandle/cluster/check_clustering_input.h"
+#include "cohandle/cluster/clustering_from_labels.h"
+#include "cohandle/cluster/constrained_mean_shift.h"
+#include "cohandle/error.h"
+#include "cohandle/plugin/manifest.h"
+
+namespace {
+
+class ConstrainedMeanShift : public cohandle::Clusterer {
+ public:
+  explicit ConstrainedMeanShift(const nlohmann::json& params) {
+    options_.bandwidth = params.value("bandwidth", options_.bandwidth);
+    options_.neighbourhood_radius = params.value("neighbourhood_radius", options_.neighbourhood_radius);
+    options_.max_iterations = params.value("max_iterations", options_.max_iterations);
+    options_.tolerance = params.value("tolerance", options_.tolerance);
+    options_.merge_radius = params.value("merge_radius", options_.merge_radius);
+    std::string why;
+    if (!options_.is_valid(&why)) throw cohandle::InputError("constrained-mean-shift: " + why);
+  }
+
+  cohandle::Clustering cluster(const cohandle::ClusteringInput& input, const cohandle::StageContext& context) override {
+    cohandle::check_clustering_input(input);
+    const cohandle::MeanShiftResult r =
+        cohandle::constrained_mean_shift(input.features, input.seed, options_, context.threads);
+    if (context.progress) context.progress(1, 1);
+    return cohandle::clustering_from_labels(input.surfaces, r.label, input.seed);
+  }
+
+ private:
+  cohandle::MeanShiftOptions options_;
+};
+
+}  // namespace
+
+COHANDLE_PLUGIN("constrained-mean-shift", "1.0.0", "YK14 constrained mean-shift clustering of surfaces") {
+  cohandle::MeanShiftOptions d;
+  cohandle::ParamSchema schema;
+  schema.add_double("bandwidth", d.bandwidth, "Gaussian kernel width h (c = 1 / (2 h^2)) in feature units", 1e-9, {},
+                    "feature units");
+  schema.add_double("neighbourhood_radius", d.neighbourhood_radius,
+                    "L2 radius of a point's neighbourhood N(x); 0 means 2.5 * bandwidth", 0.0, {}, "feature units");
+  schema.add_int("max_iterations", d.max_iterations, "mean-shift steps per starting surface", 1);
+  schema.add_double("tolerance", d.tolerance, "a start has converged when its step is shorter than this", 1e-15, {},
+                    "feature units");
+  schema.add_double("merge_radius", d.merge_radius,
+                    "converged points closer than this are one mode; 0 means bandwidth / 2", 0.0, {}, "feature units");
+  registrar.add<ConstrainedMeanShift>("constrained-mean-shift",
+                                      "mean shift with a Gaussian kernel whose neighbourhoods include whole seed "
+                                      "clusters (YK14 Eq. 2); seeds stay together",
+                                      schema);
+}
