@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "cohandle/error.h"
+#include "cohandle/generate/generator.h"
 #include "cohandle/learn/seed_clusters.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "learn/abstraction_fixture.h"
@@ -183,6 +184,43 @@ TEST(ClustererPlugins, gmm_with_fixed_order_and_full_covariance) {
   expect_valid(c, f.input);
   EXPECT_LE(c.cluster_count, 4);
   EXPECT_GE(c.cluster_count, 2);
+}
+
+}  // namespace
+}  // namespace cohandle
+
+namespace cohandle {
+namespace {
+
+TEST(ClustererPlugins, separate_orientations_and_treads_on_generated_cars) {
+  // Generated cars with every part abstracted by its bounding box and the wheels by cylinders:
+  // with default parameters no cluster mixes faces of different orientations (their n differ
+  // by at least sqrt(2)) or wheel caps with treads, and all treads form one cluster.
+  GenerateOptions options;
+  options.count = 6;
+  options.seed = 4;
+  options.threads = 2;
+  const Collection collection = generate_collection(options);
+  Segmentation segmentation;
+  const std::vector<Abstraction> abstractions = test::part_box_abstractions(collection, &segmentation);
+  const ClusteringInput input = prepare_clustering(collection, segmentation, abstractions, SeedOptions(), 2);
+  for (const char* name : {"constrained-mean-shift", "gmm"}) {
+    StageContext context;
+    context.threads = 2;
+    const Clustering c = make(name)->cluster(input, context);
+    expect_valid(c, input);
+    std::map<int, std::string> orientation;
+    std::set<int> treads;
+    for (std::size_t i = 0; i < c.cluster.size(); ++i) {
+      const std::string& surface = test::surface_name(abstractions, input.surfaces[i]);
+      const std::string tag = surface.substr(surface.rfind(':') + 1);
+      if (tag == "radial") treads.insert(c.cluster[i]);
+      auto [it, inserted] = orientation.emplace(c.cluster[i], tag);
+      EXPECT_EQ(it->second, tag) << name << ": " << surface << " in cluster " << c.cluster[i];
+    }
+    EXPECT_EQ(treads.size(), 1u) << name;
+    EXPECT_GE(c.cluster_count, 7) << name;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // Car-like abstractions built in code for the seed, feature and clusterer tests: a box "body"
 // with six planar surfaces and cylinder wheels with two caps and a radial surface each, sizes
 // varying a little from shape to shape.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -87,28 +88,33 @@ inline SegmentAbstraction box_segment(int segment, const std::string& name, cons
   return seg;
 }
 
-/// A cylinder with its axis along y: surfaces "<name>:-y", "<name>:+y" (caps, triangle fans)
-/// and "<name>:radial".
+/// A cylinder with its axis along world axis `axis` (default y): surfaces "<name>:-<axis>",
+/// "<name>:+<axis>" (caps, triangle fans) and "<name>:radial".
 inline SegmentAbstraction cylinder_segment(int segment, const std::string& name, const Eigen::Vector3d& centre,
-                                           double radius, double width, int sides = 16) {
+                                           double radius, double width, int sides = 16, int axis = 1) {
   SegmentAbstraction seg;
   seg.segment = segment;
   seg.coverage = 1.0;
   const int m = sides;
+  const int b = (axis + 1) % 3, c = (axis + 2) % 3;
   seg.volume.V.resize(2 * m + 2, 3);
   for (int ring = 0; ring < 2; ++ring) {
-    const double y = centre.y() + (ring ? 0.5 : -0.5) * width;
+    Eigen::Vector3d p = centre;
+    p[axis] += (ring ? 0.5 : -0.5) * width;
     for (int i = 0; i < m; ++i) {
       const double t = 2.0 * M_PI * i / m;
-      seg.volume.V.row(ring * m + i) << centre.x() + radius * std::cos(t), y, centre.z() + radius * std::sin(t);
+      Eigen::Vector3d q = p;
+      q[b] += radius * std::cos(t);
+      q[c] += radius * std::sin(t);
+      seg.volume.V.row(ring * m + i) = q.transpose();
     }
-    seg.volume.V.row(2 * m + ring) << centre.x(), y, centre.z();
+    seg.volume.V.row(2 * m + ring) = p.transpose();
   }
   seg.volume.F.resize(4 * m, 3);
   int face = 0;
   for (int ring = 0; ring < 2; ++ring) {
     Surface s;
-    s.name = name + (ring ? ":+y" : ":-y");
+    s.name = name + ":" + (ring ? "+" : "-") + std::string(1, "xyz"[axis]);
     s.segment = segment;
     s.family = SurfaceFamily::Plane;
     s.primitive = "cylinder";
@@ -116,7 +122,8 @@ inline SegmentAbstraction cylinder_segment(int segment, const std::string& name,
       seg.volume.F.row(face) << 2 * m + ring, ring * m + i, ring * m + (i + 1) % m;
       s.faces.push_back(face++);
     }
-    const Eigen::Vector3d out(0.0, ring ? 1.0 : -1.0, 0.0);
+    Eigen::Vector3d out = Eigen::Vector3d::Zero();
+    out[axis] = ring ? 1.0 : -1.0;
     finish_surface(seg.volume, s, [out](const Eigen::Vector3d&) { return out; });
     seg.surfaces.push_back(std::move(s));
   }
@@ -126,15 +133,15 @@ inline SegmentAbstraction cylinder_segment(int segment, const std::string& name,
   radial.family = SurfaceFamily::Cylinder;
   radial.primitive = "cylinder";
   for (int i = 0; i < m; ++i) {
-    const int a = i, b = (i + 1) % m;
-    seg.volume.F.row(face) << a, b, m + b;
+    const int i0 = i, i1 = (i + 1) % m;
+    seg.volume.F.row(face) << i0, i1, m + i1;
     radial.faces.push_back(face++);
-    seg.volume.F.row(face) << a, m + b, m + a;
+    seg.volume.F.row(face) << i0, m + i1, m + i0;
     radial.faces.push_back(face++);
   }
-  finish_surface(seg.volume, radial, [centre](const Eigen::Vector3d& p) {
+  finish_surface(seg.volume, radial, [centre, axis](const Eigen::Vector3d& p) {
     Eigen::Vector3d r = p - centre;
-    r.y() = 0.0;
+    r[axis] = 0.0;
     return r;
   });
   seg.surfaces.push_back(std::move(radial));
@@ -190,6 +197,55 @@ inline const std::string& surface_name(const std::vector<Abstraction>& abstracti
       .segments[static_cast<std::size_t>(r.segment)]
       .surfaces[static_cast<std::size_t>(r.surface)]
       .name;
+}
+
+}  // namespace cohandle::test
+
+namespace cohandle::test {
+
+/// Crude abstractions of a labelled collection: every part (label) of every shape becomes the
+/// box of its bounding box, except parts named "wheel*", which become the cylinder inscribed in
+/// it along its shortest side; segment ids are shared by label name across the collection.
+inline std::vector<Abstraction> part_box_abstractions(const Collection& collection, Segmentation* segmentation) {
+  std::vector<std::string> names;
+  for (const Shape& s : collection.shapes) names.insert(names.end(), s.mesh.labels.begin(), s.mesh.labels.end());
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  segmentation->segment_names = names;
+  segmentation->shapes.clear();
+  std::vector<Abstraction> out;
+  for (const Shape& s : collection.shapes) {
+    Abstraction a;
+    a.shape_id = s.id;
+    ShapeSegmentation seg{s.id, std::vector<int>(s.mesh.labels.size())};
+    for (std::size_t n = 0; n < names.size(); ++n) {
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
+      bool any = false;
+      for (std::size_t f = 0; f < s.mesh.labels.size(); ++f) {
+        if (s.mesh.labels[f] != names[n]) continue;
+        seg.face_segment[f] = static_cast<int>(n);
+        for (int k = 0; k < 3; ++k) {
+          lo = lo.cwiseMin(s.mesh.V.row(s.mesh.F(static_cast<Eigen::Index>(f), k)).transpose());
+          hi = hi.cwiseMax(s.mesh.V.row(s.mesh.F(static_cast<Eigen::Index>(f), k)).transpose());
+        }
+        any = true;
+      }
+      if (!any) continue;
+      if (names[n].rfind("wheel", 0) == 0) {
+        const Eigen::Vector3d extent = hi - lo;
+        Eigen::Index axis = 0;
+        extent.minCoeff(&axis);
+        const double radius = 0.25 * (extent.sum() - extent[axis]);
+        a.segments.push_back(cylinder_segment(static_cast<int>(n), names[n], 0.5 * (lo + hi), radius, extent[axis], 16,
+                                              static_cast<int>(axis)));
+      } else {
+        a.segments.push_back(box_segment(static_cast<int>(n), names[n], lo, hi));
+      }
+    }
+    segmentation->shapes.push_back(std::move(seg));
+    out.push_back(std::move(a));
+  }
+  return out;
 }
 
 }  // namespace cohandle::test

@@ -133,12 +133,67 @@ GaussianMixtureFit run_em(const Eigen::MatrixXd& X, const Groups& groups, int k,
   if (options.covariance == CovarianceType::Diagonal) global_cov = Eigen::MatrixXd(global_cov.diagonal().asDiagonal());
   global_cov += options.regularization * Eigen::MatrixXd::Identity(d, d);
 
+  // Lloyd iterations on the group means (each weighted by its size) refine the seeding, and the
+  // components start from the resulting clusters. Starting every component with the global
+  // covariance instead lets EM settle with one component spanning separated groups.
+  Eigen::MatrixXd centre(k, d);
+  for (int c = 0; c < k; ++c) centre.row(c) = group_mean.row(chosen[static_cast<std::size_t>(c)]);
+  std::vector<int> assign(G, -1);
+  for (int pass = 0; pass < 100; ++pass) {
+    bool changed = false;
+    for (std::size_t g = 0; g < G; ++g) {
+      int best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < k; ++c) {
+        const double dist = (group_mean.row(static_cast<Eigen::Index>(g)) - centre.row(c)).squaredNorm();
+        if (dist < best_d) {
+          best_d = dist;
+          best = c;
+        }
+      }
+      if (assign[g] != best) {
+        assign[g] = best;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(k, d);
+    Eigen::VectorXd mass = Eigen::VectorXd::Zero(k);
+    for (std::size_t g = 0; g < G; ++g) {
+      sum.row(assign[g]) += group_size[static_cast<Eigen::Index>(g)] * group_mean.row(static_cast<Eigen::Index>(g));
+      mass[assign[g]] += group_size[static_cast<Eigen::Index>(g)];
+    }
+    for (int c = 0; c < k; ++c) {
+      if (mass[c] > 0.0) centre.row(c) = sum.row(c) / mass[c];  // an emptied centre stays put
+    }
+  }
+
   GaussianMixtureFit fit;
   fit.components = k;
-  fit.weights = Eigen::VectorXd::Constant(k, 1.0 / k);
-  fit.means.resize(k, d);
-  for (int c = 0; c < k; ++c) fit.means.row(c) = group_mean.row(chosen[static_cast<std::size_t>(c)]);
+  fit.means = centre;
+  fit.weights = Eigen::VectorXd::Zero(k);
   fit.covariances.assign(static_cast<std::size_t>(k), global_cov);
+  for (int c = 0; c < k; ++c) {
+    Eigen::MatrixXd second = Eigen::MatrixXd::Zero(d, d);
+    double count = 0.0;
+    for (std::size_t g = 0; g < G; ++g) {
+      if (assign[g] != c) continue;
+      fit.weights[c] += 1.0;
+      for (int i : groups.members[g]) {
+        const Eigen::RowVectorXd delta = X.row(i) - centre.row(c);
+        second += delta.transpose() * delta;
+        count += 1.0;
+      }
+    }
+    if (count > 0.0) {
+      Eigen::MatrixXd cov = second / count;
+      if (options.covariance == CovarianceType::Diagonal) cov = Eigen::MatrixXd(cov.diagonal().asDiagonal());
+      fit.covariances[static_cast<std::size_t>(c)] = cov + options.regularization * Eigen::MatrixXd::Identity(d, d);
+    }
+  }
+  // A component that took no group keeps a small share so that EM can still use it.
+  fit.weights = (fit.weights.array() + 1e-3).matrix();
+  fit.weights /= fit.weights.sum();
 
   Eigen::MatrixXd resp(static_cast<Eigen::Index>(G), k);
   double previous = -std::numeric_limits<double>::infinity();

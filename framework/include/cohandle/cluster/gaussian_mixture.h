@@ -46,7 +46,8 @@ COHANDLE_EXPORT int gaussian_mixture_parameter_count(int k, int d, CovarianceTyp
 /// members' likelihoods (in log space); M step with every member weighted by its group's
 /// responsibility; mixing weights are the mean responsibility over groups. Starts from
 /// `options.initializations` k-means++ seedings over the group means drawn from streams derived
-/// from `seed`, and keeps the most likely fit. k is capped by the number of groups.
+/// from `seed`, each refined by Lloyd iterations whose clusters give the starting weights, means
+/// and covariances, and keeps the most likely fit. k is capped by the number of groups.
 /// Deterministic. Throws std::invalid_argument for invalid options, k < 1, or mismatched sizes.
 COHANDLE_EXPORT GaussianMixtureFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const std::vector<int>& group, int k,
                                                         const GaussianMixtureOptions& options, unsigned long long seed);
