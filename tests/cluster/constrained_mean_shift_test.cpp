@@ -58,6 +58,23 @@ TEST(MeanShift, a_group_joins_the_modes_its_members_reach) {
   EXPECT_NE(s.label[0], s.label[1]);
 }
 
+TEST(MeanShift, neighbourhood_grows_to_whole_groups) {
+  // P = 0 reaches only Q = 0.39 within the radius; Q's group also holds R, in a blob at 1. With
+  // the group in N(P), R pulls P's shift over to the blob; without it P stops between P and Q.
+  Eigen::MatrixXd X(6, 1);
+  X << 0.0, 0.39, 1.0, 1.0, 1.02, 0.98;
+  MeanShiftOptions o;
+  o.bandwidth = 1.0;
+  o.neighbourhood_radius = 0.4;
+  o.merge_radius = 0.05;
+  const MeanShiftResult linked = constrained_mean_shift(X, {0, 1, 1, 2, 3, 4}, o, 1);
+  const MeanShiftResult apart = constrained_mean_shift(X, {0, 1, 2, 3, 4, 5}, o, 1);
+  EXPECT_NEAR(apart.end_points(0, 0), 0.195, 0.01);
+  EXPECT_GT(linked.end_points(0, 0), 0.8);
+  EXPECT_EQ(linked.cluster_count, 1);
+  EXPECT_EQ(apart.cluster_count, 2);
+}
+
 TEST(MeanShift, same_result_for_any_thread_count) {
   const Eigen::MatrixXd X = test::gaussian_blobs(two_centres(), 25, 0.1, 11);
   const auto g = test::singleton_groups(X.rows());
@@ -65,6 +82,7 @@ TEST(MeanShift, same_result_for_any_thread_count) {
   const MeanShiftResult b = constrained_mean_shift(X, g, narrow(), 4);
   EXPECT_EQ(a.label, b.label);
   EXPECT_EQ(a.modes, b.modes);
+  EXPECT_EQ(a.end_points, b.end_points);
 }
 
 TEST(MeanShift, degenerate_input_gives_valid_clusters) {

@@ -60,6 +60,7 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
   const Eigen::Index n = X.rows();
   if (n == 0) {
     result.modes = Eigen::MatrixXd(0, X.cols());
+    result.end_points = Eigen::MatrixXd(0, X.cols());
     return result;
   }
   const double h = options.bandwidth;
@@ -155,6 +156,7 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
     count[result.label[static_cast<std::size_t>(i)]] += 1.0;
   }
   for (int k = 0; k < result.cluster_count; ++k) result.modes.row(k) /= count[k];
+  result.end_points = std::move(end);
   result.max_iterations_used = *std::max_element(iterations.begin(), iterations.end());
   result.converged = std::all_of(converged.begin(), converged.end(), [](char v) { return v != 0; });
   return result;

@@ -23,6 +23,7 @@ struct COHANDLE_EXPORT MeanShiftOptions {
 struct MeanShiftResult {
   std::vector<int> label;       ///< #points cluster id, compacted in order of first appearance
   Eigen::MatrixXd modes;        ///< #clusters x d, mean of the converged points of each cluster
+  Eigen::MatrixXd end_points;   ///< #points x d, where the shift started at each point ended
   int cluster_count = 0;
   int max_iterations_used = 0;  ///< largest number of shifts any start needed
   bool converged = true;        ///< every start converged within max_iterations
