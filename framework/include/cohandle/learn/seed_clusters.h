@@ -26,17 +26,25 @@ COHANDLE_EXPORT std::vector<SurfaceRef> list_surfaces(const std::vector<Abstract
 /// shapes are aligned by translating and anisotropically scaling their bounding boxes onto each
 /// other; surfaces I, J of equivalent segments are joined when D_IJ (Eq. 1, mean closest-point
 /// distances both ways over uniform samples) <= distance_factor * sqrt(2 Area(I) + 2 Area(J)).
-/// Joins are transitive (connected components). Returns a seed id per entry of `surfaces`, ids
-/// numbered in order of first appearance, and their count in *seed_count.
+/// Joins are transitive, made in increasing D_IJ / threshold, and a join that would put two
+/// surfaces of one abstraction into one seed is refused (so within a pair of abstractions they
+/// form a one-to-one matching). Closest points are exact on the surfaces' triangles (`faces` of
+/// the volume); a surface without faces is represented by its `samples`. Returns a seed id per
+/// entry of `surfaces`, ids numbered in order of first appearance, and their count in
+/// *seed_count. Throws InputError for invalid options or a reference that names no surface.
 COHANDLE_EXPORT std::vector<int> seed_clusters(const std::vector<Abstraction>& abstractions,
                                                const std::vector<SurfaceRef>& surfaces, const SeedOptions& options,
                                                int threads, int* seed_count);
 
 /// The 15-D feature of every surface (YK14 §4.2) on the unscaled surfaces: the three PCA vectors
-/// e1 e2 e3 of its samples (each scaled by the square root of its eigenvalue and sign-fixed so
-/// that its largest component is positive), the area-weighted outward normal n, and κ1 κ2 κ3,
-/// the projection of its `curvature_bins`-bin normal-curvature histogram onto the top three
-/// principal vectors of its seed cluster's histograms. Returns #surfaces x 15.
+/// e1 e2 e3 of its area (exact on its triangles, else of its samples; each scaled by the square
+/// root of its eigenvalue and sign-fixed so that its largest component is positive), the
+/// area-weighted outward normal n (`Surface::normal`), and κ1 κ2 κ3,
+/// the projection of its `curvature_bins`-bin normal-curvature histogram (centred on its seed
+/// cluster's mean histogram) onto the top three principal vectors of its seed cluster's
+/// histograms; κ = 0 for a seed of one surface or of equal histograms. docs/clustering.md gives
+/// the curvature estimate, the histogram range and the basis used for degenerate eigenvalues.
+/// Returns #surfaces x 15. Throws InputError when `seed` does not match `surfaces`.
 COHANDLE_EXPORT Eigen::MatrixXd surface_features(const std::vector<Abstraction>& abstractions,
                                                  const std::vector<SurfaceRef>& surfaces, const std::vector<int>& seed,
                                                  int seed_count, const SeedOptions& options, int threads);
