@@ -46,6 +46,55 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   return a + v * ab + w * ac;
 }
 
+// Median splits along the longest axis of the triangle centres, down to leaves of a few
+// triangles.
+void build_hierarchy(SurfaceTriangles& t) {
+  constexpr int kLeafSize = 4;
+  const int count = static_cast<int>(t.a.size());
+  t.order.resize(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) t.order[static_cast<std::size_t>(i)] = i;
+  t.nodes.clear();
+  if (count == 0) return;
+  std::vector<Eigen::Vector3d> centre(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    centre[k] = (t.a[k] + t.b[k] + t.c[k]) / 3.0;
+  }
+  struct Task {
+    int node, begin, end;
+  };
+  t.nodes.push_back(TriangleNode());
+  std::vector<Task> tasks = {{0, 0, count}};
+  while (!tasks.empty()) {
+    const Task task = tasks.back();
+    tasks.pop_back();
+    Eigen::AlignedBox3d box, centres;
+    for (int i = task.begin; i < task.end; ++i) {
+      const auto k = static_cast<std::size_t>(t.order[static_cast<std::size_t>(i)]);
+      box.extend(t.a[k]).extend(t.b[k]).extend(t.c[k]);
+      centres.extend(centre[k]);
+    }
+    t.nodes[static_cast<std::size_t>(task.node)].box = box;
+    t.nodes[static_cast<std::size_t>(task.node)].begin = task.begin;
+    t.nodes[static_cast<std::size_t>(task.node)].end = task.end;
+    if (task.end - task.begin <= kLeafSize) continue;
+    Eigen::Index axis = 0;
+    centres.sizes().maxCoeff(&axis);
+    const int mid = (task.begin + task.end) / 2;
+    std::nth_element(t.order.begin() + task.begin, t.order.begin() + mid, t.order.begin() + task.end, [&](int x, int y) {
+      const double cx = centre[static_cast<std::size_t>(x)][axis], cy = centre[static_cast<std::size_t>(y)][axis];
+      return cx < cy || (cx == cy && x < y);
+    });
+    const int left = static_cast<int>(t.nodes.size());
+    t.nodes.push_back(TriangleNode());
+    t.nodes.push_back(TriangleNode());
+    t.nodes[static_cast<std::size_t>(task.node)].left = left;
+    t.nodes[static_cast<std::size_t>(task.node)].right = left + 1;
+    tasks.push_back({left, task.begin, mid});
+    tasks.push_back({left + 1, mid, task.end});
+  }
+}
+
 }  // namespace
 
 SurfaceTriangles surface_triangles(const SegmentAbstraction& segment, const Surface& surface,
@@ -66,13 +115,11 @@ SurfaceTriangles surface_triangles(const SegmentAbstraction& segment, const Surf
     t.a.push_back(corner[0]);
     t.b.push_back(corner[1]);
     t.c.push_back(corner[2]);
-    const Eigen::Vector3d centre = (corner[0] + corner[1] + corner[2]) / 3.0;
-    t.centre.push_back(centre);
-    t.radius.push_back(std::max({(corner[0] - centre).norm(), (corner[1] - centre).norm(), (corner[2] - centre).norm()}));
     const double area = 0.5 * (corner[1] - corner[0]).cross(corner[2] - corner[0]).norm();
     t.area.push_back(area);
     t.total_area += area;
   }
+  build_hierarchy(t);
   return t;
 }
 
@@ -99,14 +146,29 @@ std::vector<Eigen::Vector3d> sample_triangles(const SurfaceTriangles& triangles,
 }
 
 double distance_to_triangles(const Eigen::Vector3d& p, const SurfaceTriangles& triangles) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < triangles.a.size(); ++i) {
-    // A triangle whose bounding sphere is farther than the best so far cannot be closer.
-    if ((p - triangles.centre[i]).norm() - triangles.radius[i] >= best) continue;
-    const double d = (p - closest_point_on_triangle(p, triangles.a[i], triangles.b[i], triangles.c[i])).norm();
-    best = std::min(best, d);
+  double best2 = std::numeric_limits<double>::infinity();
+  if (triangles.nodes.empty()) return best2;
+  // Branch and bound: a box farther than the best distance so far cannot hold a closer point;
+  // the nearer child is searched first so that the bound tightens early.
+  std::vector<int> stack = {0};
+  while (!stack.empty()) {
+    const TriangleNode& node = triangles.nodes[static_cast<std::size_t>(stack.back())];
+    stack.pop_back();
+    if (node.box.squaredExteriorDistance(p) >= best2) continue;
+    if (node.left < 0) {
+      for (int i = node.begin; i < node.end; ++i) {
+        const auto k = static_cast<std::size_t>(triangles.order[static_cast<std::size_t>(i)]);
+        best2 = std::min(best2, (p - closest_point_on_triangle(p, triangles.a[k], triangles.b[k], triangles.c[k])).squaredNorm());
+      }
+      continue;
+    }
+    const TriangleNode& l = triangles.nodes[static_cast<std::size_t>(node.left)];
+    const TriangleNode& r = triangles.nodes[static_cast<std::size_t>(node.right)];
+    const bool left_first = l.box.squaredExteriorDistance(p) <= r.box.squaredExteriorDistance(p);
+    stack.push_back(left_first ? node.right : node.left);
+    stack.push_back(left_first ? node.left : node.right);
   }
-  return best;
+  return std::sqrt(best2);
 }
 
 std::uint64_t mix_seed(std::uint64_t x) {

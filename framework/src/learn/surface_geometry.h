@@ -5,19 +5,27 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "cohandle/model/abstraction.h"
 
 namespace cohandle::learn_internal {
 
-/// The triangles of a surface, three corners each, with per-triangle bounding spheres for the
-/// distance queries.
+/// A node of the bounding-box hierarchy over a surface's triangles.
+struct TriangleNode {
+  Eigen::AlignedBox3d box;
+  int left = -1, right = -1;  ///< children, -1 for a leaf
+  int begin = 0, end = 0;     ///< a leaf's range in SurfaceTriangles::order
+};
+
+/// The triangles of a surface, three corners each, with a bounding-box hierarchy for the
+/// closest-point queries (node 0 is the root).
 struct SurfaceTriangles {
   std::vector<Eigen::Vector3d> a, b, c;
-  std::vector<Eigen::Vector3d> centre;
-  std::vector<double> radius;
   std::vector<double> area;
   double total_area = 0.0;
+  std::vector<TriangleNode> nodes;
+  std::vector<int> order;  ///< triangle indices, grouped by leaf
 };
 
 /// The triangles of `surface` (its `faces` into `segment.volume`), each corner mapped by
