@@ -3,6 +3,7 @@
 // Exit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error.
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -12,6 +13,8 @@
 
 #include "cohandle/error.h"
 #include "cohandle/generate/generator.h"
+#include "cohandle/learn/handle_report.h"
+#include "cohandle/model/handle_model.h"
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/pipeline/run_pipeline.h"
 #include "cohandle/params/resolve_params.h"
@@ -36,6 +39,7 @@ struct Settings {
   int threads = 0;
   bool quiet = false;
   cohandle::GenerateOptions generate;
+  int top = 10;
 };
 
 std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
@@ -117,6 +121,29 @@ int generate(const Settings& s) {
   return kExitOk;
 }
 
+int inspect_handles(const Settings& s) {
+  const std::string file = (std::filesystem::path(s.name) / "handles.json").string();
+  std::ifstream in(file);
+  if (!in) {
+    throw cohandle::InputError("no handles.json here; give the output folder of a run whose pipeline has a cluster "
+                               "stage (the learn step writes handles.json)", {file});
+  }
+  nlohmann::json j;
+  cohandle::HandleModel model;
+  try {
+    in >> j;
+    model = j.get<cohandle::HandleModel>();
+  } catch (const nlohmann::json::exception& e) {
+    throw cohandle::InputError(std::string("not a handle model: ") + e.what(), {file});
+  }
+  if (s.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << cohandle::format_handle_summary(model, s.top);
+  }
+  return kExitOk;
+}
+
 int schema(const Settings& s) {
   auto host = make_host(s);
   std::cout << cohandle::pipeline_json_schema(*host).dump(2) << "\n";
@@ -170,6 +197,14 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("--threads", s.generate.threads, "worker threads (default: all cores)");
   generate_cmd->add_option("--out", s.out, "output folder (must not exist or be empty)")->required();
 
+  CLI::App* inspect_handles_cmd =
+      app.add_subcommand("inspect-handles", "summarise the handle model a run learned (its handles.json)");
+  inspect_handles_cmd->add_option("RUN_DIR", s.name, "output folder of a run")->required();
+  inspect_handles_cmd->add_option("--top", s.top, "how many of the strongest conditionals to list")
+      ->default_val(10)
+      ->check(CLI::Range(0, 100000));
+  inspect_handles_cmd->add_flag("--json", s.json, "print handles.json itself");
+
   CLI::App* schema_cmd = app.add_subcommand("schema", "print the JSON Schema of pipeline files, with every plugin's parameters");
 
   try {
@@ -191,6 +226,7 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return run(s);
     if (generate_cmd->parsed()) return generate(s);
     if (schema_cmd->parsed()) return schema(s);
+    if (inspect_handles_cmd->parsed()) return inspect_handles(s);
     std::cout << app.help();
     return kExitOk;
   } catch (const cohandle::InputError& e) {

@@ -220,3 +220,48 @@ TEST(Cli, broken_libraries_are_listed_and_do_not_stop_the_command) {
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_TRUE(fs::exists(dir / "out/results.json"));
 }
+
+TEST(Cli, full_analysis_writes_handle_model_and_abstractions) {
+  TempDir dir;
+  write_file(dir / "p.yaml",
+             "version: 1\ncollection: { generate: cars, count: 6, seed: 2 }\n"
+             "stages:\n  segment: { plugin: given-labels }\n  abstract: { plugin: primitive-fit }\n"
+             "  cluster: { plugin: constrained-mean-shift }\noutput: { segments: false }\n");
+  auto r = run_cohandle("run '" + (dir / "p.yaml") + "' --quiet --out '" + (dir / "out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json results = nlohmann::json::parse(read_file(dir / "out/results.json"));
+  for (const char* key : {"abstract.surfaces", "cluster.clusters", "cluster.accuracy", "cluster.ari", "cluster.seconds",
+                          "learn.handles"}) {
+    EXPECT_TRUE(results["metrics"].contains(key)) << key;
+  }
+  std::string handles = read_file(dir / "out/handles.json");
+  nlohmann::json model = nlohmann::json::parse(handles);
+  EXPECT_FALSE(model["handles"].empty());
+  EXPECT_EQ(handles.find("null"), std::string::npos);
+  EXPECT_EQ(handles.find("nan"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out/abstractions/car-00.obj"));
+  EXPECT_TRUE(fs::exists(dir / "out/co-constrained/car-05.obj"));
+  // The resolved pipeline carries the core steps' options.
+  EXPECT_NE(read_file(dir / "out/resolved.yaml").find("distance_factor"), std::string::npos);
+  auto summary = run_cohandle("inspect-handles '" + (dir / "out") + "'");
+  EXPECT_EQ(summary.exit_code, 0) << summary.err;
+  EXPECT_NE(summary.out.find("Strongest conditionals"), std::string::npos) << summary.out;
+  EXPECT_NE(summary.out.find("cylinder"), std::string::npos) << "wheels are cylinders: " << summary.out;
+  auto missing = run_cohandle("inspect-handles '" + dir.path().string() + "'");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("handles.json"), std::string::npos);
+}
+
+TEST(Cli, stages_need_their_predecessors) {
+  TempDir dir;
+  write_file(dir / "p.yaml",
+             "version: 1\ncollection: { generate: cars, count: 2 }\n"
+             "stages:\n  segment: { plugin: given-labels }\n  cluster: { plugin: constrained-mean-shift }\n"
+             "  learn: { translation_sd: 0.1 }\n");
+  auto r = run_cohandle("validate '" + (dir / "p.yaml") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("stages.cluster: needs the 'abstract' stage"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stages.learn.translation_sd: unknown parameter (did you mean 'translation_std'?)"),
+            std::string::npos)
+      << r.err;
+}

@@ -4,6 +4,8 @@
 #include <sstream>
 
 #include "cohandle/generate/generator.h"
+#include "cohandle/learn/learn_handles.h"
+#include "cohandle/learn/seed_clusters.h"
 #include "cohandle/params/resolve_params.h"
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
@@ -199,8 +201,15 @@ class Validator {
                         StageKind::Deform}) {
       kinds.push_back(to_string(k));
     }
+    kinds.push_back("seeds");
+    kinds.push_back("learn");
     for (const auto& [key, value] : s.items()) {
       std::string path = "stages." + key;
+      if (key == "seeds" || key == "learn") {
+        nlohmann::json resolved = core_options(value, path, key == "seeds" ? seed_options_schema() : learn_options_schema());
+        (key == "seeds" ? seeds_ : learn_) = resolved;
+        continue;
+      }
       auto kind = stage_kind_from_string(key);
       if (!kind) {
         tree_.error(path, "unknown stage" + did_you_mean(key, kinds) + "; stages: " + join(kinds), true);
@@ -251,7 +260,40 @@ class Validator {
       tree_.error("stages", "missing the 'segment' stage, which every pipeline starts with; add "
                             "'segment: { plugin: given-labels }'");
     }
+    // Each stage consumes the product of the one before it.
+    const std::vector<std::pair<std::string, std::string>> needs = {
+        {"cluster", "abstract"}, {"seeds", "cluster"}, {"learn", "cluster"}, {"propagate", "cluster"}, {"deform", "propagate"}};
+    for (const auto& [stage, needed] : needs) {
+      if (s.contains(stage) && !s.contains(needed)) {
+        tree_.error("stages." + stage, "needs the '" + needed + "' stage, whose result it works on; add stages." + needed, true);
+      }
+    }
     return result;
+  }
+
+  // Core steps take their options directly: `learn: { translation_std: 0.05 }`.
+  nlohmann::json core_options(const nlohmann::json& value, const std::string& path, const ParamSchema& schema) {
+    std::vector<ParamIssue> issues;
+    nlohmann::json resolved = resolve_params(schema, value, &issues);
+    for (const ParamIssue& issue : issues) {
+      bool at_key = issue.message.rfind("unknown parameter", 0) == 0;
+      std::size_t bracket = issue.key.find('[');
+      std::string key_path = issue.key.empty() ? path
+                                               : detail::join_key(path, issue.key.substr(0, bracket)) +
+                                                     (bracket == std::string::npos ? "" : issue.key.substr(bracket));
+      tree_.error(key_path, issue.message, at_key);
+    }
+    return resolved;
+  }
+
+ public:
+  nlohmann::json seeds_ = resolve_defaults(seed_options_schema());
+  nlohmann::json learn_ = resolve_defaults(learn_options_schema());
+
+ private:
+  static nlohmann::json resolve_defaults(const ParamSchema& schema) {
+    std::vector<ParamIssue> ignored;
+    return resolve_params(schema, nullptr, &ignored);
   }
 
   void tasks(const nlohmann::json& t) {
@@ -302,6 +344,25 @@ class Validator {
 
 }  // namespace
 
+const StageSpec* Pipeline::stage(StageKind kind) const {
+  for (const StageSpec& s : stages) {
+    if (s.kind == kind) return &s;
+  }
+  return nullptr;
+}
+
+ParamSchema seed_options_schema() {
+  SeedOptions defaults;
+  ParamSchema schema;
+  schema.add_double("distance_factor", defaults.distance_factor,
+                    "YK14 Eq. 1 rule: surfaces join a seed when D_IJ <= factor * sqrt(2 Area(I) + 2 Area(J))", 1e-6, 10.0);
+  schema.add_int("samples_per_surface", defaults.samples_per_surface, "points sampled on each surface for D_IJ", 8,
+                 100000, "points");
+  schema.add_int("curvature_bins", defaults.curvature_bins, "bins of the normal-curvature histogram (YK14: 16)", 3, 256,
+                 "bins");
+  return schema;
+}
+
 Pipeline load_pipeline(const std::string& file, const std::vector<std::string>& overrides, const PluginHost& host) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError("cannot read the pipeline file (does it exist?)", {file});
@@ -312,6 +373,8 @@ Pipeline load_pipeline(const std::string& file, const std::vector<std::string>& 
   for (const std::string& o : overrides) tree.apply_override(o);
   Validator validator(tree, host, file);
   Pipeline pipeline = validator.run();
+  pipeline.seeds = validator.seeds_;
+  pipeline.learn = validator.learn_;
   if (!tree.diagnostics().empty()) throw PipelineError(tree.diagnostics());
   return pipeline;
 }
@@ -328,6 +391,10 @@ nlohmann::json to_json(const Pipeline& p) {
   }
   nlohmann::json stages = nlohmann::json::object();
   for (const StageSpec& s : p.stages) stages[to_string(s.kind)] = {{"plugin", s.plugin}, {"params", s.params}};
+  if (p.stage(StageKind::Cluster) != nullptr) {
+    stages["seeds"] = p.seeds;
+    stages["learn"] = p.learn;
+  }
   return nlohmann::json{{"version", p.version},
                         {"name", p.name},
                         {"seed", p.seed},

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cohandle/generate/generator.h"
+#include "cohandle/learn/learn_handles.h"
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/version.h"
@@ -114,6 +115,8 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
     if (variants.empty()) continue;
     stages[to_string(kind)] = {{"oneOf", variants}};
   }
+  stages["seeds"] = param_schema_to_json_schema(seed_options_schema());
+  stages["learn"] = param_schema_to_json_schema(learn_options_schema());
   nlohmann::json generate = {
       {"type", "object"},
       {"properties",

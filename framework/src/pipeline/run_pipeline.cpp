@@ -1,6 +1,7 @@
 #include "cohandle/pipeline/run_pipeline.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -10,10 +11,17 @@
 #include <csignal>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
+
 #include "cohandle/core/parallel.h"
 #include "cohandle/core/progress.h"
 #include "cohandle/io/mesh_io.h"
 #include "cohandle/plugin/plugin_host.h"
+#include "cohandle/learn/cluster_metrics.h"
+#include "cohandle/learn/learn_handles.h"
+#include "cohandle/learn/seed_clusters.h"
+#include "cohandle/stages/abstractor.h"
+#include "cohandle/stages/clusterer.h"
 #include "cohandle/stages/segmenter.h"
 #include "cohandle/version.h"
 
@@ -153,6 +161,259 @@ void remove_stale_work_dirs(const fs::path& final_dir) {
   }
 }
 
+
+// What the stages of one run share.
+struct RunState {
+  const Pipeline& pipeline;
+  PluginHost& host;
+  Collection& collection;
+  int threads;
+  bool quiet;
+  nlohmann::json& metrics;
+  nlohmann::json& stage_results;
+  fs::path work_dir;
+  std::vector<std::string> products;
+};
+
+StageContext make_context(const RunState& state, Progress& progress) {
+  StageContext context;
+  context.threads = state.threads;
+  context.seed = state.pipeline.seed;
+  context.progress = [&progress](std::size_t done, std::size_t total) { progress.update(done, total); };
+  return context;
+}
+
+template <class Interface>
+std::shared_ptr<Interface> create_stage(RunState& state, const StageSpec& spec, std::string* plugin_name) {
+  const PluginInfo* plugin = state.host.find_plugin(spec.kind, spec.plugin);
+  *plugin_name = plugin ? plugin->name : spec.plugin;
+  auto stage = std::dynamic_pointer_cast<Interface>(state.host.create(spec.kind, spec.plugin, spec.params));
+  if (!stage) throw PluginError(*plugin_name, spec.plugin, "the created object is not a " + to_string(spec.kind) + " stage");
+  return stage;
+}
+
+void record_stage(RunState& state, const StageSpec& spec, Clock::time_point start) {
+  state.stage_results.push_back({{"stage", to_string(spec.kind)}, {"plugin", spec.plugin}, {"seconds", seconds_since(start)}});
+}
+
+// An abstraction from a plugin is checked before the core reads it.
+void check_abstraction(const Abstraction& a, const Shape& shape, std::size_t segment_count, const std::string& plugin) {
+  auto fail = [&](const std::string& why) {
+    throw PluginError(plugin, "abstract", "returned a malformed abstraction of shape '" + shape.id + "': " + why);
+  };
+  if (a.shape_id != shape.id) fail("shape id '" + a.shape_id + "'");
+  const auto faces = static_cast<int>(shape.mesh.F.rows());
+  for (const SegmentAbstraction& s : a.segments) {
+    if (s.segment < 0 || static_cast<std::size_t>(s.segment) >= segment_count) fail("segment index " + std::to_string(s.segment));
+    const auto volume_faces = static_cast<int>(s.volume.F.rows());
+    if (volume_faces == 0) fail("empty volume for segment " + std::to_string(s.segment));
+    for (Eigen::Index i = 0; i < s.volume.F.size(); ++i) {
+      if (s.volume.F.data()[i] < 0 || s.volume.F.data()[i] >= s.volume.V.rows()) fail("volume index out of range");
+    }
+    if (!s.volume.V.allFinite()) fail("non-finite volume vertex");
+    for (const Surface& surface : s.surfaces) {
+      for (int f : surface.faces) {
+        if (f < 0 || f >= volume_faces) fail("surface '" + surface.name + "' has volume face " + std::to_string(f));
+      }
+      for (int f : surface.support_faces) {
+        if (f < 0 || f >= faces) fail("surface '" + surface.name + "' has support face " + std::to_string(f));
+      }
+      if (!std::isfinite(surface.area) || !surface.normal.allFinite() || !surface.centroid.allFinite()) {
+        fail("surface '" + surface.name + "' has non-finite values");
+      }
+    }
+  }
+}
+
+// The volumes of one shape as one mesh, a group per surface, in the file's coordinates.
+Mesh abstraction_mesh(const Abstraction& a, const Shape& shape) {
+  Mesh out;
+  Eigen::Index vertices = 0, faces = 0;
+  for (const auto& s : a.segments) {
+    vertices += s.volume.V.rows();
+    faces += s.volume.F.rows();
+  }
+  out.V.resize(vertices, 3);
+  out.F.resize(faces, 3);
+  out.labels.reserve(static_cast<std::size_t>(faces));
+  Eigen::Index v0 = 0, f0 = 0;
+  for (const auto& s : a.segments) {
+    std::vector<std::string> face_name(static_cast<std::size_t>(s.volume.F.rows()), "segment-" + std::to_string(s.segment));
+    for (const Surface& surface : s.surfaces) {
+      for (int f : surface.faces) face_name[static_cast<std::size_t>(f)] = surface.name;
+    }
+    out.V.middleRows(v0, s.volume.V.rows()) = to_original(s.volume.V, shape.frame);
+    for (Eigen::Index f = 0; f < s.volume.F.rows(); ++f) {
+      out.F.row(f0 + f) = s.volume.F.row(f).array() + static_cast<int>(v0);
+      out.labels.push_back(face_name[static_cast<std::size_t>(f)]);
+    }
+    v0 += s.volume.V.rows();
+    f0 += s.volume.F.rows();
+  }
+  return out;
+}
+
+void write_abstractions(const RunState& state, const std::vector<Abstraction>& abstractions, const std::string& folder) {
+  fs::create_directories(state.work_dir / folder);
+  parallel_for(abstractions.size(), state.threads, [&](std::size_t i) {
+    const Shape& shape = state.collection.shapes[i];
+    write_mesh((state.work_dir / folder / (shape.id + "." + state.pipeline.output.format)).string(),
+               abstraction_mesh(abstractions[i], shape));
+  });
+}
+
+// The generator's surface id of each clustered surface: the most common truth id among the
+// original faces it accounts for, weighted by face area; -1 without support faces.
+std::vector<int> surface_truth(const Collection& c, const std::vector<Abstraction>& abstractions,
+                               const std::vector<SurfaceRef>& refs) {
+  std::vector<int> truth(refs.size(), -1);
+  for (std::size_t k = 0; k < refs.size(); ++k) {
+    const SurfaceRef& r = refs[k];
+    const Shape& shape = c.shapes[static_cast<std::size_t>(r.shape)];
+    const auto& face_surface = c.truth->models[static_cast<std::size_t>(r.shape)].face_surface;
+    const Surface& s = abstractions[static_cast<std::size_t>(r.shape)]
+                           .segments[static_cast<std::size_t>(r.segment)]
+                           .surfaces[static_cast<std::size_t>(r.surface)];
+    std::map<int, double> weight;
+    for (int f : s.support_faces) {
+      Eigen::Vector3d a = shape.mesh.V.row(shape.mesh.F(f, 0)), b = shape.mesh.V.row(shape.mesh.F(f, 1)),
+                      d = shape.mesh.V.row(shape.mesh.F(f, 2));
+      weight[face_surface[static_cast<std::size_t>(f)]] += 0.5 * (b - a).cross(d - a).norm();
+    }
+    double best = -1;
+    for (const auto& [id, w] : weight) {
+      if (w > best) {
+        best = w;
+        truth[k] = id;
+      }
+    }
+  }
+  return truth;
+}
+
+void run_stages(RunState& state) {
+  const Pipeline& p = state.pipeline;
+  Collection& collection = state.collection;
+  const std::size_t n = collection.shapes.size();
+
+  // segment
+  const StageSpec* seg_spec = p.stage(StageKind::Segment);
+  std::string plugin_name;
+  auto start = Clock::now();
+  auto segmenter = create_stage<Segmenter>(state, *seg_spec, &plugin_name);
+  Segmentation segmentation;
+  {
+    Progress progress("segment", n, state.quiet);
+    StageContext context = make_context(state, progress);
+    segmentation = call_stage(plugin_name, seg_spec->plugin, [&] { return segmenter->segment(collection, context); });
+  }
+  check_segmentation(segmentation, collection, plugin_name);
+  record_stage(state, *seg_spec, start);
+  segmentation_metrics(collection, segmentation, state.metrics);
+  write_text(state.work_dir / "segmentation.json", nlohmann::json(segmentation).dump(1) + "\n");
+  state.products.push_back("segmentation.json");
+  if (p.output.segments) {
+    write_segments(collection, segmentation, state.work_dir / "segments", p.output.format, state.threads, state.quiet);
+    state.products.push_back("segments/");
+  }
+
+  // abstract: one shape at a time, in parallel
+  const StageSpec* abs_spec = p.stage(StageKind::Abstract);
+  if (abs_spec == nullptr) return;
+  start = Clock::now();
+  auto abstractor = create_stage<Abstractor>(state, *abs_spec, &plugin_name);
+  std::vector<Abstraction> abstractions(n);
+  {
+    Progress progress("abstract", n, state.quiet);
+    StageContext context;
+    context.threads = 1;  // the host already runs shapes in parallel
+    context.seed = p.seed;
+    parallel_for(n, state.threads, [&](std::size_t i) {
+      abstractions[i] = call_stage(plugin_name, abs_spec->plugin, [&] {
+        return abstractor->abstract(collection.shapes[i], segmentation.shapes[i], segmentation.segment_names, context);
+      });
+      check_abstraction(abstractions[i], collection.shapes[i], segmentation.segment_names.size(), plugin_name);
+      progress.advance();
+    });
+  }
+  record_stage(state, *abs_spec, start);
+  std::size_t segments = 0, surfaces = 0;
+  double coverage = 0, min_coverage = 1;
+  for (const Abstraction& a : abstractions) {
+    for (const auto& s : a.segments) {
+      ++segments;
+      surfaces += s.surfaces.size();
+      coverage += s.coverage;
+      min_coverage = std::min(min_coverage, s.coverage);
+    }
+  }
+  state.metrics["abstract.segments"] = segments;
+  state.metrics["abstract.surfaces"] = surfaces;
+  state.metrics["abstract.coverage.mean"] = segments == 0 ? 0.0 : coverage / static_cast<double>(segments);
+  state.metrics["abstract.coverage.min"] = segments == 0 ? 0.0 : min_coverage;
+  write_abstractions(state, abstractions, "abstractions");
+  state.products.push_back("abstractions/");
+
+  // cluster: seeds and features (core), then the plugin
+  const StageSpec* clu_spec = p.stage(StageKind::Cluster);
+  if (clu_spec == nullptr) return;
+  start = Clock::now();
+  SeedOptions seed_options;
+  seed_options.distance_factor = p.seeds.at("distance_factor").get<double>();
+  seed_options.samples_per_surface = p.seeds.at("samples_per_surface").get<int>();
+  seed_options.curvature_bins = p.seeds.at("curvature_bins").get<int>();
+  ClusteringInput input = prepare_clustering(collection, segmentation, abstractions, seed_options, state.threads);
+  auto clusterer = create_stage<Clusterer>(state, *clu_spec, &plugin_name);
+  Clustering clustering;
+  {
+    Progress progress("cluster", input.surfaces.size(), state.quiet);
+    StageContext context = make_context(state, progress);
+    clustering = call_stage(plugin_name, clu_spec->plugin, [&] { return clusterer->cluster(input, context); });
+  }
+  if (clustering.cluster.size() != input.surfaces.size()) {
+    throw PluginError(plugin_name, clu_spec->plugin, "returned " + std::to_string(clustering.cluster.size()) +
+                                                         " cluster ids for " + std::to_string(input.surfaces.size()) + " surfaces");
+  }
+  for (int c : clustering.cluster) {
+    if (c < 0 || c >= clustering.cluster_count) {
+      throw PluginError(plugin_name, clu_spec->plugin, "returned cluster id " + std::to_string(c) + " outside [0, " +
+                                                           std::to_string(clustering.cluster_count) + ")");
+    }
+  }
+  clustering.surfaces = input.surfaces;
+  const double cluster_seconds = seconds_since(start);
+  record_stage(state, *clu_spec, start);
+  state.metrics["cluster.seeds"] = input.seed_count;
+  state.metrics["cluster.clusters"] = clustering.cluster_count;
+  state.metrics["cluster.surfaces"] = input.surfaces.size();
+  state.metrics["cluster.seconds"] = cluster_seconds;
+  if (collection.truth) {
+    std::vector<int> truth = surface_truth(collection, abstractions, input.surfaces);
+    std::vector<int> predicted_known, truth_known;
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      if (truth[k] < 0) continue;
+      predicted_known.push_back(clustering.cluster[k]);
+      truth_known.push_back(truth[k]);
+    }
+    state.metrics["cluster.accuracy"] = clustering_accuracy(predicted_known, truth_known);
+    state.metrics["cluster.ari"] = adjusted_rand_index(predicted_known, truth_known);
+  }
+  write_text(state.work_dir / "clustering.json", nlohmann::json(clustering).dump(1) + "\n");
+  state.products.push_back("clustering.json");
+
+  // learn (core)
+  start = Clock::now();
+  LearnOptions learn_options = learn_options_from_json(p.learn);
+  LearnResult learned = learn_handle_model(collection, segmentation, abstractions, clustering, learn_options, state.threads);
+  state.stage_results.push_back({{"stage", "learn"}, {"plugin", "core"}, {"seconds", seconds_since(start)}});
+  state.metrics["learn.handles"] = learned.model.handles.size();
+  state.metrics["learn.conditionals"] = learned.model.conditionals.size();
+  write_text(state.work_dir / "handles.json", nlohmann::json(learned.model).dump(1) + "\n");
+  state.products.push_back("handles.json");
+  write_abstractions(state, learned.co_constrained, "co-constrained");
+  state.products.push_back("co-constrained/");
+}
+
 }  // namespace
 
 RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOptions& options) {
@@ -185,40 +446,9 @@ RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOpt
                              {"plugin", pipeline.collection.generate.empty() ? "folder" : "generate"},
                              {"seconds", seconds_since(t0)}});
 
-    std::optional<Segmentation> segmentation;
-    for (const StageSpec& spec : pipeline.stages) {
-      const PluginInfo* plugin = host.find_plugin(spec.kind, spec.plugin);
-      const std::string plugin_name = plugin ? plugin->name : spec.plugin;
-      auto start = Clock::now();
-      if (spec.kind != StageKind::Segment) {
-        throw InputError("stage '" + to_string(spec.kind) + "' cannot run in this version of cohandle, which runs "
-                         "only the segment stage");
-      }
-      std::shared_ptr<Stage> stage = host.create(spec.kind, spec.plugin, spec.params);
-      auto segmenter = std::dynamic_pointer_cast<Segmenter>(stage);
-      if (!segmenter) throw PluginError(plugin_name, spec.plugin, "the created object is not a Segmenter");
-      Progress progress("segment", collection.shapes.size(), options.quiet);
-      StageContext context;
-      context.threads = threads;
-      context.seed = pipeline.seed;
-      context.progress = [&progress](std::size_t done, std::size_t total) { progress.update(done, total); };
-      Segmentation result = call_stage(plugin_name, spec.plugin, [&] { return segmenter->segment(collection, context); });
-      progress.finish();
-      check_segmentation(result, collection, plugin_name);
-      segmentation = std::move(result);
-      stage_results.push_back({{"stage", to_string(spec.kind)}, {"plugin", spec.plugin}, {"seconds", seconds_since(start)}});
-    }
-
-    std::vector<std::string> products;
-    if (segmentation) {
-      segmentation_metrics(collection, *segmentation, metrics);
-      write_text(work_dir / "segmentation.json", nlohmann::json(*segmentation).dump(1) + "\n");
-      products.push_back("segmentation.json");
-      if (pipeline.output.segments) {
-        write_segments(collection, *segmentation, work_dir / "segments", pipeline.output.format, threads, options.quiet);
-        products.push_back("segments/");
-      }
-    }
+    RunState state{pipeline, host, collection, threads, options.quiet, metrics, stage_results, work_dir, {}};
+    run_stages(state);
+    std::vector<std::string>& products = state.products;
 
     nlohmann::json results = {{"cohandle_version", version()},
                               {"pipeline", pipeline.name},

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cohandle/params/param_schema.h"
 #include "cohandle/pipeline/diagnostics.h"
 #include "cohandle/stages/stage.h"
 
@@ -44,8 +45,13 @@ struct Pipeline {
   std::string name;
   unsigned long long seed = 1;
   CollectionSpec collection;
-  std::vector<StageSpec> stages;  ///< in run order
+  std::vector<StageSpec> stages;  ///< plugin stages, in run order
+  nlohmann::json seeds;  ///< SeedOptions keys (stages.seeds), every default filled in; used when a cluster stage runs
+  nlohmann::json learn;  ///< LearnOptions keys (stages.learn), every default filled in; used when a cluster stage runs
   OutputSpec output;
+
+  /// The plugin stage of `kind`, or nullptr.
+  COHANDLE_EXPORT const StageSpec* stage(StageKind kind) const;
 };
 
 /// `overrides` are "key.path=value" strings (value in YAML syntax). Throws PipelineError (an
@@ -57,6 +63,9 @@ COHANDLE_EXPORT Pipeline load_pipeline(const std::string& file, const std::vecto
 COHANDLE_EXPORT nlohmann::json to_json(const Pipeline& pipeline);
 /// The same, as YAML text.
 COHANDLE_EXPORT std::string to_yaml(const Pipeline& pipeline);
+
+/// The parameters of the core `stages.seeds` step (YK14 §4.2 seed clusters and features).
+COHANDLE_EXPORT ParamSchema seed_options_schema();
 
 /// The JSON Schema (draft-07) of pipeline files, including every installed plugin's parameters.
 COHANDLE_EXPORT nlohmann::json pipeline_json_schema(const PluginHost& host);
