@@ -1,0 +1,158 @@
+#include "cohandle/cluster/hs19_mean_shift.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "cohandle/cluster/clustering_from_labels.h"
+#include "cohandle/core/parallel.h"
+
+namespace cohandle {
+
+namespace {
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[static_cast<std::size_t>(x)] != x) {
+    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    x = parent[static_cast<std::size_t>(x)];
+  }
+  return x;
+}
+
+}  // namespace
+
+bool Hs19MeanShiftOptions::is_valid(std::string* why) const {
+  auto fail = [why](const std::string& text) {
+    if (why) *why = text;
+    return false;
+  };
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(bandwidth)) return fail("bandwidth = " + number(bandwidth) + " must be finite and > 0");
+  if (!positive(neighbourhood_radius)) {
+    return fail("neighbourhood_radius = " + number(neighbourhood_radius) + " must be finite and > 0");
+  }
+  if (max_iterations < 1) return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
+  if (!positive(tolerance)) return fail("tolerance = " + number(tolerance) + " must be finite and > 0");
+  if (!positive(merge_radius)) return fail("merge_radius = " + number(merge_radius) + " must be finite and > 0");
+  return true;
+}
+
+MeanShiftResult hs19_mean_shift(const Eigen::MatrixXd& X, const std::vector<int>& group,
+                                const Hs19MeanShiftOptions& options, int threads) {
+  std::string why;
+  if (!options.is_valid(&why)) throw std::invalid_argument("HS19 mean shift: " + why);
+  if (group.size() != static_cast<std::size_t>(X.rows())) {
+    throw std::invalid_argument("HS19 mean shift: " + std::to_string(group.size()) + " group ids for " +
+                                std::to_string(X.rows()) + " points");
+  }
+  MeanShiftResult result;
+  const Eigen::Index n = X.rows();
+  if (n == 0) {
+    result.modes = Eigen::MatrixXd(0, X.cols());
+    result.end_points = Eigen::MatrixXd(0, X.cols());
+    return result;
+  }
+  const double h = options.bandwidth;
+  const double r2 = options.neighbourhood_radius * options.neighbourhood_radius;
+  // log K(d) as a function of the squared distance.
+  auto log_kernel = [&](double d2) {
+    return options.kernel == Hs19Kernel::Exponential ? -std::sqrt(d2) / h : -d2 / (h * h);
+  };
+
+  std::map<int, int> group_index;
+  std::vector<int> group_of(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    group_of[static_cast<std::size_t>(i)] =
+        group_index.emplace(group[static_cast<std::size_t>(i)], static_cast<int>(group_index.size())).first->second;
+  }
+
+  Eigen::MatrixXd end(n, X.cols());
+  std::vector<int> iterations(static_cast<std::size_t>(n), 0);
+  std::vector<char> converged(static_cast<std::size_t>(n), 0);
+  parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t start) {
+    Eigen::VectorXd x = X.row(static_cast<Eigen::Index>(start)).transpose();
+    std::vector<char> touched(group_index.size());
+    std::vector<double> d2(static_cast<std::size_t>(n));
+    for (int it = 1; it <= options.max_iterations; ++it) {
+      std::fill(touched.begin(), touched.end(), 0);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        d2[static_cast<std::size_t>(j)] = (X.row(j).transpose() - x).squaredNorm();
+        if (d2[static_cast<std::size_t>(j)] <= r2) touched[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])] = 1;
+      }
+      iterations[start] = it;
+      // The largest log-kernel is subtracted so that far group members cannot underflow the
+      // denominator; the factor cancels in the ratio.
+      double top = -std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (touched[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])]) {
+          top = std::max(top, log_kernel(d2[static_cast<std::size_t>(j)]));
+        }
+      }
+      if (!std::isfinite(top)) {  // N(x) empty: x stays where it is
+        converged[start] = 1;
+        break;
+      }
+      Eigen::VectorXd numerator = Eigen::VectorXd::Zero(X.cols());
+      double denominator = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (!touched[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])]) continue;
+        const double w = std::exp(log_kernel(d2[static_cast<std::size_t>(j)]) - top);  // HS19 Eq. 4
+        numerator += w * X.row(j).transpose();
+        denominator += w;
+      }
+      const Eigen::VectorXd m = numerator / denominator;
+      const double step = (m - x).norm();
+      x = m;
+      if (step < options.tolerance) {
+        converged[start] = 1;
+        break;
+      }
+    }
+    end.row(static_cast<Eigen::Index>(start)) = x.transpose();
+  });
+
+  std::vector<int> parent(static_cast<std::size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (Eigen::Index a = 0; a < n; ++a) {
+    for (Eigen::Index b = a + 1; b < n; ++b) {
+      if ((end.row(a) - end.row(b)).norm() < options.merge_radius) {
+        const int ra = find_root(parent, static_cast<int>(a)), rb = find_root(parent, static_cast<int>(b));
+        if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+      }
+    }
+  }
+  std::vector<int> raw(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) raw[static_cast<std::size_t>(i)] = find_root(parent, static_cast<int>(i));
+  raw = merge_labels_by_group(raw, group);
+
+  std::map<int, int> compact;
+  result.label.resize(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    result.label[static_cast<std::size_t>(i)] =
+        compact.emplace(raw[static_cast<std::size_t>(i)], static_cast<int>(compact.size())).first->second;
+  }
+  result.cluster_count = static_cast<int>(compact.size());
+  result.modes = Eigen::MatrixXd::Zero(result.cluster_count, X.cols());
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(result.cluster_count);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    result.modes.row(result.label[static_cast<std::size_t>(i)]) += end.row(i);
+    count[result.label[static_cast<std::size_t>(i)]] += 1.0;
+  }
+  for (int k = 0; k < result.cluster_count; ++k) result.modes.row(k) /= count[k];
+  result.end_points = std::move(end);
+  result.max_iterations_used = *std::max_element(iterations.begin(), iterations.end());
+  result.converged = std::all_of(converged.begin(), converged.end(), [](char v) { return v != 0; });
+  return result;
+}
+
+}  // namespace cohandle
