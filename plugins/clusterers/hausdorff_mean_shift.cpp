@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "cohandle/cluster/clustering_from_labels.h"
 #include "cohandle/cluster/hausdorff_distance.h"
@@ -104,14 +105,21 @@ class HausdorffMeanShift : public cohandle::Clusterer {
     cohandle::parallel_for(n, context.threads, [&](std::size_t i) {
       points[i] = surface_points(*segment_of[i], *surface_of[i]);
       if (options_.align) align_to_unit_cube(*segment_of[i], points[i]);
-      features.row(static_cast<Eigen::Index>(i)) =
-          cohandle::hs19_surface_feature(segment_of[i]->volume, *surface_of[i], options_.curvature_bins).transpose();
     });
     for (std::size_t i = 0; i < n; ++i) {
       if (points[i].rows() == 0) {
         throw cohandle::InputError("hausdorff-mean-shift: surface '" + surface_of[i]->name + "' of shape " +
                                    std::to_string(input.surfaces[i].shape) + " has neither samples nor faces");
       }
+    }
+    try {
+      cohandle::parallel_for(n, context.threads, [&](std::size_t i) {
+        features.row(static_cast<Eigen::Index>(i)) =
+            cohandle::hs19_surface_feature(segment_of[i]->volume, *surface_of[i], options_.curvature_bins).transpose();
+      });
+    } catch (const std::invalid_argument& e) {
+      // A surface with faces of no area and no samples has no principal axes.
+      throw cohandle::InputError(std::string("hausdorff-mean-shift: ") + e.what());
     }
 
     // Cluster and sub-cluster ids unique across components; compacted at the end.

@@ -176,6 +176,18 @@ TEST(HausdorffMeanShift, rejects_inconsistent_input) {
   bad = cars().input;
   bad.abstractions = nullptr;
   EXPECT_THROW(stage->cluster(bad, StageContext()), InputError);
+  // A surface with neither samples nor faces cannot be compared.
+  std::vector<Abstraction> empty_surface = cars().abstractions;
+  Surface& s = empty_surface[0].segments[0].surfaces[0];
+  s.faces.clear();
+  s.samples.resize(0, 3);
+  bad = cars().input;
+  bad.abstractions = &empty_surface;
+  EXPECT_THROW(stage->cluster(bad, StageContext()), InputError);
+  // A face index outside the volume.
+  empty_surface = cars().abstractions;
+  empty_surface[0].segments[0].surfaces[0].faces.push_back(1 << 20);
+  EXPECT_THROW(stage->cluster(bad, StageContext()), InputError);
 }
 
 TEST(HausdorffMeanShift, describes_and_checks_its_parameters) {
