@@ -70,6 +70,29 @@ FamilyDefinition make_airplane_family() {
       {"engine_radius", "fuselage_radius", 0.45, 0.0, 0.06, "engines are sized to the fuselage"},
       {"engine_length", "engine_radius", 3.0, 0.5, 0.2, "nacelle fineness"},
   };
+  const std::vector<std::string> wings = {"wing-left", "wing-right"};
+  const std::vector<std::string> stabilizers = {"stabilizer-left", "stabilizer-right"};
+  const std::vector<std::string> engines(std::begin(kEngines), std::end(kEngines));
+  d.info.witnesses = {
+      witness("fuselage_length", {"fuselage"}, {"nose", "cabin", "tail"}, {Dof::Sz}, "fuselage pieces share its length"),
+      witness("fuselage_length", {"fuselage"}, {"nose", "tail", "tail-cap"}, {Dof::Tz},
+              "nose and tail sit at ±length/2"),
+      witness("fuselage_radius", {"fuselage"}, {"cabin"}, {Dof::R, Dof::Sx, Dof::Sy}, "the cabin tube's radius"),
+      witness("fuselage_radius", {"fuselage"}, {"nose", "tail"}, {Dof::Sx, Dof::Sy}, "nose and tail taper from it"),
+      witness("wing_span", wings, {"upper", "lower"}, {Dof::Sx, Dof::Tx}, "the wing spans half the span"),
+      witness("wing_span", wings, {"tip"}, {Dof::Tx, Dof::Ty}, "tips at ±span/2, raised by the dihedral"),
+      witness("wing_root_chord", wings, {"upper", "lower", "root"}, {Dof::Sz}, "chordwise extent"),
+      witness("stabilizer_span", stabilizers, {"upper", "lower"}, {Dof::Sx, Dof::Tx}, "half the stabiliser span"),
+      witness("stabilizer_span", stabilizers, {"tip"}, {Dof::Tx}, "tips at ±span/2"),
+      witness("stabilizer_root_chord", stabilizers, {"upper", "lower", "root"}, {Dof::Sz}, "chordwise extent"),
+      witness("fin_height", {"fin"}, {"left", "right"}, {Dof::Sy, Dof::Ty}, "the fin's height"),
+      witness("fin_height", {"fin"}, {"tip"}, {Dof::Ty}, "the tip sits at the fin height"),
+      witness("fin_root_chord", {"fin"}, {"left", "right", "root"}, {Dof::Sz}, "chordwise extent"),
+      witness("engine_radius", engines, {"nacelle"}, {Dof::R, Dof::Sx, Dof::Sy}, "nacelle radius"),
+      witness("engine_radius", engines, {"intake", "exhaust"}, {Dof::Sx, Dof::Sy}, "intake and exhaust discs"),
+      witness("engine_length", engines, {"nacelle"}, {Dof::L, Dof::Sz}, "nacelle length"),
+  };
+
   auto& S = d.surface_names;
   add_surfaces(S, "fuselage", {"nose", "cabin", "tail", "tail-cap"});
   for (const char* part : {"wing-left", "wing-right", "stabilizer-left", "stabilizer-right"}) {

@@ -41,6 +41,13 @@ FamilyDefinition make_bicycle_family() {
       {"top_tube_length", "frame_size", 0.6, 0.23, 0.012, "top tube grows with frame size"},
       {"seatpost_length", "frame_size", -0.5, 0.5, 0.02, "saddle height is set by the rider, not the frame"},
   };
+  d.info.witnesses = {
+      witness("frame_size", {"frame"}, {"seat-tube"}, {Dof::L, Dof::Sy}, "the seat tube is the frame size"),
+      witness("frame_size", {"frame"}, {"top-tube"}, {Dof::Ty}, "the top tube sits on the seat tube"),
+      witness("top_tube_length", {"frame"}, {"top-tube"}, {Dof::L, Dof::Sz}, "the top tube's length"),
+      witness("seatpost_length", {"saddle"}, {"post"}, {Dof::L, Dof::Sy}, "the exposed post"),
+  };
+
   auto& S = d.surface_names;
   add_surfaces(S, "frame",
                {"top-tube", "down-tube", "seat-tube", "head-tube", "chainstay-left", "chainstay-right", "seatstay-left",

@@ -49,6 +49,42 @@ FamilyDefinition make_car_family() {
       {"roof_box_length", "cabin_length", 0.6, 0.0, 0.05, "roof boxes are sized to the roof"},
   };
 
+  // Where each coupled parameter shows; wheels and housings sit on the axles (y = wheel radius).
+  std::vector<std::string> wheels, housings;
+  for (const char* corner : kCorners) {
+    wheels.push_back(std::string("wheel-") + corner);
+    housings.push_back(std::string("housing-") + corner);
+  }
+  d.info.witnesses = {
+      witness("length", {"body"}, {"front", "rear"}, {Dof::Tz}, "the body ends sit at ±length/2"),
+      witness("length", {"body"}, {"deck", "underside", "left", "right"}, {Dof::Sz}, "lower-body faces span the length"),
+      witness("width", {"body"}, {"left", "right"}, {Dof::Tx}, "the body sides sit at ±width/2"),
+      witness("width", {"body"}, {"deck", "underside", "front", "rear"}, {Dof::Sx}, "lower-body faces span the width"),
+      witness("width", wheels, {"tread", "outer-cap", "inner-cap"}, {Dof::Tx}, "wheels stand at the body sides"),
+      witness("wheelbase", wheels, {"tread", "outer-cap", "inner-cap"}, {Dof::Tz}, "wheels sit on the axles"),
+      witness("wheelbase", housings, {"inner", "outer", "outer-side", "inner-side", "ends"}, {Dof::Tz},
+              "housings sit over the axles"),
+      witness("cabin_length", {"body"}, {"roof", "window-left", "window-right"}, {Dof::Sz},
+              "cabin faces span the cabin length"),
+      witness("cabin_length", {"body"}, {"windshield", "rear-window"}, {Dof::Tz},
+              "the cabin ends sit at ±cabin_length/2"),
+      witness("wheel_radius", wheels, {"tread"}, {Dof::R, Dof::Sy, Dof::Sz, Dof::Ty},
+              "tread radius, its extent (2 r) and the axle height (r)"),
+      witness("wheel_radius", wheels, {"outer-cap", "inner-cap"}, {Dof::Sy, Dof::Sz, Dof::Ty},
+              "caps are discs of the wheel radius at axle height"),
+      witness("wheel_radius", housings, {"inner", "outer"}, {Dof::Ty}, "housings are centred on the axle"),
+      witness("housing_radius", housings, {"inner", "outer"}, {Dof::R, Dof::Sy, Dof::Sz},
+              "the arch's radius and extent"),
+      witness("housing_radius", housings, {"outer-side", "inner-side"}, {Dof::Sy, Dof::Sz},
+              "the arch's side faces span its radius"),
+      witness("wheel_width", wheels, {"tread"}, {Dof::L, Dof::Sx}, "tread length along the axle"),
+      witness("housing_width", housings, {"inner", "outer"}, {Dof::L, Dof::Sx}, "arch length along the axle"),
+      witness("housing_width", housings, {"ends"}, {Dof::Sx}, "the arch ends span its width"),
+      witness("roof_box_length", {"roof-box"}, {"top", "bottom", "left", "right"}, {Dof::Sz},
+              "roof-box faces span its length"),
+      witness("roof_box_length", {"roof-box"}, {"front", "back"}, {Dof::Tz}, "the box ends sit at ±length/2"),
+  };
+
   auto& S = d.surface_names;
   add_surfaces(S, "body",
                {"deck", "underside", "front", "rear", "left", "right", "roof", "windshield", "rear-window",

@@ -43,6 +43,15 @@ FamilyParameter coupled_parameter(std::string name, double min, double max, std:
   return {std::move(name), 0.0, 0.0, min, max, std::move(unit), std::move(doc)};
 }
 
+ParameterWitness witness(std::string parameter, const std::vector<std::string>& parts,
+                         const std::vector<std::string>& tags, std::vector<Dof> dofs, std::string doc) {
+  ParameterWitness w{std::move(parameter), {}, std::move(dofs), std::move(doc)};
+  for (const std::string& part : parts) {
+    for (const std::string& tag : tags) w.surfaces.push_back(part + ":" + tag);
+  }
+  return w;
+}
+
 FamilyDefinition complete_family(FamilyDefinition family) {
   auto& parameters = family.info.parameters;
   auto index_of = [&](const std::string& name) {
@@ -78,6 +87,27 @@ FamilyDefinition complete_family(FamilyDefinition family) {
   for (const std::string& name : family.surface_names) {
     if (!seen.insert(name).second)
       throw std::logic_error("family " + family.info.name + ": surface '" + name + "' twice");
+  }
+  std::set<std::string> witnessed;
+  for (const ParameterWitness& w : family.info.witnesses) {
+    index_of(w.parameter);
+    witnessed.insert(w.parameter);
+    if (w.surfaces.empty() || w.dofs.empty()) {
+      throw std::logic_error("family " + family.info.name + ": witness of '" + w.parameter + "' is empty");
+    }
+    for (const std::string& name : w.surfaces) {
+      if (seen.count(name) == 0) {
+        throw std::logic_error("family " + family.info.name + ": witness of '" + w.parameter + "' names unknown surface '" +
+                               name + "'");
+      }
+    }
+  }
+  for (const Coupling& c : family.info.couplings) {
+    for (const std::string& name : {c.source, c.dependent}) {
+      if (witnessed.count(name) == 0) {
+        throw std::logic_error("family " + family.info.name + ": coupled parameter '" + name + "' has no witness");
+      }
+    }
   }
   return family;
 }

@@ -44,8 +44,14 @@ FamilyParameter count_parameter(std::string name, double mean, double std, doubl
 /// (given the source's), [min, max] still clamps.
 FamilyParameter coupled_parameter(std::string name, double min, double max, std::string doc, std::string unit = "m");
 
+/// A witness on every "<part>:<tag>" of `parts` x `tags`.
+ParameterWitness witness(std::string parameter, const std::vector<std::string>& parts,
+                         const std::vector<std::string>& tags, std::vector<Dof> dofs, std::string doc);
+
 /// Fills the implied mean and std of the coupled parameters and checks the tables (every coupling's
-/// source is declared before its dependent, one coupling per dependent); throws std::logic_error.
+/// source is declared before its dependent, one coupling per dependent; every witness names a
+/// declared parameter, surfaces of the table and at least one DOF; every coupled parameter has a
+/// witness); throws std::logic_error.
 FamilyDefinition complete_family(FamilyDefinition family);
 
 const FamilyDefinition& car_family();

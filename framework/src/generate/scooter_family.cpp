@@ -43,6 +43,31 @@ FamilyDefinition make_scooter_family() {
       {"seat_height", "rear_body_height", 1.0, 0.46, 0.015, "the seat sits on the rear cowl"},
       {"handlebar_height", "seat_height", 0.8, 0.4, 0.03, "handlebar above the seat"},
   };
+  d.info.witnesses = {
+      witness("wheelbase", {"wheel-front", "wheel-back"}, {"tread", "left-cap", "right-cap"}, {Dof::Tz},
+              "wheels sit at ±wheelbase/2"),
+      witness("deck_length", {"body"}, {"deck-top", "deck-bottom", "deck-left", "deck-right"}, {Dof::Sz},
+              "deck faces span its length"),
+      witness("deck_length", {"body"}, {"deck-front", "deck-back"}, {Dof::Tz}, "the deck ends"),
+      witness("seat_length", {"seat"}, {"top", "bottom", "left", "right"}, {Dof::Sz}, "seat faces span its length"),
+      witness("seat_length", {"seat"}, {"front", "back"}, {Dof::Tz}, "the seat ends"),
+      witness("front_wheel_radius", {"wheel-front"}, {"tread"}, {Dof::R, Dof::Sy, Dof::Sz, Dof::Ty},
+              "tread radius, extent and axle height"),
+      witness("front_wheel_radius", {"wheel-front"}, {"left-cap", "right-cap"}, {Dof::Sy, Dof::Sz, Dof::Ty},
+              "cap discs"),
+      witness("rear_wheel_radius", {"wheel-back"}, {"tread"}, {Dof::R, Dof::Sy, Dof::Sz, Dof::Ty},
+              "tread radius, extent and axle height"),
+      witness("rear_wheel_radius", {"wheel-back"}, {"left-cap", "right-cap"}, {Dof::Sy, Dof::Sz, Dof::Ty},
+              "cap discs"),
+      witness("rear_body_height", {"body"}, {"cowl-left", "cowl-right", "cowl-front", "cowl-back"}, {Dof::Sy},
+              "cowl faces span its height"),
+      witness("rear_body_height", {"body"}, {"cowl-top"}, {Dof::Ty}, "the cowl top"),
+      witness("seat_height", {"seat"}, {"top", "bottom", "front", "back", "left", "right"}, {Dof::Ty},
+              "the seat rides at this height"),
+      witness("handlebar_height", {"head"}, {"handlebar", "grip-left", "grip-right", "top"}, {Dof::Ty},
+              "the handlebar and head top"),
+  };
+
   auto& S = d.surface_names;
   add_surfaces(S, "head", {"top", "bottom", "lamp", "back", "left", "right", "handlebar", "grip-left", "grip-right"});
   add_surfaces(S, "seat", {"top", "bottom", "front", "back", "left", "right"});

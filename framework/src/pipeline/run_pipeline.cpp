@@ -1,5 +1,6 @@
 #include "cohandle/pipeline/run_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -18,8 +19,10 @@
 #include "cohandle/io/mesh_io.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/learn/cluster_metrics.h"
+#include "cohandle/learn/coupling_recall.h"
 #include "cohandle/learn/learn_handles.h"
 #include "cohandle/learn/seed_clusters.h"
+#include "cohandle/learn/surface_truth.h"
 #include "cohandle/stages/abstractor.h"
 #include "cohandle/stages/clusterer.h"
 #include "cohandle/stages/segmenter.h"
@@ -262,35 +265,6 @@ void write_abstractions(const RunState& state, const std::vector<Abstraction>& a
   });
 }
 
-// The generator's surface id of each clustered surface: the most common truth id among the
-// original faces it accounts for, weighted by face area; -1 without support faces.
-std::vector<int> surface_truth(const Collection& c, const std::vector<Abstraction>& abstractions,
-                               const std::vector<SurfaceRef>& refs) {
-  std::vector<int> truth(refs.size(), -1);
-  for (std::size_t k = 0; k < refs.size(); ++k) {
-    const SurfaceRef& r = refs[k];
-    const Shape& shape = c.shapes[static_cast<std::size_t>(r.shape)];
-    const auto& face_surface = c.truth->models[static_cast<std::size_t>(r.shape)].face_surface;
-    const Surface& s = abstractions[static_cast<std::size_t>(r.shape)]
-                           .segments[static_cast<std::size_t>(r.segment)]
-                           .surfaces[static_cast<std::size_t>(r.surface)];
-    std::map<int, double> weight;
-    for (int f : s.support_faces) {
-      Eigen::Vector3d a = shape.mesh.V.row(shape.mesh.F(f, 0)), b = shape.mesh.V.row(shape.mesh.F(f, 1)),
-                      d = shape.mesh.V.row(shape.mesh.F(f, 2));
-      weight[face_surface[static_cast<std::size_t>(f)]] += 0.5 * (b - a).cross(d - a).norm();
-    }
-    double best = -1;
-    for (const auto& [id, w] : weight) {
-      if (w > best) {
-        best = w;
-        truth[k] = id;
-      }
-    }
-  }
-  return truth;
-}
-
 void run_stages(RunState& state) {
   const Pipeline& p = state.pipeline;
   Collection& collection = state.collection;
@@ -388,7 +362,7 @@ void run_stages(RunState& state) {
   state.metrics["cluster.surfaces"] = input.surfaces.size();
   state.metrics["cluster.seconds"] = cluster_seconds;
   if (collection.truth) {
-    std::vector<int> truth = surface_truth(collection, abstractions, input.surfaces);
+    std::vector<int> truth = surface_truth_ids(collection, abstractions, input.surfaces);
     std::vector<int> predicted_known, truth_known;
     for (std::size_t k = 0; k < truth.size(); ++k) {
       if (truth[k] < 0) continue;
@@ -408,6 +382,13 @@ void run_stages(RunState& state) {
   state.stage_results.push_back({{"stage", "learn"}, {"plugin", "core"}, {"seconds", seconds_since(start)}});
   state.metrics["learn.handles"] = learned.model.handles.size();
   state.metrics["learn.conditionals"] = learned.model.conditionals.size();
+  const std::vector<std::string> families = family_names();
+  if (collection.truth && !collection.truth->couplings.empty() &&
+      std::find(families.begin(), families.end(), collection.truth->family) != families.end()) {
+    const CouplingRecall recall = coupling_recall(collection, abstractions, learned.model, CouplingRecallOptions{});
+    state.metrics["learn.coupling_recall"] = recall.recall;
+    state.metrics["learn.couplings_recalled"] = recall.recalled;
+  }
   write_text(state.work_dir / "handles.json", nlohmann::json(learned.model).dump(1) + "\n");
   state.products.push_back("handles.json");
   write_abstractions(state, learned.co_constrained, "co-constrained");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cohandle/model/collection.h"
+#include "cohandle/model/handle_model.h"
 
 namespace cohandle {
 
@@ -24,11 +25,25 @@ struct FamilyParameter {
   std::string doc;
 };
 
+/// Where a family parameter shows in the geometry: the ground-truth surfaces
+/// (GroundTruth::surface_names) on which the handle DOFs `dofs` (docs/learning.md) change with
+/// the parameter, other parameters held fixed. Used to score learned conditionals against the
+/// couplings (learn/coupling_recall.h).
+struct ParameterWitness {
+  std::string parameter;              ///< a FamilyParameter name
+  std::vector<std::string> surfaces;  ///< "<part>:<tag>" names from the family's surface table
+  std::vector<Dof> dofs;              ///< e.g. r and sy of a wheel tread for the wheel radius
+  std::string doc;                    ///< why these DOFs follow the parameter
+};
+
 struct FamilyInfo {
   std::string name;
   std::string description;
   std::vector<FamilyParameter> parameters;  ///< independent ones and coupled ones alike
   std::vector<Coupling> couplings;          ///< dependent parameters and how they follow
+  /// At least the source and dependent of every coupling; a parameter may have several entries
+  /// (different surfaces witness it through different DOFs).
+  std::vector<ParameterWitness> witnesses;
 };
 
 /// The family names, sorted.

@@ -1,0 +1,64 @@
+#pragma once
+// How many of the generator's documented parameter couplings the learned conditionals find.
+#include <string>
+#include <vector>
+
+#include "cohandle/export.h"
+#include "cohandle/generate/generator.h"
+#include "cohandle/model/abstraction.h"
+#include "cohandle/model/collection.h"
+#include "cohandle/model/handle_model.h"
+
+namespace cohandle {
+
+struct COHANDLE_EXPORT CouplingRecallOptions {
+  /// The K strongest conditionals searched: K = max(min_top, ceil(top_fraction · #conditionals)),
+  /// at most #conditionals. HandleModel::conditionals is strongest first (smallest 1 − ρ²).
+  double top_fraction = 0.1;  ///< [0, 1]
+  int min_top = 20;           ///< >= 1
+  /// A handle stands for a truth surface when at least this share of its instances map to it
+  /// (so a handle of four wheel treads stands for each of them); (0, 1].
+  double min_instance_share = 0.1;
+  bool is_valid(std::string* why) const;
+};
+
+struct CouplingRecall {
+  int couplings = 0;  ///< documented couplings
+  int recalled = 0;   ///< of them, found among the top K conditionals
+  double recall = 0;  ///< recalled / couplings; 0 when there are no couplings
+  int top = 0;        ///< K
+  /// Per coupling (in the order given), the index into HandleModel::conditionals of the strongest
+  /// conditional that links its parameters, or -1.
+  std::vector<int> recalled_by;
+};
+
+/// The truth surface names every handle of `model` stands for: each instance's surface maps to
+/// its ground-truth surface by area of its support faces (surface_truth_ids); names held by at
+/// least `min_instance_share` of the handle's instances are kept, sorted. `abstractions` are the
+/// ones the instances index (the learn stage's input or its co-constrained output: both keep the
+/// support faces). Throws InputError for a collection without truth, instances that name no
+/// surface, or a share outside (0, 1].
+COHANDLE_EXPORT std::vector<std::vector<std::string>> handle_truth_surfaces(
+    const Collection& collection, const std::vector<Abstraction>& abstractions, const HandleModel& model,
+    double min_instance_share);
+
+/// A coupling `dependent ≈ factor · source + offset` is recalled when one of the K strongest
+/// conditionals links, in either direction (Eq. 3 conditionals are ranked by 1 − ρ², symmetric in
+/// the pair), a handle and DOF witnessing the dependent with a handle and DOF witnessing the
+/// source. A handle witnesses parameter p with DOF k when it stands for a surface of a witness
+/// of p (`handle_surfaces[h]`, see handle_truth_surfaces) and k is among that witness's DOFs.
+/// `handle_surfaces` has one entry per handle. Throws InputError for invalid options, a size
+/// mismatch, or a conditional naming a missing handle.
+COHANDLE_EXPORT CouplingRecall coupling_recall(const HandleModel& model,
+                                               const std::vector<std::vector<std::string>>& handle_surfaces,
+                                               const std::vector<Coupling>& couplings,
+                                               const std::vector<ParameterWitness>& witnesses,
+                                               const CouplingRecallOptions& options);
+
+/// The same for a generated collection: its truth's couplings and its family's witnesses
+/// (family_info). Throws InputError as above and for an unknown family.
+COHANDLE_EXPORT CouplingRecall coupling_recall(const Collection& collection,
+                                               const std::vector<Abstraction>& abstractions,
+                                               const HandleModel& model, const CouplingRecallOptions& options);
+
+}  // namespace cohandle

@@ -1,0 +1,22 @@
+#pragma once
+// The generator's ground-truth surface behind each abstraction surface.
+#include <vector>
+
+#include "cohandle/export.h"
+#include "cohandle/model/abstraction.h"
+#include "cohandle/model/clustering.h"
+#include "cohandle/model/collection.h"
+
+namespace cohandle {
+
+/// The ground-truth surface id (index into GroundTruth::surface_names) of every entry of `refs`:
+/// the most common truth id among the original faces the surface accounts for
+/// (`Surface::support_faces`), each face weighted by its area; ties go to the lower id. -1 for a
+/// surface without support faces. `abstractions` has one entry per shape of `collection`.
+/// Throws InputError when the collection has no truth, a reference names no surface, or a
+/// support face has no truth id.
+COHANDLE_EXPORT std::vector<int> surface_truth_ids(const Collection& collection,
+                                                   const std::vector<Abstraction>& abstractions,
+                                                   const std::vector<SurfaceRef>& refs);
+
+}  // namespace cohandle

@@ -1,0 +1,122 @@
+#include "cohandle/learn/coupling_recall.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "cohandle/error.h"
+#include "cohandle/learn/surface_truth.h"
+
+namespace cohandle {
+
+bool CouplingRecallOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& text) {
+    if (why) *why = text;
+    return false;
+  };
+  if (!(top_fraction >= 0.0 && top_fraction <= 1.0)) return fail("top_fraction must be in [0, 1]");
+  if (min_top < 1) return fail("min_top must be >= 1");
+  if (!(min_instance_share > 0.0 && min_instance_share <= 1.0)) return fail("min_instance_share must be in (0, 1]");
+  return true;
+}
+
+std::vector<std::vector<std::string>> handle_truth_surfaces(const Collection& collection,
+                                                            const std::vector<Abstraction>& abstractions,
+                                                            const HandleModel& model, double min_instance_share) {
+  if (!(min_instance_share > 0.0 && min_instance_share <= 1.0)) {
+    throw InputError("min_instance_share must be in (0, 1]");
+  }
+  if (!collection.truth) throw InputError("coupling recall needs a collection with ground truth (a generated one)");
+  std::vector<SurfaceRef> refs;
+  for (const Handle& h : model.handles) {
+    for (const HandleInstance& i : h.instances) refs.push_back({i.shape, i.segment, i.surface});
+  }
+  const std::vector<int> truth = surface_truth_ids(collection, abstractions, refs);
+  const auto& names = collection.truth->surface_names;
+  std::vector<std::vector<std::string>> out(model.handles.size());
+  std::size_t next = 0;
+  for (std::size_t h = 0; h < model.handles.size(); ++h) {
+    std::map<int, int> votes;
+    const std::size_t n = model.handles[h].instances.size();
+    for (std::size_t k = 0; k < n; ++k, ++next) {
+      if (truth[next] >= 0) ++votes[truth[next]];
+    }
+    std::set<std::string> kept;
+    for (const auto& [id, count] : votes) {
+      if (static_cast<double>(count) >= min_instance_share * static_cast<double>(n) &&
+          static_cast<std::size_t>(id) < names.size()) {
+        kept.insert(names[static_cast<std::size_t>(id)]);
+      }
+    }
+    out[h].assign(kept.begin(), kept.end());
+  }
+  return out;
+}
+
+CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::vector<std::string>>& handle_surfaces,
+                               const std::vector<Coupling>& couplings, const std::vector<ParameterWitness>& witnesses,
+                               const CouplingRecallOptions& options) {
+  std::string why;
+  if (!options.is_valid(&why)) throw InputError("coupling recall: " + why);
+  if (handle_surfaces.size() != model.handles.size()) {
+    throw InputError("coupling recall: " + std::to_string(handle_surfaces.size()) + " surface lists for " +
+                     std::to_string(model.handles.size()) + " handles");
+  }
+  // (handle, DOF) pairs witnessing each parameter.
+  std::map<std::string, std::set<std::pair<int, Dof>>> witnessed;
+  for (std::size_t h = 0; h < handle_surfaces.size(); ++h) {
+    const std::set<std::string> stands_for(handle_surfaces[h].begin(), handle_surfaces[h].end());
+    for (const ParameterWitness& w : witnesses) {
+      const bool hit = std::any_of(w.surfaces.begin(), w.surfaces.end(),
+                                   [&](const std::string& s) { return stands_for.count(s) > 0; });
+      if (!hit) continue;
+      for (Dof d : w.dofs) witnessed[w.parameter].insert({static_cast<int>(h), d});
+    }
+  }
+  auto witnesses_of = [&](const std::string& parameter, int handle, Dof dof) {
+    auto it = witnessed.find(parameter);
+    return it != witnessed.end() && it->second.count({handle, dof}) > 0;
+  };
+
+  CouplingRecall result;
+  const std::size_t total = model.conditionals.size();
+  const auto by_fraction = static_cast<std::size_t>(std::ceil(options.top_fraction * static_cast<double>(total)));
+  const std::size_t top = std::min(total, std::max(static_cast<std::size_t>(options.min_top), by_fraction));
+  result.top = static_cast<int>(top);
+  result.couplings = static_cast<int>(couplings.size());
+  result.recalled_by.assign(couplings.size(), -1);
+  for (std::size_t k = 0; k < top; ++k) {
+    const Conditional& c = model.conditionals[k];
+    if (c.dependent_handle < 0 || static_cast<std::size_t>(c.dependent_handle) >= model.handles.size() ||
+        c.source_handle < 0 || static_cast<std::size_t>(c.source_handle) >= model.handles.size()) {
+      throw InputError("coupling recall: conditional " + std::to_string(k) + " names a missing handle");
+    }
+  }
+  for (std::size_t i = 0; i < couplings.size(); ++i) {
+    const Coupling& coupling = couplings[i];
+    for (std::size_t k = 0; k < top && result.recalled_by[i] < 0; ++k) {
+      const Conditional& c = model.conditionals[k];
+      const bool forward = witnesses_of(coupling.dependent, c.dependent_handle, c.dependent_dof) &&
+                           witnesses_of(coupling.source, c.source_handle, c.source_dof);
+      const bool backward = witnesses_of(coupling.source, c.dependent_handle, c.dependent_dof) &&
+                            witnesses_of(coupling.dependent, c.source_handle, c.source_dof);
+      if (forward || backward) result.recalled_by[i] = static_cast<int>(k);
+    }
+    if (result.recalled_by[i] >= 0) ++result.recalled;
+  }
+  result.recall = couplings.empty() ? 0.0 : static_cast<double>(result.recalled) / static_cast<double>(couplings.size());
+  return result;
+}
+
+CouplingRecall coupling_recall(const Collection& collection, const std::vector<Abstraction>& abstractions,
+                               const HandleModel& model, const CouplingRecallOptions& options) {
+  std::string why;
+  if (!options.is_valid(&why)) throw InputError("coupling recall: " + why);
+  if (!collection.truth) throw InputError("coupling recall needs a collection with ground truth (a generated one)");
+  const FamilyInfo& family = family_info(collection.truth->family);
+  return coupling_recall(model, handle_truth_surfaces(collection, abstractions, model, options.min_instance_share),
+                         collection.truth->couplings, family.witnesses, options);
+}
+
+}  // namespace cohandle

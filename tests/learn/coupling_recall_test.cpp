@@ -1,0 +1,167 @@
+#include "cohandle/learn/coupling_recall.h"
+
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "cohandle/error.h"
+#include "cohandle/generate/generator.h"
+#include "cohandle/learn/surface_truth.h"
+
+namespace {
+
+using cohandle::Conditional;
+using cohandle::Coupling;
+using cohandle::CouplingRecallOptions;
+using cohandle::Dof;
+using cohandle::HandleModel;
+using cohandle::ParameterWitness;
+
+Conditional link(int dependent, Dof dependent_dof, int source, Dof source_dof) {
+  Conditional c;
+  c.dependent_handle = dependent;
+  c.dependent_dof = dependent_dof;
+  c.source_handle = source;
+  c.source_dof = source_dof;
+  return c;
+}
+
+// Handles 0 (wheel treads), 1 (housings), 2 (body sides), 3 (body ends); couplings
+// housing_radius <- wheel_radius and width <- length.
+struct RecallFixture {
+  HandleModel model;
+  std::vector<std::vector<std::string>> surfaces = {
+      {"wheel-a:tread", "wheel-b:tread"}, {"housing-a:inner"}, {"body:left", "body:right"}, {"body:front"}};
+  std::vector<Coupling> couplings = {{"housing_radius", "wheel_radius", 1.15, 0.0, 0.005, ""},
+                                     {"width", "length", 0.25, 0.7, 0.04, ""}};
+  std::vector<ParameterWitness> witnesses = {
+      {"wheel_radius", {"wheel-a:tread", "wheel-b:tread"}, {Dof::R, Dof::Sy}, ""},
+      {"housing_radius", {"housing-a:inner"}, {Dof::R}, ""},
+      {"width", {"body:left", "body:right"}, {Dof::Tx}, ""},
+      {"length", {"body:front"}, {Dof::Tz}, ""},
+  };
+  RecallFixture() { model.handles.resize(4); }
+};
+
+TEST(CouplingRecall, recalls_a_coupling_linked_in_either_direction) {
+  RecallFixture f;
+  // The housing/wheel link is stored with the wheel as the dependent: still the coupling.
+  f.model.conditionals = {link(2, Dof::Sx, 3, Dof::Tz), link(0, Dof::Sy, 1, Dof::R)};
+  cohandle::CouplingRecall r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {});
+  EXPECT_EQ(r.couplings, 2);
+  EXPECT_EQ(r.recalled, 1);
+  EXPECT_DOUBLE_EQ(r.recall, 0.5);
+  EXPECT_EQ(r.top, 2);
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{1, -1}));
+}
+
+TEST(CouplingRecall, needs_a_dof_of_the_witness) {
+  RecallFixture f;
+  // Body sides witness the width through tx only; sx of the sides does not count.
+  f.model.conditionals = {link(2, Dof::Sx, 3, Dof::Tz), link(2, Dof::Tx, 0, Dof::R)};
+  cohandle::CouplingRecall r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {});
+  EXPECT_EQ(r.recalled, 0);
+  f.model.conditionals.push_back(link(2, Dof::Tx, 3, Dof::Tz));
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {});
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{-1, 2}));
+}
+
+TEST(CouplingRecall, searches_only_the_strongest_conditionals) {
+  RecallFixture f;
+  for (int k = 0; k < 30; ++k) f.model.conditionals.push_back(link(3, Dof::Tz, 0, Dof::R));
+  f.model.conditionals.push_back(link(1, Dof::R, 0, Dof::R));
+  CouplingRecallOptions options;
+  options.min_top = 20;
+  options.top_fraction = 0.1;  // ceil(3.1) = 4 < 20: K = 20
+  cohandle::CouplingRecall r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options);
+  EXPECT_EQ(r.top, 20);
+  EXPECT_EQ(r.recalled, 0);
+  options.top_fraction = 1.0;
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options);
+  EXPECT_EQ(r.top, 31);
+  EXPECT_EQ(r.recalled_by[0], 30);
+}
+
+TEST(CouplingRecall, rejects_bad_options_and_sizes) {
+  RecallFixture f;
+  CouplingRecallOptions options;
+  options.min_top = 0;
+  EXPECT_THROW(cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options),
+               cohandle::InputError);
+  f.surfaces.pop_back();
+  EXPECT_THROW(cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {}), cohandle::InputError);
+  f.surfaces.push_back({});
+  f.model.conditionals = {link(7, Dof::R, 0, Dof::R)};
+  EXPECT_THROW(cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {}), cohandle::InputError);
+}
+
+// One shape of three triangles: faces 0 and 1 (area 0.5 each) are truth surface 1, face 2
+// (area 2) is surface 0.
+cohandle::Collection three_triangles() {
+  cohandle::Collection c;
+  cohandle::Shape s;
+  s.id = "m";
+  s.mesh.V.resize(7, 3);
+  s.mesh.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 0, 1, 2, 0, 1, 0, 2, 1;
+  s.mesh.F.resize(3, 3);
+  s.mesh.F << 0, 1, 2, 1, 3, 2, 4, 5, 6;
+  c.shapes.push_back(s);
+  cohandle::GroundTruth t;
+  t.family = "cars";
+  t.surface_names = {"big", "small"};
+  t.models.push_back({"m", {}, {1, 1, 0}});
+  c.truth = t;
+  return c;
+}
+
+TEST(CouplingRecall, maps_handles_to_truth_surfaces_by_area_and_share) {
+  cohandle::Collection c = three_triangles();
+  std::vector<cohandle::Abstraction> abstractions(1);
+  abstractions[0].segments.resize(1);
+  auto& surfaces = abstractions[0].segments[0].surfaces;
+  surfaces.resize(3);
+  surfaces[0].support_faces = {0, 1, 2};  // area 1 of "small" against 2 of "big"
+  surfaces[1].support_faces = {0};
+  surfaces[2].support_faces = {};
+  EXPECT_EQ(cohandle::surface_truth_ids(c, abstractions, {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}}),
+            (std::vector<int>{0, 1, -1}));
+
+  HandleModel model;
+  model.handles.resize(2);
+  for (int k = 0; k < 4; ++k) model.handles[0].instances.push_back({0, "m", 0, 0, {}});
+  model.handles[0].instances.push_back({0, "m", 0, 1, {}});  // 1 in 5 instances is "small"
+  model.handles[1].instances.push_back({0, "m", 0, 2, {}});
+  auto names = cohandle::handle_truth_surfaces(c, abstractions, model, 0.2);
+  EXPECT_EQ(names[0], (std::vector<std::string>{"big", "small"}));
+  EXPECT_TRUE(names[1].empty());
+  names = cohandle::handle_truth_surfaces(c, abstractions, model, 0.25);
+  EXPECT_EQ(names[0], (std::vector<std::string>{"big"}));
+
+  model.handles[1].instances.push_back({0, "m", 1, 0, {}});
+  EXPECT_THROW(cohandle::handle_truth_surfaces(c, abstractions, model, 0.2), cohandle::InputError);
+  c.truth.reset();
+  EXPECT_THROW(cohandle::surface_truth_ids(c, abstractions, {{0, 0, 0}}), cohandle::InputError);
+}
+
+TEST(CouplingRecall, every_family_witnesses_its_coupled_parameters_on_its_surfaces) {
+  for (const std::string& family : cohandle::family_names()) {
+    cohandle::GenerateOptions options;
+    options.family = family;
+    options.count = 1;
+    options.threads = 1;
+    const cohandle::Collection c = cohandle::generate_collection(options);
+    const std::set<std::string> table(c.truth->surface_names.begin(), c.truth->surface_names.end());
+    std::set<std::string> witnessed;
+    for (const ParameterWitness& w : cohandle::family_info(family).witnesses) {
+      witnessed.insert(w.parameter);
+      for (const std::string& s : w.surfaces) EXPECT_EQ(table.count(s), 1u) << family << " " << s;
+    }
+    ASSERT_FALSE(c.truth->couplings.empty());
+    for (const Coupling& coupling : c.truth->couplings) {
+      EXPECT_EQ(witnessed.count(coupling.source), 1u) << family << " " << coupling.source;
+      EXPECT_EQ(witnessed.count(coupling.dependent), 1u) << family << " " << coupling.dependent;
+    }
+  }
+}
+
+}  // namespace
