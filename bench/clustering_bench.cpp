@@ -4,7 +4,10 @@
 // cluster stage (given labels, primitive-fit at 90 % coverage, default seeds and features); each
 // clusterer then runs on the same prepared input. Accuracy and ARI are against the generator's
 // surface ids (surface_truth_ids); `seconds` is the clusterer's call alone, as in the paper's
-// time plot, the shared preparation (seeds and features) is listed separately.
+// time plot, the shared preparation (seeds and features) is listed separately. Besides the
+// installed clusterers with their defaults: `constrained-mean-shift-h0.1` (bandwidth 0.1),
+// `gmm-full` (full covariances) and `gmm-truth-order` (order fixed to the number of
+// ground-truth surfaces present).
 //
 // Usage: clustering_bench [--max-models N] [--threads T]
 //   --max-models N  skip collections larger than N (default 100: the full figure)
@@ -13,8 +16,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cohandle/core/parallel.h"
 #include "cohandle/learn/cluster_metrics.h"
@@ -75,12 +81,28 @@ int main(int argc, char** argv) {
       std::dynamic_pointer_cast<cohandle::Segmenter>(host.create(cohandle::StageKind::Segment, "given-labels", {}));
   auto abstractor = std::dynamic_pointer_cast<cohandle::Abstractor>(
       host.create(cohandle::StageKind::Abstract, "primitive-fit", {{"coverage", 0.9}}));
-  std::vector<std::string> plugins;
+  // Each installed clusterer with its defaults, and variants that ask where the figures come
+  // from: mean-shift with a smaller bandwidth (fewer merges), gmm with full covariances (closer
+  // to a "compute-intensive" GMM) and with the order fixed to the number of ground-truth surfaces
+  // present (an oracle: BIC stops at max_components = 10).
+  struct Variant {
+    std::string label, plugin;
+    nlohmann::json params;
+    bool oracle_order = false;
+  };
+  std::vector<Variant> variants;
   for (const char* name : {"constrained-mean-shift", "gmm", "hausdorff-mean-shift"}) {
-    if (host.find_plugin(cohandle::StageKind::Cluster, name) != nullptr) {
-      plugins.push_back(name);
-    } else {
+    if (host.find_plugin(cohandle::StageKind::Cluster, name) == nullptr) {
       std::printf("# clusterer '%s' is not installed: skipped\n", name);
+      continue;
+    }
+    variants.push_back({name, name, nlohmann::json::object()});
+    if (std::string(name) == "constrained-mean-shift") {
+      variants.push_back({"constrained-mean-shift-h0.1", name, {{"bandwidth", 0.1}}});
+    }
+    if (std::string(name) == "gmm") {
+      variants.push_back({"gmm-full", name, {{"covariance", "full"}}});
+      variants.push_back({"gmm-truth-order", name, nlohmann::json::object(), true});
     }
   }
 
@@ -110,9 +132,14 @@ int main(int argc, char** argv) {
       const double prepare_s = seconds(t0);
       const std::vector<int> truth = cohandle::surface_truth_ids(collection, abstractions, input.surfaces);
 
-      for (const std::string& plugin : plugins) {
-        auto clusterer =
-            std::dynamic_pointer_cast<cohandle::Clusterer>(host.create(cohandle::StageKind::Cluster, plugin, {}));
+      std::set<int> truth_present(truth.begin(), truth.end());
+      truth_present.erase(-1);
+      for (const Variant& variant : variants) {
+        nlohmann::json params = variant.params;
+        if (variant.oracle_order) params["components"] = static_cast<int>(truth_present.size());
+        const std::string& plugin = variant.label;
+        auto clusterer = std::dynamic_pointer_cast<cohandle::Clusterer>(
+            host.create(cohandle::StageKind::Cluster, variant.plugin, params));
         auto t1 = Clock::now();
         cohandle::Clustering clustering = clusterer->cluster(input, context);
         const double cluster_s = seconds(t1);
@@ -131,10 +158,10 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("%-10s %6s %-24s %8s %6s %8s %8s %8s %10s %10s\n", "family", "models", "plugin", "surfaces", "seeds",
+  std::printf("%-10s %6s %-28s %8s %6s %8s %8s %8s %10s %10s\n", "family", "models", "plugin", "surfaces", "seeds",
               "clusters", "accuracy", "ARI", "prepare s", "seconds");
   for (const Row& r : rows) {
-    std::printf("%-10s %6d %-24s %8zu %6d %8d %8.4f %8.4f %10.3f %10.3f\n", r.family.c_str(), r.models,
+    std::printf("%-10s %6d %-28s %8zu %6d %8d %8.4f %8.4f %10.3f %10.3f\n", r.family.c_str(), r.models,
                 r.plugin.c_str(), r.surfaces, r.seeds, r.clusters, r.accuracy, r.ari, r.prepare_s, r.cluster_s);
   }
   // Per family, then the mean over the families of each (plugin, models) point.
