@@ -1,4 +1,6 @@
 #include <cmath>
+#include <map>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -53,36 +55,48 @@ TEST(SurfaceFeatures, layout_is_e1_e2_e3_n_kappa) {
   }
 }
 
-TEST(SurfaceFeatures, principal_vectors_measure_the_unscaled_surface) {
-  // The +z face of a body spanning 0.8 x 0.4: the uniform distribution on it has standard
-  // deviations 0.8 / sqrt(12) along x and 0.4 / sqrt(12) along y, and none along z.
+TEST(SurfaceFeatures, principal_vectors_measure_the_unscaled_surface_about_the_centre) {
+  // The +z face of a body spanning 0.8 x 0.4 at z = 0.3: about the frame's centre its points
+  // have root-mean-square extents 0.8 / sqrt(12) along x, 0.4 / sqrt(12) along y and 0.3 along z.
   std::vector<Abstraction> one(1);
-  one[0].segments.push_back(test::box_segment(0, "body", Eigen::Vector3d(-0.4, -0.2, 0.0), Eigen::Vector3d(0.4, 0.2, 0.3)));
+  one[0].segments.push_back(test::box_segment(0, "body", Eigen::Vector3d(-0.4, -0.2, -0.3), Eigen::Vector3d(0.4, 0.2, 0.3)));
   const Prepared p = prepare(one);
-  const auto row = p.features.row(5);
-  ASSERT_EQ(surface_name(p.abstractions, p.surfaces[5]), "body:+z");
-  EXPECT_NEAR(row[0], 0.8 / std::sqrt(12.0), 1e-9);
-  EXPECT_NEAR(std::abs(row[1]) + std::abs(row[2]), 0.0, 1e-9);
-  EXPECT_NEAR(row[4], 0.4 / std::sqrt(12.0), 1e-9);
-  EXPECT_NEAR(row.segment<3>(6).norm(), 0.0, 1e-9);
-  // Sign convention: the largest component of each principal vector is positive.
-  EXPECT_GT(row[0], 0.0);
-  EXPECT_GT(row[4], 0.0);
+  int plus_z = -1, minus_z = -1;
+  for (std::size_t i = 0; i < p.surfaces.size(); ++i) {
+    if (surface_name(p.abstractions, p.surfaces[i]) == "body:+z") plus_z = static_cast<int>(i);
+    if (surface_name(p.abstractions, p.surfaces[i]) == "body:-z") minus_z = static_cast<int>(i);
+  }
+  ASSERT_GE(plus_z, 0);
+  ASSERT_GE(minus_z, 0);
+  const Eigen::RowVectorXd row = p.features.row(plus_z);
+  EXPECT_TRUE(row.segment<3>(0).isApprox(Eigen::RowVector3d(0, 0, 0.3), 1e-9)) << row;
+  EXPECT_TRUE(row.segment<3>(3).isApprox(Eigen::RowVector3d(0.8 / std::sqrt(12.0), 0, 0), 1e-9)) << row;
+  EXPECT_TRUE(row.segment<3>(6).isApprox(Eigen::RowVector3d(0, 0.4 / std::sqrt(12.0), 0), 1e-9)) << row;
+  // The axis along which the face lies off-centre points towards it, so the opposite face,
+  // equal in size, differs in e1; the in-plane axes keep the largest-component-positive sign.
+  const Eigen::RowVectorXd opposite = p.features.row(minus_z);
+  EXPECT_TRUE(opposite.segment<3>(0).isApprox(Eigen::RowVector3d(0, 0, -0.3), 1e-9)) << opposite;
+  EXPECT_TRUE(opposite.segment<6>(3).isApprox(row.segment<6>(3), 1e-9)) << opposite;
 }
 
-TEST(SurfaceFeatures, disk_axes_follow_the_world_axes) {
-  // A disk's in-plane variance is the same in every direction; its principal vectors are then
-  // the world axes of its plane, so that equal caps of different shapes get equal features.
-  const Prepared p = prepare(car_abstractions(3, 1));
+TEST(SurfaceFeatures, wheels_at_different_corners_have_different_features) {
+  // Equal wheels of one shape differ only in position; the features must tell all four apart
+  // (front/back and left/right). The curvature terms are left out: they are relative to a seed.
+  const Prepared p = prepare(car_abstractions(3));
+  std::map<std::string, std::vector<Eigen::RowVectorXd>> tread;
   for (std::size_t i = 0; i < p.surfaces.size(); ++i) {
-    if (surface_name(p.abstractions, p.surfaces[i]) != "wheel-front-left:+y") continue;
-    const auto row = p.features.row(static_cast<Eigen::Index>(i));
-    EXPECT_NEAR(row[1], 0.0, 1e-9);
-    EXPECT_NEAR(row[2], 0.0, 1e-9);  // e1 along x
-    EXPECT_NEAR(row[3], 0.0, 1e-9);
-    EXPECT_NEAR(row[4], 0.0, 1e-9);  // e2 along z
-    EXPECT_GT(row[0], 0.0);
-    EXPECT_GT(row[5], 0.0);
+    const std::string& name = surface_name(p.abstractions, p.surfaces[i]);
+    if (name.rfind("wheel-", 0) == 0 && name.find(":radial") != std::string::npos) {
+      tread[name].push_back(p.features.row(static_cast<Eigen::Index>(i)).head<12>());
+    }
+  }
+  ASSERT_EQ(tread.size(), 4u);
+  for (const auto& [a, fa] : tread) {
+    for (const auto& [b, fb] : tread) {
+      if (a < b) {
+        EXPECT_GT((fa[0] - fb[0]).norm(), 0.1) << a << " vs " << b;
+      }
+    }
   }
 }
 

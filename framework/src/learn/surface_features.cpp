@@ -27,6 +27,9 @@ constexpr double kMaxCurvature = 32.0;
 // Principal values closer than this (relative to the larger) span one degenerate eigenspace,
 // whose basis is then chosen from the world axes (see stable_principal_axes).
 constexpr double kDegenerateEigenvalue = 0.05;
+// An axis takes its sign from the centroid when the centroid's offset along it is at least this
+// share of the axis's root-mean-square extent about the centre.
+constexpr double kSignFromCentroid = 0.5;
 
 // The area second moment E[x x^T] and mean of the surface: exact on triangles (the limit of
 // uniform sampling), else over its samples. Returns false when there is nothing to measure.
@@ -214,11 +217,26 @@ Eigen::MatrixXd surface_features(const std::vector<Abstraction>& abstractions, c
     Eigen::Vector3d mean;
     Eigen::Matrix3d cov;
     if (second_moments(t, surface.samples, &mean, &cov)) {
-      cov = 0.5 * (cov + cov.transpose());
-      const Eigen::Matrix3d axes = stable_principal_axes(cov);
+      // YK14 §4.2: e1 e2 e3 carry the surface's *relative position* as well as its spread, so
+      // the PCA is of the sampled points about the shape's bounding-box centre (the origin of
+      // the normalised frame): the uncentred second moment E[x x^T] = Cov + mean mean^T. A
+      // small surface far from the centre then has e1 ≈ its centroid, and two wheels or the
+      // +x faces of two parts no longer coincide.
+      Eigen::Matrix3d moment = cov + mean * mean.transpose();
+      moment = 0.5 * (moment + moment.transpose());
+      const Eigen::Matrix3d axes = stable_principal_axes(moment);
       for (int k = 0; k < 3; ++k) {
-        Eigen::Vector3d e = std::sqrt(std::max(0.0, axes.col(k).dot(cov * axes.col(k)))) * axes.col(k);
-        fix_sign(e);
+        const double sigma = std::sqrt(std::max(0.0, axes.col(k).dot(moment * axes.col(k))));
+        Eigen::Vector3d e = sigma * axes.col(k);
+        // An axis along which the centroid lies clearly off-centre points towards it (so a
+        // front-left wheel and a back-right one are not mirror images of one feature); other
+        // axes take the largest-component-positive sign.
+        const double offset = axes.col(k).dot(mean);
+        if (std::abs(offset) >= kSignFromCentroid * sigma) {
+          if (offset < 0.0) e = -e;
+        } else {
+          fix_sign(e);
+        }
         features.block<1, 3>(row, 3 * k) = e.transpose();
       }
     }

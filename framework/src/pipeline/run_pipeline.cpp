@@ -262,11 +262,30 @@ void write_abstractions(const RunState& state, const std::vector<Abstraction>& a
   });
 }
 
-// The generator's surface id of each clustered surface: the most common truth id among the
-// original faces it accounts for, weighted by face area; -1 without support faces.
-std::vector<int> surface_truth(const Collection& c, const std::vector<Abstraction>& abstractions,
-                               const std::vector<SurfaceRef>& refs) {
-  std::vector<int> truth(refs.size(), -1);
+// Ground truth of the clustered surfaces, for the cluster metrics. `id` is the generator's
+// surface id holding the largest area among the original faces a surface accounts for (its
+// `support_faces`), -1 without support faces. A primitive abstraction cannot reproduce the
+// generator's surfaces one to one, so the fair class of a surface (`fair`, -1 when excluded) is
+// refined in two ways (docs/clustering.md, "Ground truth"):
+// - ambiguous surfaces are left out: when the runner-up truth id holds nearly as much area
+//   (within kTruthMargin of the surface's support area) the label is a coin toss, e.g. the thin
+//   leading edge of a wing box, half upper and half lower skin;
+// - the class is (truth id, the surface's orientation tag): a box whose faces each take a share
+//   of one curved generator surface (the three top faces of a wheel-housing arch, the four sides
+//   of a fuselage box) makes one class per face orientation, not one class no clustering can fill.
+struct SurfaceTruth {
+  std::vector<int> id;
+  std::vector<int> fair;
+};
+
+constexpr double kTruthMargin = 0.1;
+
+SurfaceTruth surface_truth(const Collection& c, const std::vector<Abstraction>& abstractions,
+                           const std::vector<SurfaceRef>& refs) {
+  SurfaceTruth truth;
+  truth.id.assign(refs.size(), -1);
+  truth.fair.assign(refs.size(), -1);
+  std::map<std::pair<int, std::string>, int> fair_ids;
   for (std::size_t k = 0; k < refs.size(); ++k) {
     const SurfaceRef& r = refs[k];
     const Shape& shape = c.shapes[static_cast<std::size_t>(r.shape)];
@@ -275,18 +294,28 @@ std::vector<int> surface_truth(const Collection& c, const std::vector<Abstractio
                            .segments[static_cast<std::size_t>(r.segment)]
                            .surfaces[static_cast<std::size_t>(r.surface)];
     std::map<int, double> weight;
+    double total = 0;
     for (int f : s.support_faces) {
       Eigen::Vector3d a = shape.mesh.V.row(shape.mesh.F(f, 0)), b = shape.mesh.V.row(shape.mesh.F(f, 1)),
                       d = shape.mesh.V.row(shape.mesh.F(f, 2));
-      weight[face_surface[static_cast<std::size_t>(f)]] += 0.5 * (b - a).cross(d - a).norm();
+      const double area = 0.5 * (b - a).cross(d - a).norm();
+      weight[face_surface[static_cast<std::size_t>(f)]] += area;
+      total += area;
     }
-    double best = -1;
+    double best = -1, second = 0;
     for (const auto& [id, w] : weight) {
       if (w > best) {
+        second = std::max(second, best);
         best = w;
-        truth[k] = id;
+        truth.id[k] = id;
+      } else {
+        second = std::max(second, w);
       }
     }
+    if (truth.id[k] < 0 || !(total > 0) || best - second < kTruthMargin * total) continue;
+    const std::size_t colon = s.name.rfind(':');
+    const std::string tag = colon == std::string::npos ? std::string() : s.name.substr(colon + 1);
+    truth.fair[k] = fair_ids.emplace(std::make_pair(truth.id[k], tag), static_cast<int>(fair_ids.size())).first->second;
   }
   return truth;
 }
@@ -388,7 +417,17 @@ void run_stages(RunState& state) {
   state.metrics["cluster.surfaces"] = input.surfaces.size();
   state.metrics["cluster.seconds"] = cluster_seconds;
   if (collection.truth) {
-    std::vector<int> truth = surface_truth(collection, abstractions, input.surfaces);
+    const SurfaceTruth surface_ids = surface_truth(collection, abstractions, input.surfaces);
+    // The plain figure against the generator's surface ids is kept next to the fair one.
+    std::vector<int> plain_predicted, plain_truth;
+    for (std::size_t k = 0; k < surface_ids.id.size(); ++k) {
+      if (surface_ids.id[k] < 0) continue;
+      plain_predicted.push_back(clustering.cluster[k]);
+      plain_truth.push_back(surface_ids.id[k]);
+    }
+    state.metrics["cluster.accuracy_surface_ids"] = clustering_accuracy(plain_predicted, plain_truth);
+    state.metrics["cluster.ari_surface_ids"] = adjusted_rand_index(plain_predicted, plain_truth);
+    const std::vector<int>& truth = surface_ids.fair;
     std::vector<int> predicted_known, truth_known;
     for (std::size_t k = 0; k < truth.size(); ++k) {
       if (truth[k] < 0) continue;
@@ -397,6 +436,8 @@ void run_stages(RunState& state) {
     }
     state.metrics["cluster.accuracy"] = clustering_accuracy(predicted_known, truth_known);
     state.metrics["cluster.ari"] = adjusted_rand_index(predicted_known, truth_known);
+    state.metrics["cluster.truth_coverage"] =
+        truth.empty() ? 0.0 : static_cast<double>(truth_known.size()) / static_cast<double>(truth.size());
   }
   write_text(state.work_dir / "clustering.json", nlohmann::json(clustering).dump(1) + "\n");
   state.products.push_back("clustering.json");
