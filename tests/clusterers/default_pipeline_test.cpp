@@ -28,7 +28,7 @@ TEST(DefaultPipeline, clusters_generated_cars_like_the_ground_truth) {
 
   const nlohmann::json results = nlohmann::json::parse(read_file(dir / "out/results.json"));
   const nlohmann::json& metrics = results.at("metrics");
-  // 0.87-0.89 on 8 cars of seeds 1-3 (0.86-0.87 on 19); one cluster of all treads gives 0.2.
+  // 0.93 on these 8 cars (0.90-0.92 on 19 of seeds 1-3); h = 0.25 gives 0.2.
   EXPECT_GE(metrics.at("cluster.accuracy").get<double>(), 0.8) << metrics.dump(1);
   EXPECT_GE(metrics.at("cluster.ari").get<double>(), 0.75) << metrics.dump(1);
   EXPECT_GT(metrics.at("cluster.truth_coverage").get<double>(), 0.7) << metrics.dump(1);

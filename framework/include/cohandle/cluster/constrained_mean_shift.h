@@ -11,7 +11,7 @@
 namespace cohandle {
 
 struct COHANDLE_EXPORT MeanShiftOptions {
-  double bandwidth = 0.03;            ///< h of the kernel K(d) = exp(-c |d|^2), c = 1 / (2 h^2); feature units; > 0
+  double bandwidth = 0.01;            ///< h of the kernel K(d) = exp(-c |d|^2), c = 1 / (2 h^2); feature units; > 0
   double neighbourhood_radius = 0.0;  ///< L2 radius of N(x); 0 = 2.5 h; >= 0
   int max_iterations = 100;           ///< shifts per starting point; >= 1
   double tolerance = 1e-6;            ///< a start has converged when its shift is shorter; feature units; > 0
