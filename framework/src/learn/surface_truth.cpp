@@ -1,5 +1,6 @@
 #include "cohandle/learn/surface_truth.h"
 
+#include <algorithm>
 #include <map>
 #include <string>
 
@@ -9,11 +10,21 @@
 
 namespace cohandle {
 
-std::vector<int> surface_truth_ids(const Collection& collection, const std::vector<Abstraction>& abstractions,
-                                   const std::vector<SurfaceRef>& refs) {
+namespace {
+
+// Per reference: the leading truth id, its area, the runner-up's area and the total support area.
+struct TruthVote {
+  int id = -1;
+  double best = 0;
+  double second = 0;
+  double total = 0;
+};
+
+std::vector<TruthVote> vote(const Collection& collection, const std::vector<Abstraction>& abstractions,
+                            const std::vector<SurfaceRef>& refs) {
   if (!collection.truth) throw InputError("surface truth needs a collection with ground truth (a generated one)");
   const GroundTruth& truth = *collection.truth;
-  std::vector<int> ids(refs.size(), -1);
+  std::vector<TruthVote> votes(refs.size());
   for (std::size_t k = 0; k < refs.size(); ++k) {
     const SurfaceRef& r = refs[k];
     const auto shape_index = static_cast<std::size_t>(r.shape);
@@ -39,15 +50,49 @@ std::vector<int> surface_truth_ids(const Collection& collection, const std::vect
       weight[face_surface[static_cast<std::size_t>(f)]] += 0.5 * (b - a).cross(c - a).norm();
     }
     // Strictly greater keeps the lowest id on ties: the map iterates in increasing id.
+    TruthVote& v = votes[k];
     double best = -1;
     for (const auto& [id, w] : weight) {
+      v.total += w;
       if (w > best) {
+        v.second = std::max(v.second, std::max(best, 0.0));
         best = w;
-        ids[k] = id;
+        v.id = id;
+      } else {
+        v.second = std::max(v.second, w);
       }
     }
+    v.best = std::max(best, 0.0);
   }
+  return votes;
+}
+
+}  // namespace
+
+std::vector<int> surface_truth_ids(const Collection& collection, const std::vector<Abstraction>& abstractions,
+                                   const std::vector<SurfaceRef>& refs) {
+  std::vector<TruthVote> votes = vote(collection, abstractions, refs);
+  std::vector<int> ids(votes.size());
+  for (std::size_t k = 0; k < votes.size(); ++k) ids[k] = votes[k].id;
   return ids;
+}
+
+std::vector<int> surface_truth_classes(const Collection& collection, const std::vector<Abstraction>& abstractions,
+                                       const std::vector<SurfaceRef>& refs, double margin) {
+  std::vector<TruthVote> votes = vote(collection, abstractions, refs);
+  std::vector<int> classes(votes.size(), -1);
+  std::map<std::pair<int, std::string>, int> class_ids;
+  for (std::size_t k = 0; k < votes.size(); ++k) {
+    const TruthVote& v = votes[k];
+    if (v.id < 0 || !(v.total > 0) || v.best - v.second < margin * v.total) continue;
+    const Surface& s = abstractions[static_cast<std::size_t>(refs[k].shape)]
+                           .segments[static_cast<std::size_t>(refs[k].segment)]
+                           .surfaces[static_cast<std::size_t>(refs[k].surface)];
+    const std::size_t colon = s.name.rfind(':');
+    const std::string tag = colon == std::string::npos ? std::string() : s.name.substr(colon + 1);
+    classes[k] = class_ids.emplace(std::make_pair(v.id, tag), static_cast<int>(class_ids.size())).first->second;
+  }
+  return classes;
 }
 
 }  // namespace cohandle

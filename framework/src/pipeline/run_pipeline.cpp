@@ -362,7 +362,17 @@ void run_stages(RunState& state) {
   state.metrics["cluster.surfaces"] = input.surfaces.size();
   state.metrics["cluster.seconds"] = cluster_seconds;
   if (collection.truth) {
-    std::vector<int> truth = surface_truth_ids(collection, abstractions, input.surfaces);
+    // The plain figure against the generator's surface ids is kept next to the fair one.
+    const std::vector<int> ids = surface_truth_ids(collection, abstractions, input.surfaces);
+    std::vector<int> plain_predicted, plain_truth;
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      if (ids[k] < 0) continue;
+      plain_predicted.push_back(clustering.cluster[k]);
+      plain_truth.push_back(ids[k]);
+    }
+    state.metrics["cluster.accuracy_surface_ids"] = clustering_accuracy(plain_predicted, plain_truth);
+    state.metrics["cluster.ari_surface_ids"] = adjusted_rand_index(plain_predicted, plain_truth);
+    const std::vector<int> truth = surface_truth_classes(collection, abstractions, input.surfaces);
     std::vector<int> predicted_known, truth_known;
     for (std::size_t k = 0; k < truth.size(); ++k) {
       if (truth[k] < 0) continue;
@@ -371,6 +381,8 @@ void run_stages(RunState& state) {
     }
     state.metrics["cluster.accuracy"] = clustering_accuracy(predicted_known, truth_known);
     state.metrics["cluster.ari"] = adjusted_rand_index(predicted_known, truth_known);
+    state.metrics["cluster.truth_coverage"] =
+        truth.empty() ? 0.0 : static_cast<double>(truth_known.size()) / static_cast<double>(truth.size());
   }
   write_text(state.work_dir / "clustering.json", nlohmann::json(clustering).dump(1) + "\n");
   state.products.push_back("clustering.json");

@@ -19,4 +19,14 @@ COHANDLE_EXPORT std::vector<int> surface_truth_ids(const Collection& collection,
                                                    const std::vector<Abstraction>& abstractions,
                                                    const std::vector<SurfaceRef>& refs);
 
+/// The class each surface is scored against in `cluster.accuracy` (docs/clustering.md, "Ground
+/// truth"): (truth id, the surface's orientation tag), numbered in order of first appearance, so
+/// that a box whose faces each take a share of one curved generator surface makes one class per
+/// face orientation. -1 (left out) when the surface has no support faces or its label is a coin
+/// toss: the runner-up truth id holds within `margin` (a fraction of the support area) of the
+/// leader's area, e.g. the thin leading edge of a wing box, half upper and half lower skin.
+COHANDLE_EXPORT std::vector<int> surface_truth_classes(const Collection& collection,
+                                                       const std::vector<Abstraction>& abstractions,
+                                                       const std::vector<SurfaceRef>& refs, double margin = 0.1);
+
 }  // namespace cohandle
