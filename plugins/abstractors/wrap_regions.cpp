@@ -30,6 +30,7 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Shape_detection/Region_growing/Region_growing.h>
+#include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Shape_detection/Region_growing/Region_growing_on_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/alpha_wrap_3.h>
@@ -315,11 +316,13 @@ class WrapRegions : public cohandle::Abstractor {
     tree.accelerate_distance_queries();
     const cohandle::SurfaceSamples segment_samples =
         cohandle::sample_surface(mesh.V, mesh.F, faces, options_.samples, Fnv1a().add(seed).add("coverage").value());
-    const double tolerance = options_.tolerance * diagonal + options_.offset * diagonal;
+    // Covered as in primitive-fit: inside the volume, or outside by at most the tolerance.
+    const double tolerance = options_.tolerance * diagonal;
+    const CGAL::Side_of_triangle_mesh<WrapMesh, Kernel> side(wrap);
     int covered = 0;
     for (Eigen::Index i = 0; i < segment_samples.points.rows(); ++i) {
       const Point3 p(segment_samples.points(i, 0), segment_samples.points(i, 1), segment_samples.points(i, 2));
-      if (std::sqrt(tree.squared_distance(p)) <= tolerance) ++covered;
+      if (side(p) != CGAL::ON_UNBOUNDED_SIDE || std::sqrt(tree.squared_distance(p)) <= tolerance) ++covered;
     }
     result.coverage = static_cast<double>(covered) / static_cast<double>(segment_samples.points.rows());
     for (int f : faces) {
@@ -464,11 +467,17 @@ class WrapRegions : public cohandle::Abstractor {
     surface.samples = samples.points;
     surface.pca_frame = cohandle::pca(surface.samples).axes;
 
-    // The family of smallest residual within max_distance; the plane wins ties, then the sphere.
+    // A plane whenever one fits within max_distance: a nearly flat patch also fits a huge
+    // sphere or cylinder, often with a smaller residual. Otherwise the sphere or cylinder of
+    // smaller residual within the bound whose radius stays below the segment's diagonal.
     const double bound = options_.max_distance * diagonal;
-    FamilyFit best;
-    for (const FamilyFit& fit : {fit_plane(samples, surface.normal), fit_sphere(samples), fit_cylinder(samples)}) {
-      if (fit.residual <= bound && fit.residual < best.residual) best = fit;
+    FamilyFit best = fit_plane(samples, surface.normal);
+    if (!(best.residual <= bound)) {
+      best = FamilyFit();
+      for (const FamilyFit& fit : {fit_sphere(samples), fit_cylinder(samples)}) {
+        const bool plausible = !fit.parameters.empty() && fit.parameters[fit.family == cohandle::SurfaceFamily::Sphere ? 3 : 6] <= diagonal;
+        if (plausible && fit.residual <= bound && fit.residual < best.residual) best = fit;
+      }
     }
     surface.family = best.family;
     surface.parameters = best.parameters;  // empty for free-form

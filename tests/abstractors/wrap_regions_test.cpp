@@ -165,7 +165,8 @@ TEST(WrapRegionsAbstractor, two_interpenetrating_boxes_give_one_closed_volume) {
                       {box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0.08, 0.08)),
                        box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.08, 0.3, 0.08))},
                       "cross");
-  ASSERT_FALSE(check_closed_volume(l.shape.mesh).ok);
+  const Mesh& in = l.shape.mesh;
+  ASSERT_EQ(in.V.rows() - 3 * in.F.rows() / 2 + in.F.rows(), 4);  // two components, each a sphere
   const Abstraction a = make_abstractor()->abstract(l.shape, l.segmentation, l.names, context());
   ASSERT_EQ(a.segments.size(), 1u);
   expect_valid(a, l);
