@@ -18,9 +18,12 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <iterator>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -367,7 +370,9 @@ class WrapRegions : public cohandle::Abstractor {
     RegionType plane_region(wrap, options_.max_distance * diagonal, options_.max_angle_deg, 1, wrap.points());
     Sorting sorting(wrap, neighbors, wrap.points());
     sorting.sort();
-    Growing growing(CGAL::faces(wrap), neighbors, plane_region, sorting.seed_map());
+    // Region_growing keeps a reference to the range: it must outlive `growing`.
+    const WrapMesh::Face_range face_range = CGAL::faces(wrap);
+    Growing growing(face_range, neighbors, plane_region, sorting.seed_map());
     std::vector<std::vector<std::size_t>> planes;
     growing.detect(std::back_inserter(planes));
 
@@ -433,6 +438,7 @@ class WrapRegions : public cohandle::Abstractor {
         }
       }
     }
+    merge_curved(volume, face_neighbors, diagonal, label, next);
     // Renumber by first face, so that the numbering depends on the wrap only.
     std::vector<int> renumber(static_cast<std::size_t>(next), kUnset);
     int count = 0;
@@ -442,6 +448,80 @@ class WrapRegions : public cohandle::Abstractor {
       label[f] = r;
     }
     return label;
+  }
+
+  // Region growing cuts a curved surface into planar facets (a wheel's tread into strips of
+  // max_angle_deg). Adjacent regions whose union is no plane but a sphere or cylinder within
+  // max_distance are merged, pair by pair in a fixed order, until no pair qualifies.
+  void merge_curved(const cohandle::Mesh& volume, const std::vector<std::vector<std::size_t>>& face_neighbors,
+                    double diagonal, std::vector<int>& label, int regions) const {
+    const std::size_t n = label.size();
+    // The fits on the wrap's vertices and face centroids, with the normals of their faces.
+    cohandle::MatrixX3d corner(4 * n, 3), normal(4 * n, 3);
+    for (std::size_t f = 0; f < n; ++f) {
+      const Eigen::Vector3d a = volume.V.row(volume.F(static_cast<Eigen::Index>(f), 0)).transpose();
+      const Eigen::Vector3d b = volume.V.row(volume.F(static_cast<Eigen::Index>(f), 1)).transpose();
+      const Eigen::Vector3d c = volume.V.row(volume.F(static_cast<Eigen::Index>(f), 2)).transpose();
+      const Eigen::Vector3d nf = (b - a).cross(c - a).normalized();
+      const Eigen::Index r = static_cast<Eigen::Index>(4 * f);
+      corner.row(r) = a.transpose();
+      corner.row(r + 1) = b.transpose();
+      corner.row(r + 2) = c.transpose();
+      corner.row(r + 3) = ((a + b + c) / 3.0).transpose();
+      for (int k = 0; k < 4; ++k) normal.row(r + k) = nf.transpose();
+    }
+    const double bound = options_.max_distance * diagonal;
+    auto curved_union = [&](int r, int s) {
+      std::vector<std::size_t> members;
+      for (std::size_t f = 0; f < n; ++f) {
+        if (label[f] == r || label[f] == s) members.push_back(f);
+      }
+      cohandle::SurfaceSamples samples;
+      samples.points.resize(static_cast<Eigen::Index>(4 * members.size()), 3);
+      samples.normals.resize(static_cast<Eigen::Index>(4 * members.size()), 3);
+      Eigen::Vector3d mean_normal = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        for (int k = 0; k < 4; ++k) {
+          const Eigen::Index from = static_cast<Eigen::Index>(4 * members[i]) + k;
+          const Eigen::Index to = static_cast<Eigen::Index>(4 * i) + k;
+          samples.points.row(to) = corner.row(from);
+          samples.normals.row(to) = normal.row(from);
+        }
+        mean_normal += normal.row(static_cast<Eigen::Index>(4 * members[i])).transpose();
+      }
+      if (fit_plane(samples, mean_normal).residual <= bound) return false;
+      for (const FamilyFit& fit : {fit_sphere(samples), fit_cylinder(samples)}) {
+        const bool plausible =
+            !fit.parameters.empty() && fit.parameters[fit.family == cohandle::SurfaceFamily::Sphere ? 3 : 6] <= diagonal;
+        if (plausible && fit.residual <= bound) return true;
+      }
+      return false;
+    };
+    std::set<std::pair<int, int>> rejected;
+    for (bool changed = true; changed && regions > 1;) {
+      changed = false;
+      std::set<std::pair<int, int>> pairs;
+      for (std::size_t f = 0; f < n; ++f) {
+        for (std::size_t g : face_neighbors[f]) {
+          if (label[f] < label[g]) pairs.emplace(label[f], label[g]);
+        }
+      }
+      for (const std::pair<int, int>& p : pairs) {
+        if (rejected.count(p) != 0) continue;
+        if (curved_union(p.first, p.second)) {
+          for (int& l : label) {
+            if (l == p.second) l = p.first;
+          }
+          // Pairs with the grown region must be tested again.
+          for (auto it = rejected.begin(); it != rejected.end();) {
+            it = (it->first == p.first || it->second == p.first) ? rejected.erase(it) : std::next(it);
+          }
+          changed = true;
+          break;
+        }
+        rejected.insert(p);
+      }
+    }
   }
 
   void fill_geometry(const cohandle::Mesh& volume, std::uint64_t seed, double diagonal,
