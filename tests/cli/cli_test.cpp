@@ -163,6 +163,33 @@ TEST(Cli, kenney_cars_pipeline_segments_all_twenty_models) {
   // Left and right wheels are recognised as mirrored pairs.
   EXPECT_GE(results["metrics"]["segment.symmetric_pairs"].get<int>(), 3);
   EXPECT_TRUE(fs::exists(dir / "out/segments/sedan/wheel-front-left.obj"));
+
+  // The learned model: wheels are cylinders, left and right wheels are each other's symmetric
+  // pair, and the front wheels' radii are coupled.
+  nlohmann::json model = nlohmann::json::parse(read_file(dir / "out/handles.json"));
+  auto handle_index = [&](const std::string& name) {
+    for (std::size_t i = 0; i < model["handles"].size(); ++i) {
+      if (model["handles"][i]["name"] == name) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  const int front_left = handle_index("wheel-front-left:radial");
+  const int front_right = handle_index("wheel-front-right:radial");
+  ASSERT_GE(front_left, 0);
+  ASSERT_GE(front_right, 0);
+  for (const char* wheel : {"wheel-front-left:radial", "wheel-front-right:radial", "wheel-back-left:radial",
+                            "wheel-back-right:radial"}) {
+    int h = handle_index(wheel);
+    ASSERT_GE(h, 0) << wheel;
+    EXPECT_EQ(model["handles"][h]["family"], "cylinder") << wheel;
+  }
+  EXPECT_EQ(model["handles"][front_left]["symmetric_pair"], front_right);
+  bool coupled = false;
+  for (const auto& c : model["conditionals"]) {
+    coupled = coupled || (c["dependent_handle"] == front_right && c["source_handle"] == front_left &&
+                          c["dependent_dof"] == "r" && c["source_dof"] == "r" && c["correlation"].get<double>() > 0.9);
+  }
+  EXPECT_TRUE(coupled) << "no conditional r(front-right) | r(front-left)";
 }
 
 TEST(Cli, demo_pipeline_validates) {

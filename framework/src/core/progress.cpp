@@ -5,8 +5,9 @@
 
 namespace cohandle {
 
-Progress::Progress(std::string stage, std::size_t total, bool quiet, double log_interval_seconds)
+Progress::Progress(std::string stage, std::size_t total, bool quiet, std::string unit, double log_interval_seconds)
     : stage_(std::move(stage)),
+      unit_(std::move(unit)),
       total_(total),
       quiet_(quiet),
       tty_(isatty(fileno(stderr)) != 0),
@@ -50,10 +51,10 @@ void Progress::report(bool final) {
   last_report_ = now;
   double elapsed = std::chrono::duration<double>(now - start_).count();
   if (tty_) {
-    std::fprintf(stderr, "\r\033[K[%s] %zu/%zu shapes, %.1f s%s", stage_.c_str(), done_, total_, elapsed,
+    std::fprintf(stderr, "\r\033[K[%s] %zu/%zu %s, %.1f s%s", stage_.c_str(), done_, total_, unit_.c_str(), elapsed,
                  final ? "\n" : "");
   } else {
-    std::fprintf(stderr, "%s: %zu/%zu shapes, %.1f s%s\n", stage_.c_str(), done_, total_, elapsed,
+    std::fprintf(stderr, "%s: %zu/%zu %s, %.1f s%s\n", stage_.c_str(), done_, total_, unit_.c_str(), elapsed,
                  final ? " (done)" : "");
   }
   std::fflush(stderr);

@@ -340,7 +340,8 @@ void run_stages(RunState& state) {
   auto clusterer = create_stage<Clusterer>(state, *clu_spec, &plugin_name);
   Clustering clustering;
   {
-    Progress progress("cluster", input.surfaces.size(), state.quiet);
+    // Clusterers report their own steps (iterations, components), not shapes.
+    Progress progress("cluster", input.surfaces.size(), state.quiet, "steps");
     StageContext context = make_context(state, progress);
     clustering = call_stage(plugin_name, clu_spec->plugin, [&] { return clusterer->cluster(input, context); });
   }

@@ -1,5 +1,5 @@
 #pragma once
-// Progress: reports long work as "stage: done/total shapes, elapsed".
+// Progress: reports long work as "stage: done/total <unit>, elapsed".
 //
 // On a terminal (stderr is a tty) it redraws one line in place; otherwise it writes plain log
 // lines, at most one every `log_interval_seconds` plus the final one. Thread-safe.
@@ -14,8 +14,9 @@ namespace cohandle {
 
 class COHANDLE_EXPORT Progress {
  public:
-  /// `quiet` suppresses all output.
-  Progress(std::string stage, std::size_t total, bool quiet = false, double log_interval_seconds = 2.0);
+  /// `quiet` suppresses all output; `unit` names what is counted ("shapes", "steps", ...).
+  Progress(std::string stage, std::size_t total, bool quiet = false, std::string unit = "shapes",
+           double log_interval_seconds = 2.0);
   ~Progress();
 
   /// Marks `count` more items done.
@@ -30,6 +31,7 @@ class COHANDLE_EXPORT Progress {
   void report(bool final);
 
   std::string stage_;
+  std::string unit_;
   std::size_t total_;
   std::size_t done_ = 0;
   bool quiet_;
