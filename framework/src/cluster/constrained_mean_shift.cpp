@@ -21,14 +21,6 @@ std::string number(double v) {
   return s.str();
 }
 
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[static_cast<std::size_t>(x)] != x) {
-    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    x = parent[static_cast<std::size_t>(x)];
-  }
-  return x;
-}
-
 }  // namespace
 
 bool MeanShiftOptions::is_valid(std::string* why) const {
@@ -126,37 +118,7 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
     end.row(static_cast<Eigen::Index>(start)) = x.transpose();
   });
 
-  // Modes: converged points within merge_radius of each other, transitively.
-  std::vector<int> parent(static_cast<std::size_t>(n));
-  std::iota(parent.begin(), parent.end(), 0);
-  for (Eigen::Index a = 0; a < n; ++a) {
-    for (Eigen::Index b = a + 1; b < n; ++b) {
-      if ((end.row(a) - end.row(b)).norm() < merge) {
-        int ra = find_root(parent, static_cast<int>(a)), rb = find_root(parent, static_cast<int>(b));
-        if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
-      }
-    }
-  }
-  std::vector<int> raw(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) raw[static_cast<std::size_t>(i)] = find_root(parent, static_cast<int>(i));
-  // Must-link: a group whose members reached different modes joins them.
-  raw = merge_labels_by_group(raw, group);
-
-  std::map<int, int> compact;
-  result.label.resize(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    result.label[static_cast<std::size_t>(i)] =
-        compact.emplace(raw[static_cast<std::size_t>(i)], static_cast<int>(compact.size())).first->second;
-  }
-  result.cluster_count = static_cast<int>(compact.size());
-  result.modes = Eigen::MatrixXd::Zero(result.cluster_count, X.cols());
-  Eigen::VectorXd count = Eigen::VectorXd::Zero(result.cluster_count);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    result.modes.row(result.label[static_cast<std::size_t>(i)]) += end.row(i);
-    count[result.label[static_cast<std::size_t>(i)]] += 1.0;
-  }
-  for (int k = 0; k < result.cluster_count; ++k) result.modes.row(k) /= count[k];
-  result.end_points = std::move(end);
+  label_modes(std::move(end), merge, group, &result);
   result.max_iterations_used = *std::max_element(iterations.begin(), iterations.end());
   result.converged = std::all_of(converged.begin(), converged.end(), [](char v) { return v != 0; });
   return result;

@@ -39,4 +39,11 @@ struct MeanShiftResult {
 COHANDLE_EXPORT MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vector<int>& group,
                                                        const MeanShiftOptions& options, int threads);
 
+/// The clusters of mean-shift end points (#points x d): points within `merge_radius` of each
+/// other share a mode, transitively; then every must-link group (`group[i]` >= 0 ties points of
+/// one id together) joins the modes its members reached. Fills result->label (compact ids in order
+/// of first appearance), cluster_count, modes (mean end point per cluster) and end_points.
+COHANDLE_EXPORT void label_modes(Eigen::MatrixXd end, double merge_radius, const std::vector<int>& group,
+                                 MeanShiftResult* result);
+
 }  // namespace cohandle
