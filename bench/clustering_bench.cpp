@@ -2,12 +2,13 @@
 // clusterer of the list), accuracy and time against the number of models. Generated cars and
 // airplanes of 5, 10, 20, 50 and 100 models run the analysis of pipelines/yk14-*.yaml up to the
 // cluster stage (given labels, primitive-fit at 90 % coverage, default seeds and features); each
-// clusterer then runs on the same prepared input. Accuracy and ARI are against the generator's
-// surface ids (surface_truth_ids); `seconds` is the clusterer's call alone, as in the paper's
-// time plot, the shared preparation (seeds and features) is listed separately. Besides the
-// installed clusterers with their defaults: `constrained-mean-shift-h0.1` (bandwidth 0.1),
+// clusterer then runs on the same prepared input. Accuracy and ARI are against the ground-truth
+// classes results.json's cluster.accuracy uses (surface_truth_classes); `seconds` is the
+// clusterer's call alone, as in the paper's time plot, the shared preparation (seeds and
+// features) is listed separately. Besides the installed clusterers with their defaults:
+// `constrained-mean-shift-h0.03` (bandwidth 0.03, which keeps some cross-part merges),
 // `gmm-full` (full covariances) and `gmm-truth-order` (order fixed to the number of
-// ground-truth surfaces present).
+// ground-truth classes present).
 //
 // Usage: clustering_bench [--max-models N] [--threads T]
 //   --max-models N  skip collections larger than N (default 100: the full figure)
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
     }
     variants.push_back({name, name, nlohmann::json::object()});
     if (std::string(name) == "constrained-mean-shift") {
-      variants.push_back({"constrained-mean-shift-h0.1", name, {{"bandwidth", 0.1}}});
+      variants.push_back({"constrained-mean-shift-h0.03", name, {{"bandwidth", 0.03}}});
     }
     if (std::string(name) == "gmm") {
       variants.push_back({"gmm-full", name, {{"covariance", "full"}}});
@@ -130,7 +131,8 @@ int main(int argc, char** argv) {
       cohandle::ClusteringInput input =
           cohandle::prepare_clustering(collection, segmentation, abstractions, cohandle::SeedOptions{}, threads);
       const double prepare_s = seconds(t0);
-      const std::vector<int> truth = cohandle::surface_truth_ids(collection, abstractions, input.surfaces);
+      // The classes results.json scores cluster.accuracy against (docs/clustering.md, "Ground truth").
+      const std::vector<int> truth = cohandle::surface_truth_classes(collection, abstractions, input.surfaces);
 
       std::set<int> truth_present(truth.begin(), truth.end());
       truth_present.erase(-1);
