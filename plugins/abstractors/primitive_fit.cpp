@@ -20,6 +20,7 @@
 #include "cohandle/geometry/pca.h"
 #include "cohandle/geometry/primitive_mesh.h"
 #include "cohandle/geometry/sample_surface.h"
+#include "cohandle/core/fnv1a.h"
 #include "cohandle/plugin/manifest.h"
 #include "cohandle/segment/faces_by_segment.h"
 
@@ -66,30 +67,6 @@ struct PrimitiveFitOptions {
     }
     return true;
   }
-};
-
-// FNV-1a (64 bit): a fixed, portable hash to derive each segment's random stream from the
-// run's seed, so that results depend neither on the thread nor on the order of work.
-class Fnv1a {
- public:
-  Fnv1a& add(const void* data, std::size_t size) {
-    const unsigned char* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash_ ^= bytes[i];
-      hash_ *= 0x100000001b3ULL;
-    }
-    return *this;
-  }
-  Fnv1a& add(std::uint64_t value) {
-    unsigned char bytes[8];
-    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<unsigned char>(value >> (8 * i));
-    return add(bytes, 8);
-  }
-  Fnv1a& add(const std::string& text) { return add(text.data(), text.size()).add(text.size()); }
-  std::uint64_t value() const { return hash_; }
-
- private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
 };
 
 std::string segment_label(const cohandle::Shape& shape, const std::string& segment) {
@@ -152,7 +129,7 @@ class PrimitiveFit : public cohandle::Abstractor {
                                      "neighbouring segment",
                                  {shape.source});
     }
-    const std::uint64_t seed = Fnv1a().add(context.seed).add(shape.id).add(static_cast<std::uint64_t>(segment)).value();
+    const std::uint64_t seed = cohandle::Fnv1a().add(context.seed).add(shape.id).add(static_cast<std::uint64_t>(segment)).value();
     cohandle::SurfaceSamples samples = cohandle::sample_surface(mesh.V, mesh.F, faces, options_.samples, seed);
     cohandle::Pca spread = cohandle::pca(samples.points);
     if (std::sqrt(spread.sigma[1]) <= 1e-6 * std::sqrt(spread.sigma[0])) {
@@ -191,7 +168,7 @@ class PrimitiveFit : public cohandle::Abstractor {
       surface.segment = segment;
       surface.primitive = cohandle::to_string(primitive.kind);
       describe_family(primitive, p, surface);
-      fill_geometry(volume.mesh, Fnv1a().add(seed).add(static_cast<std::uint64_t>(p)).value(), surface);
+      fill_geometry(volume.mesh, cohandle::Fnv1a().add(seed).add(static_cast<std::uint64_t>(p)).value(), surface);
     }
     for (int f : faces) {
       Eigen::Vector3d centroid = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))).transpose() / 3.0;

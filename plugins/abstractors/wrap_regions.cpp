@@ -44,6 +44,7 @@
 #include "cohandle/geometry/dominant_axis_tags.h"
 #include "cohandle/geometry/pca.h"
 #include "cohandle/geometry/sample_surface.h"
+#include "cohandle/core/fnv1a.h"
 #include "cohandle/plugin/manifest.h"
 #include "cohandle/segment/faces_by_segment.h"
 
@@ -91,30 +92,6 @@ struct WrapRegionsOptions {
     }
     return true;
   }
-};
-
-// FNV-1a (64 bit): a fixed, portable hash to derive each segment's random stream from the
-// run's seed, so that results depend neither on the thread nor on the order of work.
-class Fnv1a {
- public:
-  Fnv1a& add(const void* data, std::size_t size) {
-    const unsigned char* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash_ ^= bytes[i];
-      hash_ *= 0x100000001b3ULL;
-    }
-    return *this;
-  }
-  Fnv1a& add(std::uint64_t value) {
-    unsigned char bytes[8];
-    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<unsigned char>(value >> (8 * i));
-    return add(bytes, 8);
-  }
-  Fnv1a& add(const std::string& text) { return add(text.data(), text.size()).add(text.size()); }
-  std::uint64_t value() const { return hash_; }
-
- private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
 };
 
 // The result of fitting one family to a region's samples.
@@ -263,7 +240,7 @@ class WrapRegions : public cohandle::Abstractor {
                                      "neighbouring segment",
                                  {shape.source});
     }
-    const std::uint64_t seed = Fnv1a().add(context.seed).add(shape.id).add(static_cast<std::uint64_t>(segment)).value();
+    const std::uint64_t seed = cohandle::Fnv1a().add(context.seed).add(shape.id).add(static_cast<std::uint64_t>(segment)).value();
 
     WrapMesh wrap;
     CGAL::alpha_wrap_3(points, triangles, options_.alpha * diagonal, options_.offset * diagonal, wrap);
@@ -291,7 +268,7 @@ class WrapRegions : public cohandle::Abstractor {
       cohandle::Surface& surface = result.surfaces[static_cast<std::size_t>(r)];
       surface.segment = segment;
       surface.primitive = "wrap";
-      fill_geometry(volume, Fnv1a().add(seed).add(static_cast<std::uint64_t>(r)).value(), diagonal, surface);
+      fill_geometry(volume, cohandle::Fnv1a().add(seed).add(static_cast<std::uint64_t>(r)).value(), diagonal, surface);
     }
     name_surfaces(name, result.surfaces);
 
@@ -301,7 +278,7 @@ class WrapRegions : public cohandle::Abstractor {
     Tree tree(CGAL::faces(wrap).first, CGAL::faces(wrap).second, wrap);
     tree.accelerate_distance_queries();
     const cohandle::SurfaceSamples segment_samples =
-        cohandle::sample_surface(mesh.V, mesh.F, faces, options_.samples, Fnv1a().add(seed).add("coverage").value());
+        cohandle::sample_surface(mesh.V, mesh.F, faces, options_.samples, cohandle::Fnv1a().add(seed).add("coverage").value());
     // Covered as in primitive-fit: inside the volume, or outside by at most the tolerance.
     const double tolerance = options_.tolerance * diagonal;
     const CGAL::Side_of_triangle_mesh<WrapMesh, Kernel> side(wrap);
