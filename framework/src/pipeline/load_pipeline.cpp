@@ -86,6 +86,8 @@ class Validator {
 
     p.output.dir = (fs::current_path() / "out" / p.name).string();
     if (root.contains("output")) output(root["output"], &p.output);
+    p.seeds = seeds_;
+    p.learn = learn_;
     return p;
   }
 
@@ -286,11 +288,6 @@ class Validator {
     return resolved;
   }
 
- public:
-  nlohmann::json seeds_ = resolve_defaults(seed_options_schema());
-  nlohmann::json learn_ = resolve_defaults(learn_options_schema());
-
- private:
   static nlohmann::json resolve_defaults(const ParamSchema& schema) {
     std::vector<ParamIssue> ignored;
     return resolve_params(schema, nullptr, &ignored);
@@ -340,6 +337,8 @@ class Validator {
   detail::YamlTree& tree_;
   const PluginHost& host_;
   std::string file_;
+  nlohmann::json seeds_ = resolve_defaults(seed_options_schema());
+  nlohmann::json learn_ = resolve_defaults(learn_options_schema());
 };
 
 }  // namespace
@@ -373,8 +372,6 @@ Pipeline load_pipeline(const std::string& file, const std::vector<std::string>& 
   for (const std::string& o : overrides) tree.apply_override(o);
   Validator validator(tree, host, file);
   Pipeline pipeline = validator.run();
-  pipeline.seeds = validator.seeds_;
-  pipeline.learn = validator.learn_;
   if (!tree.diagnostics().empty()) throw PipelineError(tree.diagnostics());
   return pipeline;
 }
