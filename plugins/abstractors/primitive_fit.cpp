@@ -7,13 +7,13 @@
 #include <cstdint>
 #include <limits>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "cohandle/core/format_number.h"
 #include "cohandle/error.h"
 #include "cohandle/geometry/dominant_axis_tags.h"
 #include "cohandle/geometry/fit_primitives.h"
@@ -40,18 +40,13 @@ struct PrimitiveFitOptions {
       if (why != nullptr) *why = message;
       return false;
     };
-    auto num = [](double v) {
-      std::ostringstream s;
-      s << v;
-      return s.str();
-    };
-    if (!(coverage >= 0.5 && coverage <= 1.0)) return fail("coverage is " + num(coverage) + ", must be in [0.5, 1]");
-    if (samples < 100 || samples > 100000) return fail("samples is " + num(samples) + ", must be in [100, 100000]");
+    if (!(coverage >= 0.5 && coverage <= 1.0)) return fail("coverage is " + cohandle::format_number(coverage) + ", must be in [0.5, 1]");
+    if (samples < 100 || samples > 100000) return fail("samples is " + cohandle::format_number(samples) + ", must be in [100, 100000]");
     if (cylinder_segments < 8 || cylinder_segments > 256) {
-      return fail("cylinder_segments is " + num(cylinder_segments) + ", must be in [8, 256]");
+      return fail("cylinder_segments is " + cohandle::format_number(cylinder_segments) + ", must be in [8, 256]");
     }
     if (sphere_subdivisions < 0 || sphere_subdivisions > 5) {
-      return fail("sphere_subdivisions is " + num(sphere_subdivisions) + ", must be in [0, 5]");
+      return fail("sphere_subdivisions is " + cohandle::format_number(sphere_subdivisions) + ", must be in [0, 5]");
     }
     if (primitives.empty()) return fail("primitives is empty; list at least one of box, cylinder, sphere");
     std::set<std::string> seen;
@@ -61,9 +56,9 @@ struct PrimitiveFitOptions {
       }
       if (!seen.insert(p).second) return fail("primitives lists '" + p + "' twice");
     }
-    if (!(tolerance >= 0.0 && tolerance <= 0.1)) return fail("tolerance is " + num(tolerance) + ", must be in [0, 0.1]");
+    if (!(tolerance >= 0.0 && tolerance <= 0.1)) return fail("tolerance is " + cohandle::format_number(tolerance) + ", must be in [0, 0.1]");
     if (surface_samples < 16 || surface_samples > 4096) {
-      return fail("surface_samples is " + num(surface_samples) + ", must be in [16, 4096]");
+      return fail("surface_samples is " + cohandle::format_number(surface_samples) + ", must be in [16, 4096]");
     }
     return true;
   }

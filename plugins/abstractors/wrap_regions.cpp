@@ -22,7 +22,6 @@
 #include <limits>
 #include <map>
 #include <set>
-#include <sstream>
 #include <utility>
 #include <stdexcept>
 #include <string>
@@ -39,6 +38,7 @@
 #include <CGAL/alpha_wrap_3.h>
 #include <Eigen/Eigenvalues>
 
+#include "cohandle/core/format_number.h"
 #include "cohandle/error.h"
 #include "cohandle/geometry/check_closed_volume.h"
 #include "cohandle/geometry/dominant_axis_tags.h"
@@ -69,26 +69,21 @@ struct WrapRegionsOptions {
       if (why != nullptr) *why = message;
       return false;
     };
-    auto num = [](double v) {
-      std::ostringstream s;
-      s << v;
-      return s.str();
-    };
-    if (!(alpha >= 0.002 && alpha <= 0.5)) return fail("alpha is " + num(alpha) + ", must be in [0.002, 0.5]");
-    if (!(offset >= 1e-4 && offset <= 0.1)) return fail("offset is " + num(offset) + ", must be in [0.0001, 0.1]");
+    if (!(alpha >= 0.002 && alpha <= 0.5)) return fail("alpha is " + cohandle::format_number(alpha) + ", must be in [0.002, 0.5]");
+    if (!(offset >= 1e-4 && offset <= 0.1)) return fail("offset is " + cohandle::format_number(offset) + ", must be in [0.0001, 0.1]");
     if (!(max_distance >= 1e-4 && max_distance <= 0.2)) {
-      return fail("max_distance is " + num(max_distance) + ", must be in [0.0001, 0.2]");
+      return fail("max_distance is " + cohandle::format_number(max_distance) + ", must be in [0.0001, 0.2]");
     }
     if (!(max_angle_deg >= 1.0 && max_angle_deg <= 90.0)) {
-      return fail("max_angle_deg is " + num(max_angle_deg) + ", must be in [1, 90]");
+      return fail("max_angle_deg is " + cohandle::format_number(max_angle_deg) + ", must be in [1, 90]");
     }
     if (!(min_region_size >= 0.0 && min_region_size <= 0.5)) {
-      return fail("min_region_size is " + num(min_region_size) + ", must be in [0, 0.5]");
+      return fail("min_region_size is " + cohandle::format_number(min_region_size) + ", must be in [0, 0.5]");
     }
-    if (samples < 100 || samples > 100000) return fail("samples is " + num(samples) + ", must be in [100, 100000]");
-    if (!(tolerance >= 0.0 && tolerance <= 0.1)) return fail("tolerance is " + num(tolerance) + ", must be in [0, 0.1]");
+    if (samples < 100 || samples > 100000) return fail("samples is " + cohandle::format_number(samples) + ", must be in [100, 100000]");
+    if (!(tolerance >= 0.0 && tolerance <= 0.1)) return fail("tolerance is " + cohandle::format_number(tolerance) + ", must be in [0, 0.1]");
     if (surface_samples < 16 || surface_samples > 4096) {
-      return fail("surface_samples is " + num(surface_samples) + ", must be in [16, 4096]");
+      return fail("surface_samples is " + cohandle::format_number(surface_samples) + ", must be in [16, 4096]");
     }
     return true;
   }

@@ -1,3 +1,4 @@
+#include "cohandle/core/format_number.h"
 #include "cohandle/cluster/gaussian_mixture.h"
 
 #include <algorithm>
@@ -6,7 +7,6 @@
 #include <limits>
 #include <map>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
@@ -18,12 +18,6 @@ namespace cohandle {
 namespace {
 
 constexpr double kLog2Pi = 1.8378770664093454836;
-
-std::string number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 std::uint64_t mix(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
@@ -280,10 +274,10 @@ bool GaussianMixtureOptions::is_valid(std::string* why) const {
                 std::to_string(min_components));
   }
   if (!(regularization > 0.0) || !std::isfinite(regularization)) {
-    return fail("regularization = " + number(regularization) + " must be finite and > 0");
+    return fail("regularization = " + format_number(regularization) + " must be finite and > 0");
   }
   if (max_iterations < 1) return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
-  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return fail("tolerance = " + number(tolerance) + " must be finite and > 0");
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return fail("tolerance = " + format_number(tolerance) + " must be finite and > 0");
   if (initializations < 1) return fail("initializations = " + std::to_string(initializations) + " must be >= 1");
   return true;
 }

@@ -1,3 +1,4 @@
+#include "cohandle/core/format_number.h"
 #include "cohandle/cluster/hs19_mean_shift.h"
 
 #include <algorithm>
@@ -5,7 +6,6 @@
 #include <limits>
 #include <map>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 
 #include "cohandle/cluster/clustering_from_labels.h"
@@ -13,29 +13,19 @@
 
 namespace cohandle {
 
-namespace {
-
-std::string number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-}  // namespace
-
 bool Hs19MeanShiftOptions::is_valid(std::string* why) const {
   auto fail = [why](const std::string& text) {
     if (why) *why = text;
     return false;
   };
   auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
-  if (!positive(bandwidth)) return fail("bandwidth = " + number(bandwidth) + " must be finite and > 0");
+  if (!positive(bandwidth)) return fail("bandwidth = " + format_number(bandwidth) + " must be finite and > 0");
   if (!positive(neighbourhood_radius)) {
-    return fail("neighbourhood_radius = " + number(neighbourhood_radius) + " must be finite and > 0");
+    return fail("neighbourhood_radius = " + format_number(neighbourhood_radius) + " must be finite and > 0");
   }
   if (max_iterations < 1) return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
-  if (!positive(tolerance)) return fail("tolerance = " + number(tolerance) + " must be finite and > 0");
-  if (!positive(merge_radius)) return fail("merge_radius = " + number(merge_radius) + " must be finite and > 0");
+  if (!positive(tolerance)) return fail("tolerance = " + format_number(tolerance) + " must be finite and > 0");
+  if (!positive(merge_radius)) return fail("merge_radius = " + format_number(merge_radius) + " must be finite and > 0");
   return true;
 }
 

@@ -1,3 +1,4 @@
+#include "cohandle/core/format_number.h"
 #include "cohandle/geometry/fit_primitives.h"
 
 #include <algorithm>
@@ -67,19 +68,14 @@ bool FitPrimitiveOptions::is_valid(std::string* why) const {
     if (why != nullptr) *why = message;
     return false;
   };
-  auto num = [](double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  };
-  if (!(coverage >= 0.5 && coverage <= 1.0)) return fail("coverage is " + num(coverage) + ", must be in [0.5, 1]");
-  if (!(tolerance >= 0.0 && tolerance <= 0.1)) return fail("tolerance is " + num(tolerance) + ", must be in [0, 0.1]");
+  if (!(coverage >= 0.5 && coverage <= 1.0)) return fail("coverage is " + format_number(coverage) + ", must be in [0.5, 1]");
+  if (!(tolerance >= 0.0 && tolerance <= 0.1)) return fail("tolerance is " + format_number(tolerance) + ", must be in [0, 0.1]");
   if (!(min_extent >= 1e-4 && min_extent <= 0.5)) {
-    return fail("min_extent is " + num(min_extent) + ", must be in [1e-4, 0.5]");
+    return fail("min_extent is " + format_number(min_extent) + ", must be in [1e-4, 0.5]");
   }
-  if (!(tie_margin >= 0.0 && tie_margin < 1.0)) return fail("tie_margin is " + num(tie_margin) + ", must be in [0, 1)");
+  if (!(tie_margin >= 0.0 && tie_margin < 1.0)) return fail("tie_margin is " + format_number(tie_margin) + ", must be in [0, 1)");
   if (!(min_roundness >= 0.0 && min_roundness <= 1.0)) {
-    return fail("min_roundness is " + num(min_roundness) + ", must be in [0, 1]");
+    return fail("min_roundness is " + format_number(min_roundness) + ", must be in [0, 1]");
   }
   if (kinds.empty()) return fail("kinds is empty, give at least one primitive");
   for (std::size_t i = 0; i < kinds.size(); ++i) {

@@ -1,5 +1,6 @@
 // Seed clusters of YK14 §4.2: surfaces of equivalent segments joined across shapes by the
 // Eq. 1 distance after a bounding-box alignment.
+#include "cohandle/core/format_number.h"
 #include "cohandle/learn/seed_clusters.h"
 
 #include <algorithm>
@@ -7,7 +8,6 @@
 #include <limits>
 #include <map>
 #include <numeric>
-#include <sstream>
 #include <tuple>
 #include <utility>
 
@@ -20,12 +20,6 @@ namespace cohandle {
 namespace {
 
 using learn_internal::SurfaceTriangles;
-
-std::string format_double(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 // One surface in its abstraction's unit-cube frame.
 struct AlignedSurface {
@@ -143,7 +137,7 @@ bool SeedOptions::is_valid(std::string* why) const {
     return false;
   };
   if (!(distance_factor > 0.0) || !std::isfinite(distance_factor)) {
-    return fail("distance_factor = " + format_double(distance_factor) + " must be finite and > 0");
+    return fail("distance_factor = " + format_number(distance_factor) + " must be finite and > 0");
   }
   if (samples_per_surface < 8) {
     return fail("samples_per_surface = " + std::to_string(samples_per_surface) + " must be >= 8");

@@ -1,8 +1,8 @@
+#include "cohandle/core/format_number.h"
 #include "cohandle/params/resolve_params.h"
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace cohandle {
 
@@ -21,12 +21,6 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     }
   }
   return row[b.size()];
-}
-
-std::string format_number(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
 }
 
 std::string describe(const nlohmann::json& v) {
