@@ -22,7 +22,6 @@
 #include "cohandle/geometry/sample_surface.h"
 #include "cohandle/core/fnv1a.h"
 #include "cohandle/plugin/manifest.h"
-#include "cohandle/segment/faces_by_segment.h"
 
 namespace {
 
@@ -68,7 +67,7 @@ std::string segment_label(const cohandle::Shape& shape, const std::string& segme
   return "shape '" + shape.id + "', segment '" + segment + "'";
 }
 
-class PrimitiveFit : public cohandle::Abstractor {
+class PrimitiveFit : public cohandle::SegmentAbstractor {
  public:
   explicit PrimitiveFit(const nlohmann::json& params) {
     options_.coverage = params.value("coverage", options_.coverage);
@@ -88,23 +87,10 @@ class PrimitiveFit : public cohandle::Abstractor {
     for (const std::string& p : options_.primitives) fit_options_.kinds.push_back(*cohandle::primitive_kind_from_string(p));
   }
 
-  cohandle::Abstraction abstract(const cohandle::Shape& shape, const cohandle::ShapeSegmentation& segmentation,
-                                 const std::vector<std::string>& segment_names,
-                                 const cohandle::StageContext& context) override {
-    const std::vector<std::vector<int>> faces_of = cohandle::faces_by_segment(shape, segmentation, segment_names);
-    cohandle::Abstraction out;
-    out.shape_id = shape.id;
-    for (std::size_t s = 0; s < faces_of.size(); ++s) {
-      if (faces_of[s].empty()) continue;
-      out.segments.push_back(abstract_segment(shape, static_cast<int>(s), segment_names[s], faces_of[s], context));
-    }
-    return out;
-  }
-
  private:
   cohandle::SegmentAbstraction abstract_segment(const cohandle::Shape& shape, int segment, const std::string& name,
                                                 const std::vector<int>& faces,
-                                                const cohandle::StageContext& context) const {
+                                                const cohandle::StageContext& context) const override {
     const cohandle::Mesh& mesh = shape.mesh;
     const std::string what = segment_label(shape, name);
     // Zero area relative to the segment's own size, so that tiny but sound parts still pass.

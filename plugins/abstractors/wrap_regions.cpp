@@ -46,7 +46,6 @@
 #include "cohandle/geometry/sample_surface.h"
 #include "cohandle/core/fnv1a.h"
 #include "cohandle/plugin/manifest.h"
-#include "cohandle/segment/faces_by_segment.h"
 
 namespace {
 
@@ -175,7 +174,7 @@ FamilyFit fit_cylinder(const cohandle::SurfaceSamples& s) {
   return fit;
 }
 
-class WrapRegions : public cohandle::Abstractor {
+class WrapRegions : public cohandle::SegmentAbstractor {
  public:
   explicit WrapRegions(const nlohmann::json& params) {
     options_.alpha = params.value("alpha", options_.alpha);
@@ -190,23 +189,10 @@ class WrapRegions : public cohandle::Abstractor {
     if (!options_.is_valid(&why)) throw std::invalid_argument("wrap-regions: " + why);
   }
 
-  cohandle::Abstraction abstract(const cohandle::Shape& shape, const cohandle::ShapeSegmentation& segmentation,
-                                 const std::vector<std::string>& segment_names,
-                                 const cohandle::StageContext& context) override {
-    const std::vector<std::vector<int>> faces_of = cohandle::faces_by_segment(shape, segmentation, segment_names);
-    cohandle::Abstraction out;
-    out.shape_id = shape.id;
-    for (std::size_t s = 0; s < faces_of.size(); ++s) {
-      if (faces_of[s].empty()) continue;
-      out.segments.push_back(abstract_segment(shape, static_cast<int>(s), segment_names[s], faces_of[s], context));
-    }
-    return out;
-  }
-
  private:
   cohandle::SegmentAbstraction abstract_segment(const cohandle::Shape& shape, int segment, const std::string& name,
                                                 const std::vector<int>& faces,
-                                                const cohandle::StageContext& context) const {
+                                                const cohandle::StageContext& context) const override {
     const cohandle::Mesh& mesh = shape.mesh;
     const std::string what = "shape '" + shape.id + "', segment '" + name + "'";
     // The segment as a soup with its own vertex numbering.

@@ -1,3 +1,4 @@
+#include "cohandle/segment/faces_by_segment.h"
 #include "cohandle/stages/abstractor.h"
 #include "cohandle/stages/clusterer.h"
 #include "cohandle/stages/segmenter.h"
@@ -10,6 +11,19 @@ namespace cohandle {
 Stage::~Stage() = default;
 Segmenter::~Segmenter() = default;
 Abstractor::~Abstractor() = default;
+SegmentAbstractor::~SegmentAbstractor() = default;
+
+Abstraction SegmentAbstractor::abstract(const Shape& shape, const ShapeSegmentation& segmentation,
+                                        const std::vector<std::string>& segment_names, const StageContext& context) {
+  const std::vector<std::vector<int>> faces_of = faces_by_segment(shape, segmentation, segment_names);
+  Abstraction out;
+  out.shape_id = shape.id;
+  for (std::size_t s = 0; s < faces_of.size(); ++s) {
+    if (faces_of[s].empty()) continue;
+    out.segments.push_back(abstract_segment(shape, static_cast<int>(s), segment_names[s], faces_of[s], context));
+  }
+  return out;
+}
 Clusterer::~Clusterer() = default;
 
 std::string to_string(StageKind kind) {

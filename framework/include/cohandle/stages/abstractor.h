@@ -30,4 +30,20 @@ class COHANDLE_EXPORT Abstractor : public Stage {
                                const std::vector<std::string>& segment_names, const StageContext& context) = 0;
 };
 
+/// An Abstractor that works one segment at a time: `abstract` groups the shape's faces by
+/// segment (faces_by_segment, with its input checks) and calls `abstract_segment` for every
+/// segment the shape has, in increasing segment order.
+class COHANDLE_EXPORT SegmentAbstractor : public Abstractor {
+ public:
+  ~SegmentAbstractor() override;
+  Abstraction abstract(const Shape& shape, const ShapeSegmentation& segmentation,
+                       const std::vector<std::string>& segment_names, const StageContext& context) final;
+
+ protected:
+  /// The abstraction of segment `segment` (named `name`) of `shape`, made of `faces` (indices
+  /// into shape.mesh.F, non-empty). Same thread-safety rule as Abstractor::abstract.
+  virtual SegmentAbstraction abstract_segment(const Shape& shape, int segment, const std::string& name,
+                                              const std::vector<int>& faces, const StageContext& context) const = 0;
+};
+
 }  // namespace cohandle
