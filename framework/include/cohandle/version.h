@@ -6,13 +6,13 @@
 // The host loads a plugin when its ABI major equals COHANDLE_PLUGIN_ABI_MAJOR and
 // its minor is not newer than COHANDLE_PLUGIN_ABI_MINOR.
 //
-// 1.0: Segmenter. 1.1: Abstractor and Clusterer.
+// 1.0: Segmenter. 1.1: Abstractor and Clusterer. 1.2: Propagator.
 #include <string>
 
 #include "cohandle/export.h"
 
 #define COHANDLE_PLUGIN_ABI_MAJOR 1
-#define COHANDLE_PLUGIN_ABI_MINOR 1
+#define COHANDLE_PLUGIN_ABI_MINOR 2
 
 namespace cohandle {
 
