@@ -272,7 +272,7 @@ TEST(Cli, full_analysis_writes_handle_model_and_abstractions) {
   EXPECT_NE(read_file(dir / "out/resolved.yaml").find("distance_factor"), std::string::npos);
   auto summary = run_cohandle("inspect-handles '" + (dir / "out") + "'");
   EXPECT_EQ(summary.exit_code, 0) << summary.err;
-  EXPECT_NE(summary.out.find("Strongest conditionals"), std::string::npos) << summary.out;
+  EXPECT_NE(summary.out.find("Most significant statistics"), std::string::npos) << summary.out;
   EXPECT_NE(summary.out.find("cylinder"), std::string::npos) << "wheels are cylinders: " << summary.out;
   auto missing = run_cohandle("inspect-handles '" + dir.path().string() + "'");
   EXPECT_EQ(missing.exit_code, 2);

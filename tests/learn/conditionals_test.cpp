@@ -73,12 +73,17 @@ TEST(Conditionals, at_most_the_configured_number_per_handle_strongest_first) {
     handles.push_back(handle_with(Dof::Tx, v));
   }
   LearnOptions o;
-  o.max_conditionals_per_handle = 2;
+  o.max_conditionals_per_dof = 2;
   const std::vector<Conditional> c = learn_conditionals(handles, o, 2);
-  std::vector<int> per(handles.size(), 0);
+  // Besides the cap, the relation forest's edges are kept: at most one more per forest edge.
+  const RelationForest forest = relation_forest(c, o.identity_tolerance);
+  std::vector<int> per(handles.size(), 0), in_forest(handles.size(), 0);
   for (const Conditional& x : c) ++per[x.dependent_handle];
-  for (int n : per) EXPECT_LE(n, 2);
-  EXPECT_EQ(per[0], 2);
+  for (const auto* list : {&forest.significant, &forest.identities}) {
+    for (int k : *list) ++in_forest[c[k].dependent_handle];
+  }
+  for (std::size_t h = 0; h < handles.size(); ++h) EXPECT_LE(per[h], 2 + in_forest[h]) << h;
+  EXPECT_GE(per[0], 2);
   for (std::size_t k = 1; k < c.size(); ++k) EXPECT_GE(std::abs(c[k - 1].correlation), std::abs(c[k].correlation));
   // The two kept for handle 0 are its two closest followers (k = 1, 2).
   for (const Conditional& x : c) {
@@ -86,4 +91,59 @@ TEST(Conditionals, at_most_the_configured_number_per_handle_strongest_first) {
       EXPECT_LE(x.source_handle, 2);
     }
   }
+}
+
+namespace {
+
+Conditional edge(int dependent, Dof dd, int source, Dof sd, double rho) {
+  Conditional c;
+  c.dependent_handle = dependent;
+  c.dependent_dof = dd;
+  c.source_handle = source;
+  c.source_dof = sd;
+  c.correlation = rho;
+  return c;
+}
+
+}  // namespace
+
+TEST(RelationForest, keeps_one_edge_per_newly_linked_pair_and_splits_identities) {
+  // Strongest first: three equal radii (identities), then a coupling of one of them with a span,
+  // then statistics implied by those already taken.
+  const std::vector<Conditional> c = {
+      edge(1, Dof::R, 0, Dof::R, 1.0),      // 0: identity, 0r-1r
+      edge(0, Dof::R, 1, Dof::R, 1.0),      // 1: the same pair the other way: left out
+      edge(2, Dof::R, 0, Dof::R, 0.9999),   // 2: identity, 0r-2r
+      edge(2, Dof::R, 1, Dof::R, 0.9999),   // 3: implied by 0 and 2: left out
+      edge(3, Dof::Sx, 1, Dof::R, 0.98),    // 4: relation, links 3sx
+      edge(3, Dof::Sx, 2, Dof::R, 0.97),    // 5: implied: left out
+      edge(4, Dof::Tz, 3, Dof::Sx, -0.9),   // 6: relation (negative correlation counts by rho^2)
+  };
+  const RelationForest f = relation_forest(c, 0.01);
+  EXPECT_EQ(f.identities, (std::vector<int>{0, 2}));
+  EXPECT_EQ(f.significant, (std::vector<int>{4, 6}));
+  // With no tolerance every forest edge is a relation; the forest itself does not change.
+  const RelationForest all = relation_forest(c, 0.0);
+  EXPECT_EQ(all.identities, (std::vector<int>{0}));
+  EXPECT_EQ(all.significant, (std::vector<int>{2, 4, 6}));
+  EXPECT_TRUE(relation_forest({}, 0.01).significant.empty());
+}
+
+TEST(RelationForest, learned_list_keeps_forest_edges_beyond_the_cap) {
+  // Six handles whose Tx follow one signal with growing noise: with a cap of 1 per DOF the
+  // forest still spans all six variables (five edges), so every handle stays linked.
+  std::vector<Handle> handles;
+  std::vector<double> base;
+  for (int m = 0; m < 16; ++m) base.push_back(std::sin(0.9 * m) + 0.1 * m);
+  for (int k = 0; k < 6; ++k) {
+    std::vector<double> v;
+    for (int m = 0; m < 16; ++m) v.push_back(base[m] + 0.01 * k * std::cos(1.7 * m + k));
+    handles.push_back(handle_with(Dof::Tx, v));
+  }
+  LearnOptions o;
+  o.max_conditionals_per_dof = 1;
+  o.identity_tolerance = 0.0;
+  const std::vector<Conditional> c = learn_conditionals(handles, o, 1);
+  const RelationForest f = relation_forest(c, o.identity_tolerance);
+  EXPECT_EQ(f.significant.size() + f.identities.size(), 5u);
 }

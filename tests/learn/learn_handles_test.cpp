@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cohandle/error.h"
+#include "cohandle/learn/conditionals.h"
 #include "learn_fixture.h"
 
 using namespace cohandle;
@@ -258,4 +259,52 @@ TEST(LearnHandles, inconsistent_input_is_an_input_error) {
   LearnOptions bad;
   bad.family_threshold = 1.5;
   EXPECT_THROW(learn_test::learn(fx, bad), InputError);
+}
+
+TEST(LearnHandles, collection_frame_scales_lengths_by_model_size_and_keeps_angles) {
+  learn_test::Fixture fx = cars();
+  // Model 0 was twice as large in its file as the others: its unit-box values are scaled by
+  // 2 / mean scale in the collection frame.
+  fx.collection.shapes.at(0).frame.scale = 2.0;
+  for (std::size_t i = 1; i < fx.collection.shapes.size(); ++i) fx.collection.shapes[i].frame.scale = 1.0;
+  LearnOptions unit_options;
+  unit_options.statistics_frame = "unit";
+  const LearnResult unit = learn_test::learn(fx, unit_options);
+  const LearnResult collection = learn_test::learn(fx);
+  const double mean = (2.0 + static_cast<double>(fx.collection.shapes.size() - 1)) /
+                      static_cast<double>(fx.collection.shapes.size());
+  ASSERT_EQ(collection.model.shape_scale.size(), fx.collection.shapes.size());
+  EXPECT_DOUBLE_EQ(collection.model.shape_scale[0], 2.0 / mean);
+  EXPECT_DOUBLE_EQ(collection.model.shape_scale[1], 1.0 / mean);
+  for (double s : unit.model.shape_scale) EXPECT_EQ(s, 1.0);
+  const int h = handle_index(collection.model, "body:+z");
+  ASSERT_EQ(handle_index(unit.model, "body:+z"), h);
+  for (std::size_t k = 0; k < collection.model.handles[h].instances.size(); ++k) {
+    const HandleInstance& a = collection.model.handles[h].instances[k];
+    const HandleInstance& b = unit.model.handles[h].instances[k];
+    const double s = collection.model.shape_scale.at(a.shape);
+    EXPECT_NEAR(a.values.at(Dof::Sx), s * b.values.at(Dof::Sx), 1e-12);
+    EXPECT_NEAR(a.values.at(Dof::Tz), s * b.values.at(Dof::Tz), 1e-12);
+    if (b.values.count(Dof::Rz)) EXPECT_DOUBLE_EQ(a.values.at(Dof::Rz), b.values.at(Dof::Rz));
+  }
+}
+
+TEST(LearnHandles, significant_statistics_are_forest_edges_between_distinct_quantities) {
+  const HandleModel& m = learned().model;
+  const LearnOptions defaults;
+  ASSERT_FALSE(m.significant.empty() && m.identities.empty());
+  for (int k : m.significant) {
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, static_cast<int>(m.conditionals.size()));
+    const double rho = m.conditionals[k].correlation;
+    EXPECT_GT(1.0 - rho * rho, defaults.identity_tolerance);
+  }
+  for (int k : m.identities) {
+    const double rho = m.conditionals.at(k).correlation;
+    EXPECT_LE(1.0 - rho * rho, defaults.identity_tolerance);
+  }
+  // The stored lists are the forest of the stored conditionals.
+  const RelationForest again = relation_forest(m.conditionals, defaults.identity_tolerance);
+  EXPECT_EQ(again.significant, m.significant);
+  EXPECT_EQ(again.identities, m.identities);
 }

@@ -32,7 +32,7 @@ TEST(LearnOptions, invalid_values_name_the_option) {
   EXPECT_NE(why_for([](LearnOptions& o) { o.dof_mode = "x"; }).find("dof_mode"), std::string::npos);
   EXPECT_NE(why_for([](LearnOptions& o) { o.min_shared_models = 3; }).find("min_shared_models"), std::string::npos);
   EXPECT_NE(why_for([](LearnOptions& o) { o.min_correlation = -0.1; }).find("min_correlation"), std::string::npos);
-  EXPECT_NE(why_for([](LearnOptions& o) { o.max_conditionals_per_handle = 0; }).find("max_conditionals_per_handle"),
+  EXPECT_NE(why_for([](LearnOptions& o) { o.max_conditionals_per_dof = 0; }).find("max_conditionals_per_dof"),
             std::string::npos);
   EXPECT_NE(why_for([](LearnOptions& o) { o.contact_distance = -1; }).find("contact_distance"), std::string::npos);
   EXPECT_NE(why_for([](LearnOptions& o) { o.cubic_gain = 0; }).find("cubic_gain"), std::string::npos);
@@ -45,7 +45,7 @@ TEST(LearnOptions, schema_mirrors_the_options) {
   const ParamSchema schema = learn_options_schema();
   std::string why;
   EXPECT_TRUE(schema.is_valid(&why)) << why;
-  EXPECT_EQ(schema.params.size(), 13u);
+  EXPECT_EQ(schema.params.size(), 16u);
   ASSERT_NE(schema.find("rotation_std_deg"), nullptr);
   EXPECT_EQ(schema.find("rotation_std_deg")->unit, "deg");
   ASSERT_NE(schema.find("dof_mode"), nullptr);
@@ -63,10 +63,10 @@ TEST(LearnOptions, schema_mirrors_the_options) {
 
 TEST(LearnOptions, parameters_are_read_by_field_name) {
   const LearnOptions o = learn_options_from_json(
-      {{"translation_std", 0.1}, {"dof_mode", "ranged"}, {"max_conditionals_per_handle", 3}, {"planarity", "printed"}});
+      {{"translation_std", 0.1}, {"dof_mode", "ranged"}, {"max_conditionals_per_dof", 3}, {"planarity", "printed"}});
   EXPECT_EQ(o.translation_std, 0.1);
   EXPECT_EQ(o.dof_mode, "ranged");
-  EXPECT_EQ(o.max_conditionals_per_handle, 3);
+  EXPECT_EQ(o.max_conditionals_per_dof, 3);
   EXPECT_EQ(o.planarity, "printed");
   EXPECT_EQ(o.rotation_std_deg, 10.0);
 }

@@ -76,19 +76,49 @@ double fisher_z(double rho, int n) {
 // Zero variance up to rounding: relative to the magnitude of the values.
 bool has_variance(double std, double mean) { return std > 1e-9 * std::max(1.0, std::abs(mean)); }
 
+// Union-find over variable ids, path halving.
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[static_cast<std::size_t>(x)] != x) {
+    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    x = parent[static_cast<std::size_t>(x)];
+  }
+  return x;
+}
+
+int variable_id(int handle, Dof dof) { return handle * kDofCount + static_cast<int>(dof); }
+
 }  // namespace
+
+RelationForest relation_forest(const std::vector<Conditional>& conditionals, double identity_tolerance) {
+  int max_handle = -1;
+  for (const Conditional& c : conditionals) max_handle = std::max({max_handle, c.dependent_handle, c.source_handle});
+  std::vector<int> parent(static_cast<std::size_t>((max_handle + 1) * kDofCount));
+  for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
+  RelationForest forest;
+  for (std::size_t k = 0; k < conditionals.size(); ++k) {
+    const Conditional& c = conditionals[k];
+    if (c.dependent_handle < 0 || c.source_handle < 0) continue;
+    const int a = find_root(parent, variable_id(c.dependent_handle, c.dependent_dof));
+    const int b = find_root(parent, variable_id(c.source_handle, c.source_dof));
+    if (a == b) continue;
+    parent[static_cast<std::size_t>(a)] = b;
+    (strength_key(c) <= identity_tolerance ? forest.identities : forest.significant).push_back(static_cast<int>(k));
+  }
+  return forest;
+}
 
 std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, const LearnOptions& options,
                                             int threads) {
   std::vector<std::vector<ModelValues>> values(handles.size());
-  // Variation below a DOF's fixing threshold is what YK14 deem too limited to be a degree of
-  // freedom (sampling noise, for one); conditioning on it would rank noise as structure.
+  // With condition_on "varying", variation below a DOF's fixing threshold (what YK14 deem too
+  // limited to be a degree of freedom) is not conditioned on.
+  const bool only_varying = options.condition_on == "varying";
   std::vector<std::array<bool, kDofCount>> varies(handles.size());
   for (std::size_t h = 0; h < handles.size(); ++h) {
     values[h] = per_model_values(handles[h]);
     varies[h].fill(false);
     for (const DofStatistics& d : handles[h].dofs) {
-      varies[h][static_cast<int>(d.dof)] = d.std > 0 && d.std >= d.threshold;
+      varies[h][static_cast<int>(d.dof)] = d.std > 0 && (!only_varying || d.std >= d.threshold);
     }
   }
   const std::size_t min_models = static_cast<std::size_t>(std::max(2, options.min_shared_models));
@@ -165,14 +195,36 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
     list.erase(std::remove_if(list.begin(), list.end(),
                               [&](const Conditional& c) { return fisher_z(c.correlation, c.count) < z_min; }),
                list.end());
-    std::sort(list.begin(), list.end(), stronger);
-    if (list.size() > static_cast<std::size_t>(options.max_conditionals_per_handle)) {
-      list.resize(static_cast<std::size_t>(options.max_conditionals_per_handle));
-    }
     all.insert(all.end(), list.begin(), list.end());
   }
   std::sort(all.begin(), all.end(), stronger);
-  return all;
+
+  // The cap keeps handles.json small; the relation forest's edges stay whatever the cap, so that
+  // the most significant statistics are never cut (the forest of the kept list is the same).
+  const RelationForest forest = relation_forest(all, options.identity_tolerance);
+  std::vector<char> keep(all.size(), 0);
+  for (int k : forest.significant) keep[static_cast<std::size_t>(k)] = 1;
+  for (int k : forest.identities) keep[static_cast<std::size_t>(k)] = 1;
+  std::vector<int> taken(handles.size() * kDofCount, 0);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    // A DOF given the same DOF of the handle's mirror image (left and right wheels' radii) is kept
+    // whatever the cap: it is what an edit of one side propagates to the other with.
+    const Conditional& c = all[k];
+    if (c.dependent_dof == c.source_dof && handles[static_cast<std::size_t>(c.dependent_handle)].symmetric_pair == c.source_handle) {
+      keep[k] = 1;
+      continue;
+    }
+    int& n = taken[static_cast<std::size_t>(variable_id(all[k].dependent_handle, all[k].dependent_dof))];
+    if (n < options.max_conditionals_per_dof) {
+      keep[k] = 1;
+      ++n;
+    }
+  }
+  std::vector<Conditional> kept;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (keep[k]) kept.push_back(all[k]);
+  }
+  return kept;
 }
 
 }  // namespace cohandle

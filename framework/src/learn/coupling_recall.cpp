@@ -80,14 +80,25 @@ CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::
   };
 
   CouplingRecall result;
-  const std::size_t total = model.conditionals.size();
+  // The ranked statistics: the relation forest (HandleModel::significant), or for a model that
+  // does not carry it, every conditional in order.
+  std::vector<int> ranked = model.significant;
+  if (ranked.empty() && model.identities.empty()) {
+    for (std::size_t k = 0; k < model.conditionals.size(); ++k) ranked.push_back(static_cast<int>(k));
+  }
+  const std::size_t total = ranked.size();
   const auto by_fraction = static_cast<std::size_t>(std::ceil(options.top_fraction * static_cast<double>(total)));
   const std::size_t top = std::min(total, std::max(static_cast<std::size_t>(options.min_top), by_fraction));
   result.top = static_cast<int>(top);
   result.couplings = static_cast<int>(couplings.size());
   result.recalled_by.assign(couplings.size(), -1);
-  for (std::size_t k = 0; k < top; ++k) {
-    const Conditional& c = model.conditionals[k];
+  for (std::size_t r = 0; r < top; ++r) {
+    const int k = ranked[r];
+    if (k < 0 || static_cast<std::size_t>(k) >= model.conditionals.size()) {
+      throw InputError("coupling recall: significant statistic " + std::to_string(r) + " names conditional " +
+                       std::to_string(k) + ", which does not exist");
+    }
+    const Conditional& c = model.conditionals[static_cast<std::size_t>(k)];
     if (c.dependent_handle < 0 || static_cast<std::size_t>(c.dependent_handle) >= model.handles.size() ||
         c.source_handle < 0 || static_cast<std::size_t>(c.source_handle) >= model.handles.size()) {
       throw InputError("coupling recall: conditional " + std::to_string(k) + " names a missing handle");
@@ -95,13 +106,14 @@ CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::
   }
   for (std::size_t i = 0; i < couplings.size(); ++i) {
     const Coupling& coupling = couplings[i];
-    for (std::size_t k = 0; k < top && result.recalled_by[i] < 0; ++k) {
-      const Conditional& c = model.conditionals[k];
+    for (std::size_t r = 0; r < top && result.recalled_by[i] < 0; ++r) {
+      const int k = ranked[r];
+      const Conditional& c = model.conditionals[static_cast<std::size_t>(k)];
       const bool forward = witnesses_of(coupling.dependent, c.dependent_handle, c.dependent_dof) &&
                            witnesses_of(coupling.source, c.source_handle, c.source_dof);
       const bool backward = witnesses_of(coupling.source, c.dependent_handle, c.dependent_dof) &&
                             witnesses_of(coupling.dependent, c.source_handle, c.source_dof);
-      if (forward || backward) result.recalled_by[i] = static_cast<int>(k);
+      if (forward || backward) result.recalled_by[i] = k;
     }
     if (result.recalled_by[i] >= 0) ++result.recalled;
   }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "point_pca.h"
 
@@ -23,6 +24,17 @@ detail::PointPca theta_pca(const Surface& surface, const Mesh* volume) {
   return {};
 }
 
+// Every face index names a face of `volume` whose vertices exist.
+bool surface_faces_in(const Mesh& volume, const std::vector<int>& faces) {
+  for (int f : faces) {
+    if (f < 0 || f >= volume.F.rows()) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (volume.F(f, k) < 0 || volume.F(f, k) >= volume.V.rows()) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 double fold_axial_angle(double degrees) {
@@ -35,11 +47,20 @@ double fold_axial_angle(double degrees) {
 std::map<Dof, double> surface_dof_values(const Surface& surface, const Mesh* volume) {
   std::map<Dof, double> values;
   const MatrixX3d& S = surface.samples;
-  const Eigen::Vector3d t = S.rows() > 0 ? Eigen::Vector3d(S.colwise().mean().transpose()) : surface.centroid;
+  const detail::PointPca pca = theta_pca(surface, volume);
+  // The surface's own faces, when given, measure t and s exactly: faces of one box share their
+  // spans to the last digit, where samples differ by their spacing.
+  const bool exact = volume && !surface.faces.empty() && pca.count > 0 && surface_faces_in(*volume, surface.faces);
+  Eigen::Vector3d t = surface.centroid;
+  if (exact) {
+    t = pca.mean;
+  } else if (S.rows() > 0) {
+    t = S.colwise().mean().transpose();
+  }
   values[Dof::Tx] = t.x();
   values[Dof::Ty] = t.y();
   values[Dof::Tz] = t.z();
-  if (const detail::PointPca pca = theta_pca(surface, volume); pca.count > 0) {
+  if (pca.count > 0) {
     // e1 of a disc or a cylinder's side is any direction in its plane: no angle to compare.
     if (pca.eigenvalues(0) > 0 && pca.eigenvalues(1) < 0.95 * pca.eigenvalues(0)) {
       const Eigen::Vector3d e1 = pca.axes.col(0);
@@ -51,7 +72,21 @@ std::map<Dof, double> surface_dof_values(const Surface& surface, const Mesh* vol
       angle(e1.x(), e1.y(), Dof::Rz);  // xy plane, from x towards y
     }
   }
-  if (S.rows() > 0) {
+  if (exact) {
+    Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::RowVector3d hi = -lo;
+    for (int f : surface.faces) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::RowVector3d v = volume->V.row(volume->F(f, k));
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+    }
+    const Eigen::RowVector3d span = hi - lo;
+    values[Dof::Sx] = span(0);
+    values[Dof::Sy] = span(1);
+    values[Dof::Sz] = span(2);
+  } else if (S.rows() > 0) {
     const Eigen::RowVector3d span = S.colwise().maxCoeff() - S.colwise().minCoeff();
     values[Dof::Sx] = span(0);
     values[Dof::Sy] = span(1);

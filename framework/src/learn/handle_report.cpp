@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
+#include <vector>
 
 namespace cohandle {
 
@@ -53,10 +54,25 @@ std::string format_handle_summary(const HandleModel& m, int top_conditionals) {
         << (anchor < 0 ? std::string("-") : handle_name(m, anchor)) << "\n";
   }
 
-  const std::size_t shown = std::min<std::size_t>(m.conditionals.size(), static_cast<std::size_t>(std::max(0, top_conditionals)));
-  out << "\nStrongest conditionals (" << shown << " of " << m.conditionals.size() << "): E[dependent | source]\n";
-  for (std::size_t k = 0; k < shown; ++k) {
-    const Conditional& c = m.conditionals[k];
+  // The most significant statistics (the relation forest's edges between distinct quantities);
+  // a model without them lists its strongest conditionals.
+  const bool forest = !m.significant.empty() || !m.identities.empty();
+  // With relations only among identities (a near noise-free collection), the identities are listed.
+  std::vector<int> ranked = m.significant.empty() ? m.identities : m.significant;
+  if (!forest) {
+    for (std::size_t k = 0; k < m.conditionals.size(); ++k) ranked.push_back(static_cast<int>(k));
+  }
+  const std::size_t shown = std::min<std::size_t>(ranked.size(), static_cast<std::size_t>(std::max(0, top_conditionals)));
+  if (forest) {
+    out << "\nMost significant statistics (" << (m.significant.empty() ? 0 : shown) << " of " << m.significant.size()
+        << " relations; " << m.identities.size() << " identities and " << m.conditionals.size()
+        << " conditionals in all): E[dependent | source]\n";
+    if (m.significant.empty()) out << "  no relations beyond identities; the strongest identities:\n";
+  } else {
+    out << "\nStrongest conditionals (" << shown << " of " << m.conditionals.size() << "): E[dependent | source]\n";
+  }
+  for (std::size_t r = 0; r < shown; ++r) {
+    const Conditional& c = m.conditionals.at(static_cast<std::size_t>(ranked[r]));
     out << "  " << handle_name(m, c.dependent_handle) << " " << to_string(c.dependent_dof) << "  |  "
         << handle_name(m, c.source_handle) << " " << to_string(c.source_dof) << "   rho " << fixed(c.correlation, 3)
         << ", slope " << fixed(c.slope, 3) << ", residual std " << fixed(c.residual_std, 4) << ", models " << c.count

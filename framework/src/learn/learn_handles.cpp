@@ -144,6 +144,18 @@ LearnResult learn_handle_model(const Collection& collection, const Segmentation&
   // YK14 §4.3: family per cluster, then every surface refit on the original points. Each cluster
   // writes only its own handle and its own surfaces (a surface is in one cluster).
   const bool printed = options.planarity == "printed";
+  // Length DOFs in the statistics frame (LearnOptions::statistics_frame).
+  result.model.shape_scale.assign(collection.shapes.size(), 1.0);
+  if (options.statistics_frame == "collection" && !collection.shapes.empty()) {
+    double mean_scale = 0.0;
+    for (const Shape& shape : collection.shapes) mean_scale += shape.frame.scale;
+    mean_scale /= static_cast<double>(collection.shapes.size());
+    if (mean_scale > 0 && std::isfinite(mean_scale)) {
+      for (std::size_t i = 0; i < collection.shapes.size(); ++i) {
+        result.model.shape_scale[i] = collection.shapes[i].frame.scale / mean_scale;
+      }
+    }
+  }
   std::vector<Handle> handles(clusters.size());
   std::vector<int> failed_refits(clusters.size(), 0);
   parallel_for(clusters.size(), threads, [&](std::size_t h) {
@@ -172,6 +184,9 @@ LearnResult learn_handle_model(const Collection& collection, const Segmentation&
       inst.surface = r.surface;
       const Mesh& volume = result.co_constrained[r.shape].segments[r.segment].volume;
       inst.values = surface_dof_values(out, &volume);
+      for (auto& [dof, v] : inst.values) {
+        if (dof != Dof::Rx && dof != Dof::Ry && dof != Dof::Rz) v *= result.model.shape_scale[r.shape];
+      }
       isotropy.push_back(in_plane_isotropy(out, &volume));
       handle.centroid += Eigen::Vector3d(inst.values[Dof::Tx], inst.values[Dof::Ty], inst.values[Dof::Tz]);
       normal += out.normal;
@@ -188,10 +203,13 @@ LearnResult learn_handle_model(const Collection& collection, const Segmentation&
     compute_handle_dofs(handle, options);
   });
 
-  result.model.conditionals = learn_conditionals(handles, options, threads);
-  result.model.contacts = contact_graph(result.co_constrained, handles, options.contact_distance, threads);
   const std::vector<int> pairs = symmetric_handle_pairs(result.co_constrained, segmentation, handles);
   for (std::size_t h = 0; h < handles.size(); ++h) handles[h].symmetric_pair = pairs[h];
+  result.model.conditionals = learn_conditionals(handles, options, threads);
+  const RelationForest forest = relation_forest(result.model.conditionals, options.identity_tolerance);
+  result.model.significant = forest.significant;
+  result.model.identities = forest.identities;
+  result.model.contacts = contact_graph(result.co_constrained, handles, options.contact_distance, threads);
   result.model.anchors = choose_anchors(handles);
   result.model.handles = std::move(handles);
 

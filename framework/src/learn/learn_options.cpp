@@ -41,8 +41,17 @@ bool LearnOptions::is_valid(std::string* why) const {
   if (!(min_correlation >= 0 && min_correlation <= 1)) {
     return fail(why, "min_correlation is " + show(min_correlation) + ", must be in [0, 1]");
   }
-  if (max_conditionals_per_handle < 1) {
-    return fail(why, "max_conditionals_per_handle is " + std::to_string(max_conditionals_per_handle) + ", must be >= 1");
+  if (max_conditionals_per_dof < 1) {
+    return fail(why, "max_conditionals_per_dof is " + std::to_string(max_conditionals_per_dof) + ", must be >= 1");
+  }
+  if (condition_on != "all" && condition_on != "varying") {
+    return fail(why, "condition_on is '" + condition_on + "', must be 'all' or 'varying'");
+  }
+  if (!(identity_tolerance >= 0 && identity_tolerance < 1)) {
+    return fail(why, "identity_tolerance is " + show(identity_tolerance) + ", must be in [0, 1)");
+  }
+  if (statistics_frame != "collection" && statistics_frame != "unit") {
+    return fail(why, "statistics_frame is '" + statistics_frame + "', must be 'collection' or 'unit'");
   }
   if (!(contact_distance >= 0)) return fail(why, "contact_distance is " + show(contact_distance) + ", must be >= 0");
   if (!(cubic_gain > 0 && cubic_gain <= 1)) return fail(why, "cubic_gain is " + show(cubic_gain) + ", must be in (0, 1]");
@@ -69,8 +78,14 @@ ParamSchema learn_options_schema() {
   s.add_double("significance", d.significance,
                "family-wise level of the test that a conditional's correlation is not chance", 0.0, 1.0);
   s.add_double("min_correlation", d.min_correlation, "conditionals with |rho| below this are dropped", 0.0, 1.0);
-  s.add_int("max_conditionals_per_handle", d.max_conditionals_per_handle,
-            "strongest conditionals kept per dependent handle", 1, {});
+  s.add_int("max_conditionals_per_dof", d.max_conditionals_per_dof,
+            "strongest conditionals kept per dependent handle DOF, besides those of the relation forest", 1, {});
+  s.add_enum("condition_on", d.condition_on, {"all", "varying"},
+             "conditionals on every DOF with variance, or only on DOFs at or above their fixing threshold");
+  s.add_double("identity_tolerance", d.identity_tolerance,
+               "two DOFs with 1 - rho^2 at or below this measure one quantity (an identity, not a relation)", 0.0, 1.0);
+  s.add_enum("statistics_frame", d.statistics_frame, {"collection", "unit"},
+             "length DOFs in the collection's frame (sizes comparable across models) or in each model's unit box");
   s.add_double("contact_distance", d.contact_distance, "surfaces closer than this touch", 0.0, {},
                "unit-diagonal box");
   s.add_double("cubic_gain", d.cubic_gain,
@@ -90,7 +105,10 @@ LearnOptions learn_options_from_json(const nlohmann::json& params) {
   o.min_shared_models = params.value("min_shared_models", o.min_shared_models);
   o.min_correlation = params.value("min_correlation", o.min_correlation);
   o.significance = params.value("significance", o.significance);
-  o.max_conditionals_per_handle = params.value("max_conditionals_per_handle", o.max_conditionals_per_handle);
+  o.max_conditionals_per_dof = params.value("max_conditionals_per_dof", o.max_conditionals_per_dof);
+  o.condition_on = params.value("condition_on", o.condition_on);
+  o.identity_tolerance = params.value("identity_tolerance", o.identity_tolerance);
+  o.statistics_frame = params.value("statistics_frame", o.statistics_frame);
   o.contact_distance = params.value("contact_distance", o.contact_distance);
   o.cubic_gain = params.value("cubic_gain", o.cubic_gain);
   return o;

@@ -205,7 +205,10 @@ void to_json(nlohmann::json& j, const HandleModel& m) {
                      {"handles", m.handles},
                      {"conditionals", m.conditionals},
                      {"contacts", m.contacts},
-                     {"anchors", m.anchors}};
+                     {"anchors", m.anchors},
+                     {"significant", m.significant},
+                     {"identities", m.identities},
+                     {"shape_scale", m.shape_scale}};
 }
 void from_json(const nlohmann::json& j, HandleModel& m) {
   m.category = j.at("category").get<std::string>();
@@ -213,6 +216,9 @@ void from_json(const nlohmann::json& j, HandleModel& m) {
   m.conditionals = j.at("conditionals").get<std::vector<Conditional>>();
   m.contacts = j.at("contacts").get<std::vector<ContactEdge>>();
   m.anchors = j.at("anchors").get<std::vector<int>>();
+  m.significant = j.value("significant", std::vector<int>{});
+  m.identities = j.value("identities", std::vector<int>{});
+  m.shape_scale = j.value("shape_scale", std::vector<double>{});
 }
 
 void to_json(nlohmann::json& j, const DofTarget& t) {

@@ -395,6 +395,8 @@ void run_stages(RunState& state) {
   state.stage_results.push_back({{"stage", "learn"}, {"plugin", "core"}, {"seconds", seconds_since(start)}});
   state.metrics["learn.handles"] = learned.model.handles.size();
   state.metrics["learn.conditionals"] = learned.model.conditionals.size();
+  state.metrics["learn.significant"] = learned.model.significant.size();
+  state.metrics["learn.identities"] = learned.model.identities.size();
   const std::vector<std::string> families = family_names();
   if (collection.truth && !collection.truth->couplings.empty() &&
       std::find(families.begin(), families.end(), collection.truth->family) != families.end()) {

@@ -30,7 +30,17 @@ struct COHANDLE_EXPORT LearnOptions {
   int min_shared_models = 4;         ///< a conditional needs both handles in this many models; >= 4
   double min_correlation = 0.5;      ///< conditionals with |ρ| below this are dropped; [0, 1]
   double significance = 0.05;        ///< family-wise level of the correlation test (Bonferroni); (0, 1]
-  int max_conditionals_per_handle = 8;  ///< strongest conditionals kept per dependent handle; >= 1
+  int max_conditionals_per_dof = 4;  ///< strongest conditionals kept per dependent (handle, DOF), besides the relation forest's; >= 1
+  /// "all": conditionals on every DOF with variance; "varying": only on DOFs at or above their
+  /// fixing threshold.
+  std::string condition_on = "all";
+  /// Two DOFs with 1 - rho^2 at or below this measure one quantity (an identity, not a relation);
+  /// [0, 1).
+  double identity_tolerance = 0.01;
+  /// "collection": length DOFs in the collection's frame (each model's unit-diagonal frame scaled
+  /// by its size over the mean size, so that sizes stay comparable); "unit": each model's own
+  /// unit-diagonal frame (YK14 §4.2's normalisation).
+  std::string statistics_frame = "collection";
   double contact_distance = 0.01;    ///< surfaces closer than this touch, unit-diagonal box units; >= 0
   double cubic_gain = 0.5;           ///< a free-form patch is cubic when that scales the quadratic's rms by <= this; (0, 1]
   bool is_valid(std::string* why) const;

@@ -89,6 +89,17 @@ struct HandleModel {
   std::vector<Conditional> conditionals;  ///< strongest first (smallest 1 - rho^2)
   std::vector<ContactEdge> contacts;
   std::vector<int> anchors;  ///< per handle, the handle kept fixed while it is edited; -1 if none
+  /// The most significant statistics (YK14 Fig. 14), strongest first: indices into `conditionals`
+  /// of the edges of the relation forest (relation_forest in cohandle/learn/conditionals.h) that
+  /// link two different quantities, i.e. with 1 - rho^2 above the identity tolerance.
+  std::vector<int> significant;
+  /// Indices into `conditionals` of the forest edges that only say two DOFs measure one quantity
+  /// (1 - rho^2 at or below the identity tolerance: the four wheels' radii, a box's faces' spans).
+  std::vector<int> identities;
+  /// Per shape (collection order), the factor from the shape's normalised frame to the frame the
+  /// length DOFs (t, s, r, l) of HandleInstance::values and of the statistics are expressed in:
+  /// shape scale / mean shape scale with `statistics_frame: collection`, 1 with `unit`.
+  std::vector<double> shape_scale;
 };
 
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const DofStatistics& d);
