@@ -6,7 +6,7 @@
 // The host loads a plugin when its ABI major equals COHANDLE_PLUGIN_ABI_MAJOR and
 // its minor is not newer than COHANDLE_PLUGIN_ABI_MINOR.
 //
-// 1.0: Segmenter. 1.1: Abstractor and Clusterer. 1.2: Propagator.
+// 1.0: Segmenter. 1.1: Abstractor and Clusterer. 1.2: Propagator and Deformer.
 #include <string>
 
 #include "cohandle/export.h"

@@ -1,6 +1,7 @@
 #include "cohandle/segment/faces_by_segment.h"
 #include "cohandle/stages/abstractor.h"
 #include "cohandle/stages/clusterer.h"
+#include "cohandle/stages/deformer.h"
 #include "cohandle/stages/propagator.h"
 #include "cohandle/stages/segmenter.h"
 #include "cohandle/stages/stage.h"
@@ -27,6 +28,8 @@ Abstraction SegmentAbstractor::abstract(const Shape& shape, const ShapeSegmentat
 }
 Clusterer::~Clusterer() = default;
 Propagator::~Propagator() = default;
+Deformer::~Deformer() = default;
+DeformSession::~DeformSession() = default;
 
 std::string to_string(StageKind kind) {
   switch (kind) {

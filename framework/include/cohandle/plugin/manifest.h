@@ -39,6 +39,7 @@
 #include "cohandle/params/param_schema.h"
 #include "cohandle/stages/abstractor.h"
 #include "cohandle/stages/clusterer.h"
+#include "cohandle/stages/deformer.h"
 #include "cohandle/stages/propagator.h"
 #include "cohandle/stages/segmenter.h"
 #include "cohandle/stages/stage.h"
@@ -83,17 +84,20 @@ namespace detail {
 template <class T>
 constexpr StageKind stage_kind_of() {
   static_assert(std::is_base_of_v<Segmenter, T> || std::is_base_of_v<Abstractor, T> ||
-                    std::is_base_of_v<Clusterer, T> || std::is_base_of_v<Propagator, T>,
+                    std::is_base_of_v<Clusterer, T> || std::is_base_of_v<Propagator, T> ||
+                    std::is_base_of_v<Deformer, T>,
                 "a stage class must derive from one of the stage interfaces (cohandle::Segmenter, "
-                "cohandle::Abstractor, cohandle::Clusterer, cohandle::Propagator)");
+                "cohandle::Abstractor, cohandle::Clusterer, cohandle::Propagator, cohandle::Deformer)");
   if constexpr (std::is_base_of_v<Segmenter, T>) {
     return StageKind::Segment;
   } else if constexpr (std::is_base_of_v<Abstractor, T>) {
     return StageKind::Abstract;
   } else if constexpr (std::is_base_of_v<Clusterer, T>) {
     return StageKind::Cluster;
-  } else {
+  } else if constexpr (std::is_base_of_v<Propagator, T>) {
     return StageKind::Propagate;
+  } else {
+    return StageKind::Deform;
   }
 }
 
