@@ -36,6 +36,9 @@ set(COHANDLE_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/cohandle/plugins)
 set(COHANDLE_BUILD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/cohandle/plugins)
 set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
+# Where the installed command looks for the installed plugins, relative to its own folder, so an
+# installed tree finds its plugins wherever it is moved (docs/plugins.md, "Where the host looks").
+file(RELATIVE_PATH COHANDLE_RELATIVE_PLUGIN_DIR /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${COHANDLE_PLUGIN_SUBDIR})
 
 add_compile_options(-Wall -Wextra)
 
@@ -50,6 +53,7 @@ find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
 
 include(cmake/cohandle_plugin.cmake)
+_cohandle_read_plugin_abi(${PROJECT_SOURCE_DIR}/framework/include/cohandle/version.h)
 
 add_subdirectory(framework)
 add_subdirectory(plugins)

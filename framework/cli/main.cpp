@@ -33,6 +33,7 @@ struct Settings {
   std::vector<std::string> plugin_paths;
   bool json = false;
   std::string name;
+  std::vector<std::string> libraries;
   std::string pipeline;
   std::vector<std::string> overrides;
   std::string out;
@@ -89,6 +90,34 @@ int plugins_inspect(const Settings& s) {
     std::cout << cohandle::format_plugin_inspect(*plugin);
   }
   return kExitOk;
+}
+
+// Scans exactly the given libraries, as a plugin's build and tests do to see that the host
+// accepts it: 0 when all are usable plugins, 3 (with the reasons) when one is not.
+int plugins_check(const Settings& s) {
+  bool all_ok = true;
+  for (const std::string& library : s.libraries) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(library, ec)) {
+      throw cohandle::InputError("no library file here; give the path of a built plugin (a .so file)", {library});
+    }
+    cohandle::PluginHost::Options options;
+    options.search_path = {library};
+    cohandle::PluginHost host(options);
+    for (const cohandle::BrokenLibrary& b : host.broken()) {
+      std::cerr << "broken: " << b.library_path << "\n  " << b.reason << "\n";
+      all_ok = false;
+    }
+    for (const cohandle::PluginInfo& p : host.plugins()) {
+      std::string stages;
+      for (const cohandle::StageInfo& st : p.stages) {
+        stages += (stages.empty() ? "" : ", ") + cohandle::to_string(st.kind) + ":" + st.name;
+      }
+      std::cout << "ok: " << p.library_path << ": plugin " << p.name << " " << p.version << " (plugin ABI "
+                << p.abi_major << "." << p.abi_minor << "), stages: " << (stages.empty() ? "none" : stages) << "\n";
+    }
+  }
+  return all_ok ? kExitOk : kExitPlugin;
 }
 
 int validate(const Settings& s) {
@@ -170,6 +199,9 @@ int main(int argc, char** argv) {
   CLI::App* inspect = plugins->add_subcommand("inspect", "show a plugin's library, version, ABI, stages and parameters");
   inspect->add_option("NAME", s.name, "plugin or stage name")->required();
   inspect->add_flag("--json", s.json, "print JSON instead of tables");
+  CLI::App* check = plugins->add_subcommand(
+      "check", "load the given plugin libraries as the host would and report whether they are usable (exit 3 if not)");
+  check->add_option("LIBRARY", s.libraries, "plugin library files (.so)")->required();
 
   auto add_pipeline_options = [&s](CLI::App* cmd) {
     cmd->add_option("PIPELINE", s.pipeline, "pipeline YAML file")->required();
@@ -222,6 +254,7 @@ int main(int argc, char** argv) {
     }
     if (list->parsed()) return plugins_list(s);
     if (inspect->parsed()) return plugins_inspect(s);
+    if (check->parsed()) return plugins_check(s);
     if (validate_cmd->parsed()) return validate(s);
     if (run_cmd->parsed()) return run(s);
     if (generate_cmd->parsed()) return generate(s);

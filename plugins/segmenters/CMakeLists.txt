@@ -1,4 +1,2 @@
-cohandle_add_plugin(cohandle_plugin_given_labels given_labels.cpp)
-set_target_properties(cohandle_plugin_given_labels PROPERTIES OUTPUT_NAME given-labels)
-cohandle_add_plugin(cohandle_plugin_components_creases components_creases.cpp)
-set_target_properties(cohandle_plugin_components_creases PROPERTIES OUTPUT_NAME components-creases)
+cohandle_add_plugin(cohandle_plugin_given_labels SOURCES given_labels.cpp OUTPUT_NAME given-labels)
+cohandle_add_plugin(cohandle_plugin_components_creases SOURCES components_creases.cpp OUTPUT_NAME components-creases)

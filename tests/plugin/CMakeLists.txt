@@ -11,7 +11,7 @@ function(cohandle_add_test_plugin case)
   add_dependencies(test_plugin ${target})
 endfunction()
 
-foreach(case good not_a_plugin abi_major abi_minor missing_symbol crash hang register_throws bad_kind
+foreach(case good not_a_plugin abi_major abi_minor abi_older_minor abi_older_major missing_symbol crash hang register_throws bad_kind
              bad_schema shadow same_name wrong_kind exits large)
   cohandle_add_test_plugin(${case})
 endforeach()

@@ -50,17 +50,22 @@ struct CommandResult {
   std::string err;
 };
 
-/// Runs the built cohandle command with `args` (a shell-quoted string), from `cwd`.
-inline CommandResult run_cohandle(const std::string& args, const std::string& cwd = ".") {
+/// Runs `command` (a shell command line) from `cwd`, capturing its output and exit code.
+inline CommandResult run_command(const std::string& command, const std::string& cwd = ".") {
   TempDir capture;
-  std::string command = "cd '" + cwd + "' && '" + std::string(COHANDLE_EXE) + "' " + args + " >'" +
-                        (capture / "out") + "' 2>'" + (capture / "err") + "' </dev/null";
-  int status = std::system(command.c_str());
+  std::string line = "cd '" + cwd + "' && " + command + " >'" + (capture / "out") + "' 2>'" + (capture / "err") +
+                     "' </dev/null";
+  int status = std::system(line.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_file(capture / "out");
   r.err = read_file(capture / "err");
   return r;
+}
+
+/// Runs the built cohandle command with `args` (a shell-quoted string), from `cwd`.
+inline CommandResult run_cohandle(const std::string& args, const std::string& cwd = ".") {
+  return run_command("'" + std::string(COHANDLE_EXE) + "' " + args, cwd);
 }
 
 }  // namespace cohandle::test

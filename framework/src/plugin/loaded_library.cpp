@@ -70,8 +70,12 @@ LoadedLibrary load_plugin_library(const std::string& library) {
     throw PluginError(library, "", COHANDLE_PLUGIN_MANIFEST_SYMBOL "() returned null");
   }
   std::string why;
-  if (!abi_compatible(static_cast<int>(result.manifest->abi_major), static_cast<int>(result.manifest->abi_minor),
-                      &why)) {
+  const cohandle_plugin_manifest& m = *result.manifest;
+  // Within one major the fields after the version keep their places, so the plugin's name can be
+  // read to say what to rebuild; across majors nothing after the version can be trusted.
+  const std::string name =
+      m.abi_major == COHANDLE_PLUGIN_ABI_MAJOR && m.name != nullptr ? std::string(m.name) : std::string();
+  if (!abi_compatible(static_cast<int>(m.abi_major), static_cast<int>(m.abi_minor), &why, name)) {
     throw PluginError(library, "", why);
   }
   return result;

@@ -9,6 +9,9 @@
 #ifndef COHANDLE_INSTALL_PLUGIN_DIR
 #error "COHANDLE_INSTALL_PLUGIN_DIR must name the installed plugin folder"
 #endif
+#ifndef COHANDLE_RELATIVE_PLUGIN_DIR
+#error "COHANDLE_RELATIVE_PLUGIN_DIR must name the installed plugin folder relative to the installed command"
+#endif
 
 namespace cohandle {
 
@@ -26,12 +29,16 @@ std::string identity(const std::string& entry) {
   return p.string();
 }
 
-std::string executable_plugin_dir() {
+// The plugin folders beside the running executable: the build tree's bin/../lib/cohandle/plugins,
+// and the installed layout's <bindir>/<relative plugin dir>, which differ when the install's
+// libdir is not "lib" (e.g. lib/x86_64-linux-gnu).
+std::vector<std::string> executable_plugin_dirs() {
   boost::system::error_code ec;
   fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec || exe.empty()) return {};
-  // Build and install trees share this layout: bin/<exe> next to lib/cohandle/plugins.
-  return (exe.parent_path() / ".." / "lib" / "cohandle" / "plugins").lexically_normal().string();
+  const fs::path bin = exe.parent_path();
+  return {(bin / ".." / "lib" / "cohandle" / "plugins").lexically_normal().string(),
+          (bin / COHANDLE_RELATIVE_PLUGIN_DIR).lexically_normal().string()};
 }
 
 }  // namespace
@@ -48,8 +55,7 @@ std::vector<std::string> plugin_search_path(const std::vector<std::string>& cli_
       start = end + 1;
     }
   }
-  const std::string exe_dir = executable_plugin_dir();
-  if (!exe_dir.empty()) candidates.push_back(exe_dir);
+  for (const std::string& dir : executable_plugin_dirs()) candidates.push_back(dir);
   candidates.push_back(COHANDLE_INSTALL_PLUGIN_DIR);
 
   std::vector<std::string> path;

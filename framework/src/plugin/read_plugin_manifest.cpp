@@ -47,18 +47,26 @@ StageInfo read_stage(const std::string& plugin, std::uint32_t index, const cohan
 
 }  // namespace
 
-bool abi_compatible(int major, int minor, std::string* why) {
+bool abi_compatible(int major, int minor, std::string* why, const std::string& plugin_name) {
   const std::string host = abi_string(COHANDLE_PLUGIN_ABI_MAJOR, COHANDLE_PLUGIN_ABI_MINOR);
   const std::string plugin = abi_string(major, minor);
   std::string problem;
+  std::string remedy;
   if (major != COHANDLE_PLUGIN_ABI_MAJOR) {
-    problem = "plugin ABI " + plugin + ", this host supports " + host + " (major versions differ)";
+    problem = "plugin ABI " + plugin + ", this host supports " + host + " (major versions differ: a host loads only " +
+              "plugins of its own major, minor " + std::to_string(COHANDLE_PLUGIN_ABI_MINOR) + " or older)";
   } else if (minor > COHANDLE_PLUGIN_ABI_MINOR) {
-    problem = "plugin ABI " + plugin + " is newer than this host's " + host;
+    problem = "plugin ABI " + plugin + " is newer than this host's " + host +
+              " (the plugin may rely on interfaces this host lacks)";
+    remedy = ", or use a cohandle whose plugin ABI is " + plugin + " or newer";
   } else {
     return true;
   }
-  if (why) *why = problem + "; rebuild the plugin against this cohandle's SDK";
+  if (why) {
+    const std::string what = plugin_name.empty() ? "the plugin" : "the plugin ('" + plugin_name + "')";
+    *why = problem + "; rebuild " + what + " against the SDK of this cohandle (" + version() + ", plugin ABI " + host +
+           ")" + remedy;
+  }
   return false;
 }
 

@@ -56,13 +56,15 @@ COHANDLE_EXPORT void from_json(const nlohmann::json& j, PluginInfo& p);
 /// Whether a plugin compiled against ABI `major`.`minor` can be loaded by this host: the major
 /// must equal COHANDLE_PLUGIN_ABI_MAJOR and the minor must not be newer than
 /// COHANDLE_PLUGIN_ABI_MINOR (a host understands every older minor of its major). When not,
-/// `why` (if non-null) receives a reason naming both versions.
-COHANDLE_EXPORT bool abi_compatible(int major, int minor, std::string* why);
+/// `why` (if non-null) receives a reason naming both versions and what to rebuild (the plugin
+/// `plugin_name`, when given, against this cohandle's SDK, whose version it names).
+COHANDLE_EXPORT bool abi_compatible(int major, int minor, std::string* why, const std::string& plugin_name = "");
 
 /// The search path: `cli_paths` (from --plugin-path, in order), then the entries of
-/// COHANDLE_PLUGIN_PATH (':'-separated), then the plugin folder next to the running
-/// executable (`<exe>/../lib/cohandle/plugins`, the build and install layouts), then the
-/// configured install folder. Missing folders are kept; duplicates removed (entries naming the
+/// COHANDLE_PLUGIN_PATH (':'-separated), then the plugin folders next to the running
+/// executable (`<exe>/../lib/cohandle/plugins`, the build layout, and the installed plugin folder
+/// relative to the installed command, which are the same folder unless the install's libdir is
+/// not "lib"), then the configured install folder. Missing folders are kept; duplicates removed (entries naming the
 /// same folder are one, the first is kept as written). Entries are folders (every `*.so`
 /// directly inside is scanned, in name order) or library files.
 COHANDLE_EXPORT std::vector<std::string> plugin_search_path(const std::vector<std::string>& cli_paths);
