@@ -10,6 +10,7 @@
 namespace fs = std::filesystem;
 using cohandle::test::read_file;
 using cohandle::test::run_cohandle;
+using cohandle::test::run_command;
 using cohandle::test::TempDir;
 using cohandle::test::write_file;
 
@@ -34,7 +35,7 @@ TEST(Cli, version_names_the_plugin_abi) {
 }
 
 TEST(Cli, every_command_has_help) {
-  for (const char* cmd : {"", "plugins", "plugins list", "plugins inspect", "validate", "run", "generate", "schema"}) {
+  for (const char* cmd : {"", "plugins", "plugins list", "plugins inspect", "plugins check", "validate", "run", "generate", "schema"}) {
     auto r = run_cohandle(std::string(cmd) + " --help");
     EXPECT_EQ(r.exit_code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd << ": " << r.out;
@@ -216,6 +217,26 @@ TEST(Cli, schema_is_json_with_plugin_parameters) {
   nlohmann::json s = nlohmann::json::parse(r.out);
   EXPECT_EQ(s["$schema"], "http://json-schema.org/draft-07/schema#");
   EXPECT_NE(r.out.find("single_segment_name"), std::string::npos);
+}
+
+TEST(Cli, schema_covers_plugins_on_the_environment_search_path) {
+  const std::string fixture = std::string(COHANDLE_TEST_PLUGIN_DIR) + "/good";
+  auto r = run_command("env -u COHANDLE_PLUGIN_PATH '" + std::string(COHANDLE_EXE) + "' schema");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("test-segmenter"), std::string::npos) << "the fixture is not on the default search path";
+  auto with = run_command("env COHANDLE_PLUGIN_PATH='" + fixture + "' '" + std::string(COHANDLE_EXE) + "' schema");
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  const nlohmann::json s = nlohmann::json::parse(with.out);
+  const nlohmann::json* stage = nullptr;
+  for (const auto& variant : s["properties"]["stages"]["properties"]["segment"]["oneOf"]) {
+    if (variant["properties"]["plugin"]["const"] == "test-segmenter") stage = &variant;
+  }
+  ASSERT_NE(stage, nullptr) << "no test-segmenter variant in the segment stage";
+  const nlohmann::json& params = (*stage)["properties"]["params"];
+  EXPECT_EQ(params["additionalProperties"], false);
+  EXPECT_EQ(params["properties"]["weight"]["type"], "number");
+  EXPECT_EQ(params["properties"]["weight"]["maximum"], 1.0);
+  EXPECT_EQ(params["properties"]["mode"]["enum"], (nlohmann::json{"fast", "exact"}));
 }
 
 TEST(Cli, plugin_that_throws_is_a_plugin_failure_with_no_output) {
