@@ -24,7 +24,18 @@ class InstallLayout : public ::testing::Test {
   static void SetUpTestSuite() {
     root_ = std::make_unique<TempDir>();
     prefix_ = (root_->path() / "prefix").string();
+    // cmake --install rewrites the build tree's install_manifest.txt; keep what a real
+    // installation wrote there (these tests run serially, tests/CMakeLists.txt).
+    const fs::path manifest = fs::path(COHANDLE_BINARY_DIR) / "install_manifest.txt";
+    const bool had_manifest = fs::exists(manifest);
+    const std::string saved = had_manifest ? cohandle::test::read_file(manifest.string()) : std::string();
     install_ = run_command("'" COHANDLE_CMAKE_COMMAND "' --install '" COHANDLE_BINARY_DIR "' --prefix '" + prefix_ + "'");
+    std::error_code ec;
+    if (had_manifest) {
+      cohandle::test::write_file(manifest.string(), saved);
+    } else {
+      fs::remove(manifest, ec);
+    }
   }
   static void TearDownTestSuite() { root_.reset(); }
 
