@@ -40,3 +40,19 @@ TEST(SdkHeaders, hold_what_a_plugin_needs_and_none_of_the_host) {
     EXPECT_FALSE(sdk.count(internal)) << internal;
   }
 }
+
+// docs/plugins.md names these as the reference plugins a third party can copy from.
+TEST(SdkHeaders, the_reference_plugins_use_only_sdk_headers) {
+  const std::set<std::string> sdk = sdk_headers();
+  for (const char* plugin : {"plugins/segmenters/given_labels.cpp", "plugins/abstractors/primitive_fit.cpp",
+                             "examples/plugin-template/src/kmeans.cpp",
+                             "examples/plugin-template/src/kmeans_clusterer.cpp",
+                             "examples/plugin-template/src/kmeans_clusterer.h",
+                             "examples/plugin-template/src/plugin.cpp"}) {
+    const std::set<std::string> includes = cohandle_includes(std::string(COHANDLE_SOURCE_DIR) + "/" + plugin);
+    EXPECT_FALSE(includes.empty()) << plugin;
+    for (const std::string& inc : includes) {
+      EXPECT_TRUE(sdk.count(inc)) << plugin << " includes cohandle/" << inc << ", which is not installed";
+    }
+  }
+}
