@@ -1,0 +1,99 @@
+#include "cohandle/deform/handle_transform.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "cohandle/error.h"
+
+using namespace cohandle;
+
+namespace {
+
+Surface plane_surface(const Eigen::Vector3d& centroid) {
+  Surface s;
+  s.name = "body:+z";
+  s.family = SurfaceFamily::Plane;
+  s.parameters = {0, 0, 1, centroid.z()};
+  s.centroid = centroid;
+  return s;
+}
+
+Surface cylinder_surface(const Eigen::Vector3d& centre, const Eigen::Vector3d& axis, double r, double l) {
+  Surface s;
+  s.name = "wheel:radial";
+  s.family = SurfaceFamily::Cylinder;
+  s.parameters = {centre.x(), centre.y(), centre.z(), axis.x(), axis.y(), axis.z(), r, l};
+  s.centroid = centre;
+  return s;
+}
+
+void expect_near(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol = 1e-12) {
+  EXPECT_NEAR((a - b).norm(), 0.0, tol) << a.transpose() << " vs " << b.transpose();
+}
+
+}  // namespace
+
+TEST(HandleTransform, unchanged_values_give_the_identity) {
+  const Surface s = plane_surface({0.1, 0.2, 0.3});
+  const std::map<Dof, double> v{{Dof::Tx, 0.1}, {Dof::Ty, 0.2}, {Dof::Tz, 0.3}, {Dof::Sx, 0.4}, {Dof::Rz, 10.0}};
+  const Eigen::Affine3d T = handle_transform(s, v, v, 1.0);
+  EXPECT_TRUE(T.matrix().isApprox(Eigen::Matrix4d::Identity(), 1e-14));
+}
+
+TEST(HandleTransform, translation_is_divided_by_the_shape_scale) {
+  const Surface s = plane_surface({0.05, 0.0, 0.15});
+  // Statistics frame = normalised frame x 2: t = 2 x centroid.
+  const std::map<Dof, double> before{{Dof::Tx, 0.1}, {Dof::Ty, 0.0}, {Dof::Tz, 0.3}};
+  std::map<Dof, double> after = before;
+  after[Dof::Tx] = 0.3;
+  const Eigen::Affine3d T = handle_transform(s, before, after, 2.0);
+  expect_near(T * Eigen::Vector3d(0.05, 0.0, 0.15), Eigen::Vector3d(0.15, 0.0, 0.15));
+  expect_near(T * Eigen::Vector3d(0.0, 0.1, 0.0), Eigen::Vector3d(0.1, 0.1, 0.0));
+}
+
+TEST(HandleTransform, spans_scale_about_the_surface_and_an_axis_without_extent_stays) {
+  const Surface s = plane_surface({0.0, 0.0, 0.2});
+  const std::map<Dof, double> before{{Dof::Tx, 0.0}, {Dof::Ty, 0.0}, {Dof::Tz, 0.2},
+                                     {Dof::Sx, 0.4}, {Dof::Sy, 0.2}, {Dof::Sz, 0.0}};
+  std::map<Dof, double> after = before;
+  after[Dof::Sx] = 0.6;
+  after[Dof::Sz] = 0.1;  // a plane's normal extent cannot be scaled from zero
+  const Eigen::Affine3d T = handle_transform(s, before, after, 1.0);
+  expect_near(T * Eigen::Vector3d(0.2, 0.1, 0.2), Eigen::Vector3d(0.3, 0.1, 0.2));
+  expect_near(T * Eigen::Vector3d(-0.2, -0.1, 0.2), Eigen::Vector3d(-0.3, -0.1, 0.2));
+}
+
+TEST(HandleTransform, cylinder_radius_and_length_scale_across_and_along_the_axis) {
+  const Surface s = cylinder_surface({0.3, -0.1, 0.25}, {1, 0, 0}, 0.08, 0.05);
+  const std::map<Dof, double> before{{Dof::Tx, 0.3}, {Dof::Ty, -0.1}, {Dof::Tz, 0.25}, {Dof::R, 0.08}, {Dof::L, 0.05}};
+  std::map<Dof, double> after = before;
+  after[Dof::R] = 0.1;    // +25 %
+  after[Dof::L] = 0.025;  // -50 %
+  const Eigen::Affine3d T = handle_transform(s, before, after, 1.0);
+  // A point on the rim at the cap: radius 0.08 -> 0.1, axial offset 0.025 -> 0.0125.
+  expect_near(T * Eigen::Vector3d(0.325, -0.1, 0.33), Eigen::Vector3d(0.3125, -0.1, 0.35));
+  expect_near(T * Eigen::Vector3d(0.3, -0.1, 0.25), Eigen::Vector3d(0.3, -0.1, 0.25));
+}
+
+TEST(HandleTransform, rotation_turns_about_the_surface_centre) {
+  const Surface s = plane_surface({1.0, 0.0, 0.0});
+  const std::map<Dof, double> before{{Dof::Tx, 1.0}, {Dof::Ty, 0.0}, {Dof::Tz, 0.0}, {Dof::Rz, 0.0}};
+  std::map<Dof, double> after = before;
+  after[Dof::Rz] = 90.0;
+  const Eigen::Affine3d T = handle_transform(s, before, after, 1.0);
+  expect_near(T * Eigen::Vector3d(2.0, 0.0, 0.0), Eigen::Vector3d(1.0, 1.0, 0.0), 1e-12);
+  expect_near(T * Eigen::Vector3d(1.0, 0.0, 0.0), Eigen::Vector3d(1.0, 0.0, 0.0), 1e-12);
+  // An angle defined on one side only does not rotate.
+  const std::map<Dof, double> no_angle{{Dof::Tx, 1.0}, {Dof::Ty, 0.0}, {Dof::Tz, 0.0}};
+  EXPECT_TRUE(handle_transform(s, no_angle, after, 1.0).linear().isApprox(Eigen::Matrix3d::Identity()));
+}
+
+TEST(HandleTransform, bad_values_are_refused) {
+  const Surface s = cylinder_surface({0, 0, 0}, {0, 1, 0}, 0.1, 0.1);
+  const std::map<Dof, double> before{{Dof::R, 0.1}};
+  EXPECT_THROW(handle_transform(s, before, before, 0.0), InputError);
+  EXPECT_THROW(handle_transform(s, before, before, std::nan("")), InputError);
+  EXPECT_THROW(handle_transform(s, before, {{Dof::R, -0.1}}, 1.0), InputError);
+  EXPECT_THROW(handle_transform(s, before, {{Dof::R, std::nan("")}}, 1.0), InputError);
+}
