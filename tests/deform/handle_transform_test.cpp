@@ -97,3 +97,64 @@ TEST(HandleTransform, bad_values_are_refused) {
   EXPECT_THROW(handle_transform(s, before, {{Dof::R, -0.1}}, 1.0), InputError);
   EXPECT_THROW(handle_transform(s, before, {{Dof::R, std::nan("")}}, 1.0), InputError);
 }
+
+// deform_request: instances of moved handles become surface targets; anchors are held.
+#include "cohandle/deform/deform_request.h"
+
+namespace {
+
+HandleModel two_handle_model() {
+  HandleModel m;
+  m.shape_scale = {1.0, 2.0};
+  for (int h = 0; h < 2; ++h) {
+    Handle handle;
+    handle.name = h == 0 ? "body:+z" : "body:-z";
+    for (int shape = 0; shape < 2; ++shape) {
+      HandleInstance inst;
+      inst.shape = shape;
+      inst.segment = 0;
+      inst.surface = h;
+      const double z = (h == 0 ? 0.2 : -0.2) * m.shape_scale[static_cast<std::size_t>(shape)];
+      inst.values = {{Dof::Tx, 0.0}, {Dof::Ty, 0.0}, {Dof::Tz, z}, {Dof::Sx, 0.4 * m.shape_scale[static_cast<std::size_t>(shape)]}};
+      handle.instances.push_back(inst);
+    }
+    m.handles.push_back(handle);
+  }
+  return m;
+}
+
+Abstraction two_face_abstraction() {
+  Abstraction a;
+  a.shape_id = "car-1";
+  SegmentAbstraction seg;
+  seg.segment = 0;
+  seg.surfaces = {plane_surface({0, 0, 0.2}), plane_surface({0, 0, -0.2})};
+  a.segments.push_back(seg);
+  return a;
+}
+
+}  // namespace
+
+TEST(DeformRequest, moved_handles_become_targets_and_anchors_are_held) {
+  const HandleModel m = two_handle_model();
+  // Shape 1 is twice the mean size: its statistics-frame values are twice its normalised ones.
+  HandleMotion lift{0, HandleRole::UserEdited, {{Dof::Tz, 0.4}, {Dof::Sx, 0.8}}, {{Dof::Tz, 0.6}, {Dof::Sx, 1.2}}};
+  HandleMotion hold{1, HandleRole::Anchored, {}, {}};
+  const DeformRequest r = deform_request(m, 1, two_face_abstraction(), {lift, hold});
+  ASSERT_EQ(r.targets.size(), 2u);
+  EXPECT_EQ(r.targets[0].surface, 0);
+  EXPECT_EQ(r.targets[0].role, HandleRole::UserEdited);
+  // +0.2 in the statistics frame is +0.1 in the shape's frame; sx grows by half about the centre.
+  expect_near(r.targets[0].transform * Eigen::Vector3d(0.2, 0.0, 0.2), Eigen::Vector3d(0.3, 0.0, 0.3));
+  EXPECT_EQ(r.targets[1].role, HandleRole::Anchored);
+  EXPECT_TRUE(r.targets[1].transform.matrix().isApprox(Eigen::Matrix4d::Identity()));
+}
+
+TEST(DeformRequest, bad_references_are_refused) {
+  const HandleModel m = two_handle_model();
+  EXPECT_THROW(deform_request(m, 5, two_face_abstraction(), {}), InputError);
+  EXPECT_THROW(deform_request(m, 0, two_face_abstraction(), {HandleMotion{7, HandleRole::UserEdited, {}, {}}}), InputError);
+  Abstraction missing = two_face_abstraction();
+  missing.segments[0].surfaces.pop_back();
+  EXPECT_THROW(deform_request(m, 0, missing, {HandleMotion{1, HandleRole::UserEdited, {}, {}}}), InputError);
+}
