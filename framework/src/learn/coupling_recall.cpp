@@ -104,16 +104,22 @@ CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::
       throw InputError("coupling recall: conditional " + std::to_string(k) + " names a missing handle");
     }
   }
+  result.ranked = static_cast<int>(total);
+  result.rank.assign(couplings.size(), -1);
   for (std::size_t i = 0; i < couplings.size(); ++i) {
     const Coupling& coupling = couplings[i];
-    for (std::size_t r = 0; r < top && result.recalled_by[i] < 0; ++r) {
+    for (std::size_t r = 0; r < total && result.rank[i] < 0; ++r) {
       const int k = ranked[r];
+      if (k < 0 || static_cast<std::size_t>(k) >= model.conditionals.size()) continue;
       const Conditional& c = model.conditionals[static_cast<std::size_t>(k)];
       const bool forward = witnesses_of(coupling.dependent, c.dependent_handle, c.dependent_dof) &&
                            witnesses_of(coupling.source, c.source_handle, c.source_dof);
       const bool backward = witnesses_of(coupling.source, c.dependent_handle, c.dependent_dof) &&
                             witnesses_of(coupling.dependent, c.source_handle, c.source_dof);
-      if (forward || backward) result.recalled_by[i] = k;
+      if (forward || backward) {
+        result.rank[i] = static_cast<int>(r);
+        if (r < top) result.recalled_by[i] = k;
+      }
     }
     if (result.recalled_by[i] >= 0) ++result.recalled;
   }

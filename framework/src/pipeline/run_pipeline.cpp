@@ -403,6 +403,12 @@ void run_stages(RunState& state) {
     const CouplingRecall recall = coupling_recall(collection, abstractions, learned.model, CouplingRecallOptions{});
     state.metrics["learn.coupling_recall"] = recall.recall;
     state.metrics["learn.couplings_recalled"] = recall.recalled;
+    state.metrics["learn.coupling_top"] = recall.top;
+    // Where each documented coupling landed in the ranking (-1: not among the statistics).
+    for (std::size_t i = 0; i < recall.rank.size(); ++i) {
+      const Coupling& c = collection.truth->couplings[i];
+      state.metrics["learn.coupling_rank." + c.dependent + "<-" + c.source] = recall.rank[i];
+    }
   }
   write_text(state.work_dir / "handles.json", nlohmann::json(learned.model).dump(1) + "\n");
   state.products.push_back("handles.json");

@@ -30,6 +30,10 @@ struct CouplingRecall {
   /// Per coupling (in the order given), the index into HandleModel::conditionals of the strongest
   /// conditional that links its parameters, or -1.
   std::vector<int> recalled_by;
+  /// Per coupling, its rank (0-based) in the whole ranked list, K or not: the first entry that
+  /// links its parameters; -1 when none does.
+  std::vector<int> rank;
+  int ranked = 0;  ///< length of the ranked list (HandleModel::significant)
 };
 
 /// The truth surface names every handle of `model` stands for: each instance's surface maps to
