@@ -1,0 +1,273 @@
+#include "l1/l1_problem.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include <Eigen/SparseCore>
+#include <Eigen/SparseQR>
+
+#include "cohandle/error.h"
+#include "l1/active_set_finish.h"
+
+namespace cohandle::solvers {
+namespace {
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[static_cast<std::size_t>(i)] != i) {
+    parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    i = parent[static_cast<std::size_t>(i)];
+  }
+  return i;
+}
+
+double clamp_to(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
+
+}  // namespace
+
+std::string to_string(BlockReport::Status status) {
+  switch (status) {
+    case BlockReport::Status::Converged: return "converged";
+    case BlockReport::Status::MaxIterations: return "max-iterations";
+    case BlockReport::Status::Failed: return "failed";
+  }
+  return "failed";
+}
+
+double row_residual(const L1Row& row, const std::vector<double>& x) {
+  double r = -row.target;
+  for (const auto& [v, c] : row.coefficients) r += c * x[static_cast<std::size_t>(v)];
+  return r;
+}
+
+double block_objective(const L1Block& block, const std::vector<double>& x) {
+  double total = 0.0;
+  for (const L1Row& row : block.rows) total += row.weight * std::abs(row_residual(row, x));
+  return total;
+}
+
+L1Problem make_l1_problem(const PropagationProblem& problem, const std::vector<double>& weights) {
+  const int n = static_cast<int>(problem.variables.size());
+  if (weights.size() != problem.terms.size()) {
+    throw InputError("propagation solver: " + std::to_string(weights.size()) + " weights for " +
+                     std::to_string(problem.terms.size()) + " terms");
+  }
+  const std::vector<double> start = propagation_start(problem);
+
+  // Each kept term over its free variables (merged, zero coefficients dropped), fixed ones folded
+  // into the target.
+  struct Pending {
+    std::vector<std::pair<int, double>> coefficients;  // global free variable, coefficient
+    double target = 0.0;
+    std::size_t term = 0;
+  };
+  std::vector<Pending> pending;
+  L1Problem out;
+  std::vector<int> parent(static_cast<std::size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (std::size_t t = 0; t < problem.terms.size(); ++t) {
+    const PropagationTerm& term = problem.terms[t];
+    if (!(weights[t] > 0.0)) continue;
+    Pending p;
+    p.term = t;
+    p.target = term.target;
+    std::map<int, double> merged;
+    for (const auto& [v, c] : term.coefficients) {
+      if (v < 0 || v >= n) {
+        throw InputError("propagation term " + std::to_string(t) + " (" + term.label + ") names variable " +
+                         std::to_string(v) + ", which does not exist");
+      }
+      const PropagationVariable& var = problem.variables[static_cast<std::size_t>(v)];
+      if (var.fixed) {
+        p.target -= c * var.fixed_value;
+      } else {
+        merged[v] += c;
+      }
+    }
+    for (const auto& [v, c] : merged) {
+      if (c != 0.0) p.coefficients.emplace_back(v, c);
+    }
+    if (p.coefficients.empty()) {
+      out.constant += weights[t] * std::abs(p.target);
+      continue;
+    }
+    for (std::size_t k = 1; k < p.coefficients.size(); ++k) {
+      const int a = find_root(parent, p.coefficients[0].first);
+      const int b = find_root(parent, p.coefficients[k].first);
+      if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+    pending.push_back(std::move(p));
+  }
+
+  // Blocks in order of their smallest variable; the root of a set is its smallest member.
+  std::vector<int> block_of(static_cast<std::size_t>(n), -1);
+  std::vector<int> local(static_cast<std::size_t>(n), -1);
+  std::vector<char> used(static_cast<std::size_t>(n), 0);
+  for (const Pending& p : pending) {
+    for (const auto& vc : p.coefficients) used[static_cast<std::size_t>(vc.first)] = 1;
+  }
+  for (int v = 0; v < n; ++v) {
+    if (!used[static_cast<std::size_t>(v)]) continue;
+    const int root = find_root(parent, v);
+    if (block_of[static_cast<std::size_t>(root)] < 0) {
+      block_of[static_cast<std::size_t>(root)] = static_cast<int>(out.blocks.size());
+      out.blocks.emplace_back();
+    }
+    L1Block& block = out.blocks[static_cast<std::size_t>(block_of[static_cast<std::size_t>(root)])];
+    block_of[static_cast<std::size_t>(v)] = block_of[static_cast<std::size_t>(root)];
+    local[static_cast<std::size_t>(v)] = static_cast<int>(block.variables.size());
+    const PropagationVariable& var = problem.variables[static_cast<std::size_t>(v)];
+    block.variables.push_back(v);
+    block.lower.push_back(var.lower);
+    block.upper.push_back(var.upper);
+    block.start.push_back(start[static_cast<std::size_t>(v)]);
+  }
+  for (const Pending& p : pending) {
+    L1Block& block = out.blocks[static_cast<std::size_t>(block_of[static_cast<std::size_t>(p.coefficients[0].first)])];
+    L1Row row;
+    row.target = p.target;
+    row.weight = weights[p.term];
+    row.sigma = problem.terms[p.term].sigma;
+    row.term = static_cast<int>(p.term);
+    for (const auto& [v, c] : p.coefficients) row.coefficients.emplace_back(local[static_cast<std::size_t>(v)], c);
+    block.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
+int polish_l1(const L1Block& block, std::vector<double>& x) {
+  const int n = static_cast<int>(block.variables.size());
+  double best_objective = block_objective(block, x);
+  std::vector<double> best = x;
+  int accepted = 0;
+  // From strict to loose: a loose threshold may take a row as active that is not, which the
+  // objective comparison then rejects.
+  for (double tau : {1e-10, 1e-8, 1e-6, 1e-4}) {
+    std::vector<double> candidate = x;
+    // Variables at a bound are snapped to it and held there.
+    std::vector<int> column(static_cast<std::size_t>(n), -1);
+    int columns = 0;
+    for (int j = 0; j < n; ++j) {
+      const std::size_t u = static_cast<std::size_t>(j);
+      const double lo = block.lower[u], hi = block.upper[u];
+      if (std::isfinite(lo) && x[u] - lo <= tau * (1.0 + std::abs(lo))) {
+        candidate[u] = lo;
+      } else if (std::isfinite(hi) && hi - x[u] <= tau * (1.0 + std::abs(hi))) {
+        candidate[u] = hi;
+      } else {
+        column[u] = columns++;
+      }
+    }
+    // Rows at (near) zero residual are the active equalities.
+    std::vector<Eigen::Triplet<double>> triplets;
+    std::vector<double> rhs;
+    for (const L1Row& row : block.rows) {
+      double scale = std::abs(row.target);
+      for (const auto& [v, c] : row.coefficients) scale += std::abs(c * x[static_cast<std::size_t>(v)]);
+      if (std::abs(row_residual(row, x)) > tau * (1.0 + scale)) continue;
+      const int r = static_cast<int>(rhs.size());
+      for (const auto& [v, c] : row.coefficients) {
+        if (column[static_cast<std::size_t>(v)] >= 0) triplets.emplace_back(r, column[static_cast<std::size_t>(v)], c);
+      }
+      rhs.push_back(-row_residual(row, candidate));
+    }
+    if (!rhs.empty() && columns > 0) {
+      // The smallest change that satisfies the active equalities: least squares on A delta = b
+      // stacked over rho * I delta = 0. The tiny rho gives full column rank whatever the active
+      // set (under- or overdetermined, dependent rows), keeps delta at zero along directions the
+      // equalities do not determine, and moves the equalities' residual by O(rho^2) only.
+      const int active = static_cast<int>(rhs.size());
+      double largest = 0.0;
+      for (const auto& e : triplets) largest = std::max(largest, std::abs(e.value()));
+      const double rho = 1e-9 * (largest > 0.0 ? largest : 1.0);
+      for (int j = 0; j < columns; ++j) triplets.emplace_back(active + j, j, rho);
+      Eigen::SparseMatrix<double> A(active + columns, columns);
+      A.setFromTriplets(triplets.begin(), triplets.end());
+      A.makeCompressed();
+      Eigen::SparseQR<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> qr;
+      qr.compute(A);
+      if (qr.info() != Eigen::Success) continue;
+      Eigen::VectorXd b = Eigen::VectorXd::Zero(active + columns);
+      for (int r = 0; r < active; ++r) b[r] = rhs[static_cast<std::size_t>(r)];
+      const Eigen::VectorXd delta = qr.solve(b);
+      if (qr.info() != Eigen::Success || !delta.allFinite()) continue;
+      for (int j = 0; j < n; ++j) {
+        const std::size_t u = static_cast<std::size_t>(j);
+        if (column[u] >= 0) candidate[u] = clamp_to(x[u] + delta[column[u]], block.lower[u], block.upper[u]);
+      }
+    }
+    const double objective = block_objective(block, candidate);
+    if (std::isfinite(objective) && objective <= best_objective) {
+      best_objective = objective;
+      best = std::move(candidate);
+      ++accepted;
+    }
+  }
+  x = std::move(best);
+  return accepted;
+}
+
+PropagationSolution solve_l1(const PropagationProblem& problem, const std::vector<double>& weights, bool polish,
+                             const BlockSolver& solver, double* own_before, double* own_after) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PropagationSolution solution;
+  solution.values = propagation_start(problem);
+  const L1Problem l1 = make_l1_problem(problem, weights);
+  solution.objective_before = propagation_objective(problem, solution.values);
+
+  double before = l1.constant, after = l1.constant;
+  BlockReport::Status status = BlockReport::Status::Converged;
+  std::string messages;
+  int finish_steps = 0, certified = 0;
+  for (const L1Block& block : l1.blocks) {
+    std::vector<double> x = block.start;
+    const double start_objective = block_objective(block, x);
+    before += start_objective;
+    BlockReport report = solver(block, x);
+    solution.iterations += report.iterations;
+    if (!report.message.empty() && messages.find(report.message) == std::string::npos) {
+      messages += (messages.empty() ? "" : "; ") + report.message;
+    }
+    bool finite = true;
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      if (!std::isfinite(x[j])) finite = false;
+      x[j] = clamp_to(x[j], block.lower[j], block.upper[j]);
+    }
+    if (finite && polish) {
+      polish_l1(block, x);
+      const FinishReport finish =
+          finish_l1(block, x, 20 * static_cast<int>(block.variables.size() + block.rows.size()) + 100);
+      finish_steps += finish.steps;
+      if (finish.certified) {
+        ++certified;
+        // The multipliers prove the point optimal, whatever the method reported on its way there.
+        report.status = BlockReport::Status::Converged;
+      }
+    }
+    // The answer is never worse than where the block started (the start is feasible).
+    if (!finite || !(block_objective(block, x) <= start_objective)) x = block.start;
+    if (static_cast<int>(report.status) > static_cast<int>(status)) status = report.status;
+    after += block_objective(block, x);
+    for (std::size_t j = 0; j < x.size(); ++j) solution.values[static_cast<std::size_t>(block.variables[j])] = x[j];
+  }
+  for (std::size_t i = 0; i < problem.variables.size(); ++i) {
+    if (problem.variables[i].fixed) solution.values[i] = problem.variables[i].fixed_value;
+  }
+  solution.status = to_string(status);
+  solution.objective_after = propagation_objective(problem, solution.values);
+  solution.iterations += finish_steps;
+  solution.message = std::to_string(l1.blocks.size()) + (l1.blocks.size() == 1 ? " block" : " blocks");
+  if (polish) {
+    solution.message += ", " + std::to_string(certified) + " certified optimal after " + std::to_string(finish_steps) +
+                        " active-set steps";
+  }
+  if (!messages.empty()) solution.message += "; " + messages;
+  if (own_before) *own_before = before;
+  if (own_after) *own_after = after;
+  solution.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return solution;
+}
+
+}  // namespace cohandle::solvers
