@@ -1,0 +1,322 @@
+// The three propagator plugins (sqp, ceres, he-sun), through the plugin host, on hand-made L1
+// problems with known optima and on seeded random problems shaped like real ones.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cohandle/error.h"
+#include "cohandle/params/resolve_params.h"
+#include "cohandle/plugin/plugin_host.h"
+#include "solvers/random_propagation_problem.h"
+
+namespace cohandle {
+namespace {
+
+PluginHost& host() {
+  static PluginHost* h = [] {
+    PluginHost::Options o;
+    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
+    return new PluginHost(o);
+  }();
+  return *h;
+}
+
+std::shared_ptr<Propagator> make(const std::string& name, const nlohmann::json& params = nlohmann::json::object()) {
+  auto stage = std::dynamic_pointer_cast<Propagator>(host().create(StageKind::Propagate, name, params));
+  if (!stage) throw std::runtime_error("not a propagator: " + name);
+  return stage;
+}
+
+PropagationSolution solve(const std::string& name, const PropagationProblem& p,
+                          const nlohmann::json& params = nlohmann::json::object()) {
+  check_propagation_problem(p);
+  return make(name, params)->solve(p, StageContext());
+}
+
+PropagationVariable free_variable(double current, int handle = 2) {
+  PropagationVariable v;
+  v.handle = handle;
+  v.current = current;
+  return v;
+}
+
+PropagationVariable fixed_variable(double current, double value, HandleRole role = HandleRole::UserEdited) {
+  PropagationVariable v;
+  v.handle = 0;
+  v.role = role;
+  v.current = current;
+  v.fixed = true;
+  v.fixed_value = value;
+  return v;
+}
+
+PropagationTerm term(TermKind kind, std::vector<std::pair<int, double>> coefficients, double target, double sigma) {
+  PropagationTerm t;
+  t.kind = kind;
+  t.coefficients = std::move(coefficients);
+  t.target = target;
+  t.sigma = sigma;
+  t.weight = 1.0 / sigma;
+  return t;
+}
+
+PropagationTerm marginal(int v, double target, double sigma) { return term(TermKind::Marginal, {{v, 1.0}}, target, sigma); }
+
+double hs19_objective(const PropagationSolution& s) {
+  const std::string key = "hs19_objective_after=";
+  const std::size_t at = s.message.find(key);
+  if (at == std::string::npos) throw std::runtime_error("no HS19 objective in: " + s.message);
+  return std::stod(s.message.substr(at + key.size()));
+}
+
+void expect_feasible(const PropagationProblem& p, const PropagationSolution& s) {
+  ASSERT_EQ(s.values.size(), p.variables.size());
+  for (std::size_t i = 0; i < p.variables.size(); ++i) {
+    const PropagationVariable& v = p.variables[i];
+    ASSERT_TRUE(std::isfinite(s.values[i])) << i;
+    if (v.fixed) {
+      EXPECT_EQ(s.values[i], v.fixed_value) << "fixed variable " << i;
+    } else {
+      EXPECT_GE(s.values[i], v.lower) << i;
+      EXPECT_LE(s.values[i], v.upper) << i;
+    }
+  }
+  EXPECT_DOUBLE_EQ(s.objective_before, propagation_objective(p, propagation_start(p)));
+  EXPECT_DOUBLE_EQ(s.objective_after, propagation_objective(p, s.values));
+  EXPECT_GE(s.seconds, 0.0);
+  EXPECT_GE(s.iterations, 0);
+}
+
+class Solvers : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Solvers, find_the_median) {
+  PropagationProblem p;
+  p.variables = {free_variable(0.0)};
+  p.terms = {marginal(0, 1.0, 1.0), marginal(0, 2.0, 1.0), marginal(0, 7.0, 1.0)};
+  const PropagationSolution s = solve(GetParam(), p);
+  expect_feasible(p, s);
+  EXPECT_EQ(s.status, "converged");
+  EXPECT_NEAR(s.values[0], 2.0, 1e-9);
+  EXPECT_NEAR(s.objective_after, 6.0, 1e-9);
+  EXPECT_NEAR(s.objective_before, 10.0, 1e-12);
+}
+
+TEST_P(Solvers, find_a_weighted_median) {
+  // YK14 weights 3, 1, 1 and HS19 weights 9, 1, 1: both put x at the heavy term's target.
+  PropagationProblem p;
+  p.variables = {free_variable(3.0)};
+  p.terms = {marginal(0, 0.0, 1.0 / 3.0), marginal(0, 5.0, 1.0), marginal(0, 6.0, 1.0)};
+  const PropagationSolution s = solve(GetParam(), p);
+  expect_feasible(p, s);
+  EXPECT_EQ(s.status, "converged");
+  EXPECT_NEAR(s.values[0], 0.0, 1e-9);
+  EXPECT_NEAR(s.objective_after, 11.0, 1e-8);
+}
+
+TEST_P(Solvers, propagate_a_chain_of_conditionals) {
+  // x1 fixed at 2 by the user; x2 ~ 2 x1 + 1 and x3 ~ x2 - 1 (sigma 0.1) against a weak marginal
+  // pulling x2 to 0 (sigma 10): x2 = 5, x3 = 4.
+  PropagationProblem p;
+  p.variables = {fixed_variable(1.0, 2.0), free_variable(0.5), free_variable(-0.5, 3)};
+  p.terms = {term(TermKind::Conditional, {{1, 1.0}, {0, -2.0}}, 1.0, 0.1),
+             term(TermKind::Conditional, {{2, 1.0}, {1, -1.0}}, -1.0, 0.1), marginal(1, 0.0, 10.0)};
+  const PropagationSolution s = solve(GetParam(), p);
+  expect_feasible(p, s);
+  EXPECT_EQ(s.status, "converged");
+  EXPECT_EQ(s.values[0], 2.0);
+  EXPECT_NEAR(s.values[1], 5.0, 1e-9);
+  EXPECT_NEAR(s.values[2], 4.0, 1e-9);
+  EXPECT_NEAR(s.objective_after, 0.5, 1e-9);
+}
+
+TEST_P(Solvers, stop_at_a_bound) {
+  PropagationProblem p;
+  p.variables = {free_variable(0.0), free_variable(0.0)};
+  p.variables[0].lower = -1.0;
+  p.variables[0].upper = 1.0;
+  // x0 wants 3 but may not exceed 1; x1 follows x0 (x1 ~ x0).
+  p.terms = {marginal(0, 3.0, 0.5), term(TermKind::Conditional, {{1, 1.0}, {0, -1.0}}, 0.0, 0.01)};
+  const PropagationSolution s = solve(GetParam(), p);
+  expect_feasible(p, s);
+  EXPECT_EQ(s.status, "converged");
+  EXPECT_DOUBLE_EQ(s.values[0], 1.0);
+  EXPECT_NEAR(s.values[1], 1.0, 1e-9);
+  EXPECT_NEAR(s.objective_after, 4.0, 1e-8);
+}
+
+TEST_P(Solvers, return_the_start_without_terms_or_free_variables) {
+  PropagationProblem p;
+  p.variables = {fixed_variable(1.0, 1.5), free_variable(0.25)};
+  PropagationSolution s = solve(GetParam(), p);
+  expect_feasible(p, s);
+  EXPECT_EQ(s.status, "converged");
+  EXPECT_EQ(s.values, propagation_start(p));
+  EXPECT_EQ(s.iterations, 0);
+  EXPECT_EQ(s.objective_after, 0.0);
+
+  p.variables = {fixed_variable(1.0, 1.5), fixed_variable(0.0, 0.0, HandleRole::Anchored)};
+  p.terms = {term(TermKind::Conditional, {{1, 1.0}, {0, -1.0}}, 0.0, 0.5)};
+  s = solve(GetParam(), p);
+  expect_feasible(p, s);
+  EXPECT_EQ(s.status, "converged");
+  EXPECT_EQ(s.values, propagation_start(p));
+  EXPECT_NEAR(s.objective_after, 3.0, 1e-12);
+
+  s = solve(GetParam(), PropagationProblem());
+  EXPECT_EQ(s.status, "converged");
+  EXPECT_TRUE(s.values.empty());
+}
+
+TEST_P(Solvers, keep_fixed_values_and_bounds_and_improve_on_random_problems) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    test::RandomProblemOptions o;
+    o.handles = 3 + static_cast<int>(seed % 10);
+    o.bounded_fraction = 0.5;
+    const PropagationProblem p = test::random_propagation_problem(seed, o);
+    const PropagationSolution s = solve(GetParam(), p);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + s.message);
+    expect_feasible(p, s);
+    EXPECT_EQ(s.status, "converged");
+    if (GetParam() != "he-sun") {
+      EXPECT_LE(s.objective_after, s.objective_before);
+    }
+  }
+}
+
+TEST_P(Solvers, are_deterministic) {
+  const PropagationProblem p = test::random_propagation_problem(77);
+  const auto stage = make(GetParam());
+  StageContext one, two;
+  two.threads = 2;
+  two.seed = 99;
+  const PropagationSolution a = stage->solve(p, one);
+  const PropagationSolution b = make(GetParam())->solve(p, two);
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.objective_after, b.objective_after);
+}
+
+TEST_P(Solvers, report_max_iterations_with_a_feasible_point) {
+  const PropagationProblem p = test::random_propagation_problem(5);
+  const PropagationSolution s = solve(GetParam(), p, {{"max_iterations", 1}, {"polish", false}});
+  expect_feasible(p, s);
+  EXPECT_EQ(s.status, "max-iterations") << s.message;
+  EXPECT_NE(s.message.find("max_iterations"), std::string::npos) << s.message;
+}
+
+TEST_P(Solvers, reject_bad_parameters) {
+  const StageInfo* info = host().find_stage(StageKind::Propagate, GetParam());
+  ASSERT_NE(info, nullptr);
+  for (const nlohmann::json& bad : {nlohmann::json{{"tolerance", 0.0}}, nlohmann::json{{"max_iterations", 0}},
+                                    nlohmann::json{{"tolerence", 1e-9}}, nlohmann::json{{"polish", "yes"}}}) {
+    std::vector<ParamIssue> issues;
+    resolve_params(info->schema, bad, &issues);
+    EXPECT_FALSE(issues.empty()) << bad.dump();
+  }
+  // Values the schema cannot express are rejected when the stage is created.
+  try {
+    make(GetParam(), {{"max_iterations", -3}});
+    FAIL() << "max_iterations = -3 accepted";
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_iterations = -3"), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Propagators, Solvers, ::testing::Values("sqp", "ceres", "he-sun"),
+                         [](const auto& info) { return info.param == "he-sun" ? std::string("he_sun") : info.param; });
+
+TEST(SqpAndCeres, agree_on_random_problems) {
+  const auto sqp = make("sqp");
+  const auto ceres = make("ceres");
+  double worst = 0.0;
+  for (std::uint64_t seed = 100; seed < 140; ++seed) {
+    test::RandomProblemOptions o;
+    o.handles = 3 + static_cast<int>(seed % 12);  // about 10 to 60 variables
+    o.conditionals_per_variable = 1.0 + 0.1 * static_cast<double>(seed % 10);
+    o.marginal_fraction = 0.2 + 0.05 * static_cast<double>(seed % 13);
+    const PropagationProblem p = test::random_propagation_problem(seed, o);
+    const PropagationSolution a = sqp->solve(p, StageContext());
+    const PropagationSolution b = ceres->solve(p, StageContext());
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", " + std::to_string(p.variables.size()) + " variables: " +
+                 a.message + " / " + b.message);
+    EXPECT_EQ(a.status, "converged");
+    EXPECT_EQ(b.status, "converged");
+    EXPECT_LE(a.objective_after, a.objective_before);
+    EXPECT_LE(b.objective_after, b.objective_before);
+    const double scale = std::max({a.objective_after, b.objective_after, 1e-12 * a.objective_before});
+    const double relative = std::abs(a.objective_after - b.objective_after) / scale;
+    EXPECT_LE(relative, 1e-6) << "sqp " << a.objective_after << ", ceres " << b.objective_after;
+    worst = std::max(worst, relative);
+  }
+  RecordProperty("worst_relative_difference", std::to_string(worst));
+}
+
+TEST(HeSun, weights_statistics_by_inverse_variance) {
+  // YK14 weights 1/sigma: 2 for the term at 0 against 3 x 1 at 1, so sqp puts x at 1. HS19 weights
+  // 1/sigma^2: 4 against 3, so he-sun puts x at 0.
+  PropagationProblem p;
+  p.variables = {free_variable(0.5)};
+  p.terms = {marginal(0, 0.0, 0.5), marginal(0, 1.0, 1.0), marginal(0, 1.0, 1.0), marginal(0, 1.0, 1.0)};
+  const PropagationSolution yk = solve("sqp", p);
+  EXPECT_NEAR(yk.values[0], 1.0, 1e-9);
+  for (const char* method : {"ceres", "sqp"}) {
+    const PropagationSolution hs = solve("he-sun", p, {{"method", method}});
+    expect_feasible(p, hs);
+    EXPECT_NEAR(hs.values[0], 0.0, 1e-9) << method;
+    EXPECT_NEAR(hs19_objective(hs), 3.0, 1e-8) << hs.message;
+    EXPECT_NEAR(hs.objective_after, 3.0, 1e-8);  // reported with the YK14 weights
+  }
+}
+
+TEST(HeSun, leaves_proximity_terms_out) {
+  PropagationProblem p;
+  p.variables = {free_variable(0.5)};
+  p.terms = {marginal(0, 0.0, 0.5), term(TermKind::Proximity, {{0, 1.0}}, 2.0, 1.0)};
+  p.terms[1].weight = 100.0;
+  EXPECT_NEAR(solve("sqp", p).values[0], 2.0, 1e-9);
+  const PropagationSolution hs = solve("he-sun", p);
+  EXPECT_NEAR(hs.values[0], 0.0, 1e-9);
+  EXPECT_NEAR(hs19_objective(hs), 0.0, 1e-9);
+}
+
+TEST(HeSun, both_methods_agree_on_random_problems) {
+  const auto by_ceres = make("he-sun", {{"method", "ceres"}});
+  const auto by_sqp = make("he-sun", {{"method", "sqp"}});
+  for (std::uint64_t seed = 200; seed < 215; ++seed) {
+    test::RandomProblemOptions o;
+    o.handles = 3 + static_cast<int>(seed % 12);
+    const PropagationProblem p = test::random_propagation_problem(seed, o);
+    const PropagationSolution a = by_ceres->solve(p, StageContext());
+    const PropagationSolution b = by_sqp->solve(p, StageContext());
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + a.message + " / " + b.message);
+    EXPECT_EQ(a.status, "converged");
+    EXPECT_EQ(b.status, "converged");
+    const double fa = hs19_objective(a), fb = hs19_objective(b);
+    EXPECT_LE(std::abs(fa - fb), 1e-6 * std::max({fa, fb, 1e-12})) << fa << " vs " << fb;
+  }
+}
+
+TEST(Ceres, rejects_a_final_smoothing_above_the_initial_one) {
+  try {
+    make("ceres", {{"smoothing_initial", 1e-3}, {"smoothing_final", 1e-1}});
+    FAIL() << "accepted";
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("smoothing_final"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HeSun, rejects_an_unknown_method) {
+  try {
+    make("he-sun", {{"method", "simplex"}});
+    FAIL() << "accepted";
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("method = 'simplex'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace cohandle
