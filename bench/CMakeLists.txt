@@ -4,6 +4,8 @@ foreach(source ${COHANDLE_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE cohandle::core)
+  # Benchmarks may share the seeded problem generators of the tests (tests/<concept>/*.h).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   # Lets a benchmark find the shared data next to the source tree when run without arguments.
   target_compile_definitions(${name} PRIVATE COHANDLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COHANDLE_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
