@@ -3,7 +3,8 @@
 // variance), the user-editing and system-anchored handles' DOFs held at their values. HS19 has no
 // free-form proximity term; Proximity terms are left out. The problem is an LP like YK14's and is
 // solved by the same internal L1 solvers.
-#include "cohandle/core/format_number.h"
+#include <cstdio>
+
 #include "cohandle/error.h"
 #include "cohandle/plugin/manifest.h"
 #include "l1/l1_problem.h"
@@ -43,9 +44,11 @@ class HeSun : public cohandle::Propagator {
                             : cohandle::solvers::solve_block_slsqp(block, x, slsqp_);
         },
         &before, &after);
-    s.message = std::string("HS19 Eq. 6 by ") + (use_ceres_ ? "Ceres smoothed L1" : "SLSQP") +
-                ", hs19_objective_before=" + cohandle::format_number(before) +
-                " hs19_objective_after=" + cohandle::format_number(after) + ", " + s.message;
+    // Full precision, so that the HS19 objective can be read back from the message exactly.
+    char objectives[96];
+    std::snprintf(objectives, sizeof objectives, "hs19_objective_before=%.17g hs19_objective_after=%.17g", before, after);
+    s.message = std::string("HS19 Eq. 6 by ") + (use_ceres_ ? "Ceres smoothed L1" : "SLSQP") + ", " + objectives +
+                ", " + s.message;
     return s;
   }
 

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <functional>
+#include <random>
 #include <string>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "cohandle/error.h"
@@ -70,6 +73,100 @@ double hs19_objective(const PropagationSolution& s) {
   const std::size_t at = s.message.find(key);
   if (at == std::string::npos) throw std::runtime_error("no HS19 objective in: " + s.message);
   return std::stod(s.message.substr(at + key.size()));
+}
+
+// The exact optimum of a small problem by enumeration: an L1 optimum is attained at a vertex, a
+// point where n of the hyperplanes (a term at zero residual, a variable at a bound) meet, n being
+// the number of free variables.
+double optimum_by_enumeration(const PropagationProblem& p) {
+  std::vector<int> free;
+  for (std::size_t i = 0; i < p.variables.size(); ++i) {
+    if (!p.variables[i].fixed) free.push_back(static_cast<int>(i));
+  }
+  const int n = static_cast<int>(free.size());
+  std::vector<Eigen::VectorXd> normals;
+  std::vector<double> offsets;
+  for (const PropagationTerm& t : p.terms) {
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
+    double b = t.target;
+    for (const auto& [v, c] : t.coefficients) {
+      const PropagationVariable& var = p.variables[static_cast<std::size_t>(v)];
+      if (var.fixed) {
+        b -= c * var.fixed_value;
+      } else {
+        a[std::find(free.begin(), free.end(), v) - free.begin()] += c;
+      }
+    }
+    normals.push_back(a);
+    offsets.push_back(b);
+  }
+  for (int k = 0; k < n; ++k) {
+    const PropagationVariable& var = p.variables[static_cast<std::size_t>(free[static_cast<std::size_t>(k)])];
+    for (double bound : {var.lower, var.upper}) {
+      if (!std::isfinite(bound)) continue;
+      normals.push_back(Eigen::VectorXd::Unit(n, k));
+      offsets.push_back(bound);
+    }
+  }
+  double best = propagation_objective(p, propagation_start(p));
+  const int h = static_cast<int>(normals.size());
+  std::vector<int> pick(static_cast<std::size_t>(n));
+  std::function<void(int, int)> choose = [&](int depth, int from) {
+    if (depth == n) {
+      Eigen::MatrixXd M(n, n);
+      Eigen::VectorXd rhs(n);
+      for (int r = 0; r < n; ++r) {
+        M.row(r) = normals[static_cast<std::size_t>(pick[static_cast<std::size_t>(r)])].transpose();
+        rhs[r] = offsets[static_cast<std::size_t>(pick[static_cast<std::size_t>(r)])];
+      }
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+      if (!lu.isInvertible()) return;
+      const Eigen::VectorXd y = lu.solve(rhs);
+      std::vector<double> values = propagation_start(p);
+      for (int k = 0; k < n; ++k) {
+        const PropagationVariable& var = p.variables[static_cast<std::size_t>(free[static_cast<std::size_t>(k)])];
+        if (y[k] < var.lower - 1e-12 || y[k] > var.upper + 1e-12) return;
+        values[static_cast<std::size_t>(free[static_cast<std::size_t>(k)])] = std::min(std::max(y[k], var.lower), var.upper);
+      }
+      best = std::min(best, propagation_objective(p, values));
+      return;
+    }
+    for (int c = from; c < h; ++c) {
+      pick[static_cast<std::size_t>(depth)] = c;
+      choose(depth + 1, c + 1);
+    }
+  };
+  choose(0, 0);
+  return best;
+}
+
+// 2 or 3 free DOFs and one user-edited DOF; a marginal on every free DOF, conditionals with slopes
+// near +-1 between random pairs, sigmas in [1e-3, 1], some bounds.
+PropagationProblem small_random_problem(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto sigma = [&] { return std::pow(10.0, -3.0 * unit(rng)); };
+  PropagationProblem p;
+  p.variables.push_back(fixed_variable(0.2, 0.2 + unit(rng) - 0.5));
+  const int n = 2 + static_cast<int>(seed % 2);
+  for (int k = 0; k < n; ++k) {
+    PropagationVariable v = free_variable(unit(rng) - 0.5, 2 + k);
+    if (unit(rng) < 0.5) {
+      v.lower = v.current - 0.1 * unit(rng);
+      v.upper = v.current + 0.1 * unit(rng);
+    }
+    p.variables.push_back(v);
+    p.terms.push_back(marginal(k + 1, unit(rng) - 0.5, sigma()));
+  }
+  const int conditionals = 2 + static_cast<int>(unit(rng) * 3.0);
+  for (int c = 0; c < conditionals; ++c) {
+    const int dep = 1 + static_cast<int>(unit(rng) * n) % n;
+    int src = static_cast<int>(unit(rng) * n) % n;
+    if (src >= dep) ++src;
+    const double slope = (unit(rng) < 0.5 ? -1.0 : 1.0) * (0.8 + 0.4 * unit(rng));
+    p.terms.push_back(term(TermKind::Conditional, {{dep, 1.0}, {src, -slope}}, 0.5 * (unit(rng) - 0.5), sigma()));
+  }
+  return p;
 }
 
 void expect_feasible(const PropagationProblem& p, const PropagationSolution& s) {
@@ -170,6 +267,31 @@ TEST_P(Solvers, return_the_start_without_terms_or_free_variables) {
   EXPECT_TRUE(s.values.empty());
 }
 
+TEST_P(Solvers, reach_the_optimum_found_by_vertex_enumeration) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const PropagationProblem p = small_random_problem(seed);
+    const double optimum = optimum_by_enumeration(p);
+    const PropagationSolution s = solve(GetParam(), p);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + s.message);
+    expect_feasible(p, s);
+    EXPECT_EQ(s.status, "converged");
+    if (GetParam() != "he-sun") {
+      EXPECT_LE(s.objective_after, optimum * (1.0 + 1e-9) + 1e-12) << "optimum " << optimum;
+    }
+  }
+}
+
+TEST(HeSun, reaches_the_inverse_variance_optimum_found_by_vertex_enumeration) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    PropagationProblem p = small_random_problem(seed);
+    const PropagationSolution s = solve("he-sun", p);
+    for (PropagationTerm& t : p.terms) t.weight = 1.0 / (t.sigma * t.sigma);  // HS19 weights
+    const double optimum = optimum_by_enumeration(p);
+    EXPECT_LE(propagation_objective(p, s.values), optimum * (1.0 + 1e-9) + 1e-12) << "seed " << seed;
+    EXPECT_NEAR(hs19_objective(s), propagation_objective(p, s.values), 1e-9 * (1.0 + optimum));
+  }
+}
+
 TEST_P(Solvers, keep_fixed_values_and_bounds_and_improve_on_random_problems) {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     test::RandomProblemOptions o;
@@ -245,6 +367,13 @@ TEST(SqpAndCeres, agree_on_random_problems) {
                  a.message + " / " + b.message);
     EXPECT_EQ(a.status, "converged");
     EXPECT_EQ(b.status, "converged");
+    for (const PropagationSolution* s : {&a, &b}) {
+      // "<k> blocks, <k> certified optimal ...": every block carries an optimality certificate.
+      const int blocks = std::stoi(s->message.substr(s->message.find(", ") + 2));
+      EXPECT_NE(s->message.find(std::to_string(blocks) + (blocks == 1 ? " block, " : " blocks, ") + std::to_string(blocks) +
+                                " certified optimal"),
+                std::string::npos);
+    }
     EXPECT_LE(a.objective_after, a.objective_before);
     EXPECT_LE(b.objective_after, b.objective_before);
     const double scale = std::max({a.objective_after, b.objective_after, 1e-12 * a.objective_before});
