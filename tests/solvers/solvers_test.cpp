@@ -2,6 +2,7 @@
 // problems with known optima and on seeded random problems shaped like real ones.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <functional>
 #include <random>
@@ -381,7 +382,9 @@ TEST(SqpAndCeres, agree_on_random_problems) {
     EXPECT_LE(relative, 1e-6) << "sqp " << a.objective_after << ", ceres " << b.objective_after;
     worst = std::max(worst, relative);
   }
-  RecordProperty("worst_relative_difference", std::to_string(worst));
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3e", worst);
+  RecordProperty("worst_relative_difference", text);
 }
 
 TEST(HeSun, weights_statistics_by_inverse_variance) {
