@@ -6,9 +6,11 @@
 // medians over the problems; also the median relative gap of each solver's YK14 objective above
 // the best one found on the problem.
 //
-// Usage: propagation_solvers_bench [--problems N] [--handles H]
+// Usage: propagation_solvers_bench [--problems N] [--handles H] [--unpolished]
 //   --problems N  random problems per solver (default 21)
 //   --handles H   handles per problem (default 50)
+//   --unpolished  also run every solver with polish: false (its method alone, no vertex snap or
+//                 active-set finish), listed as <solver>-unpolished
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -33,7 +35,7 @@ double median(std::vector<double> v) {
 }
 
 int usage(const char* why) {
-  std::fprintf(stderr, "propagation_solvers_bench: %s\nusage: propagation_solvers_bench [--problems N] [--handles H]\n",
+  std::fprintf(stderr, "propagation_solvers_bench: %s\nusage: propagation_solvers_bench [--problems N] [--handles H] [--unpolished]\n",
                why);
   return 2;
 }
@@ -42,9 +44,12 @@ int usage(const char* why) {
 
 int main(int argc, char** argv) {
   int problems = 21, handles = 50;
+  bool unpolished = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if ((a == "--problems" || a == "--handles") && i + 1 < argc) {
+    if (a == "--unpolished") {
+      unpolished = true;
+    } else if ((a == "--problems" || a == "--handles") && i + 1 < argc) {
       const int v = std::atoi(argv[++i]);
       if (v < 1) return usage("the value must be a positive integer");
       (a == "--problems" ? problems : handles) = v;
@@ -74,10 +79,16 @@ int main(int argc, char** argv) {
     int converged = 0;
   };
   std::map<std::string, Result> results;
+  std::vector<std::pair<std::string, bool>> runs;  // (solver, polished)
   for (const std::string& name : names) {
-    auto stage = std::dynamic_pointer_cast<cohandle::Propagator>(
-        host.create(cohandle::StageKind::Propagate, name, nlohmann::json::object()));
-    Result& r = results[name];
+    runs.emplace_back(name, true);
+    if (unpolished) runs.emplace_back(name, false);
+  }
+  for (const auto& [name, polished] : runs) {
+    nlohmann::json params = nlohmann::json::object();
+    if (!polished) params["polish"] = false;
+    auto stage = std::dynamic_pointer_cast<cohandle::Propagator>(host.create(cohandle::StageKind::Propagate, name, params));
+    Result& r = results[polished ? name : name + "-unpolished"];
     for (const cohandle::PropagationProblem& p : set) {
       const auto t0 = Clock::now();
       const cohandle::PropagationSolution s = stage->solve(p, cohandle::StageContext());
@@ -94,12 +105,12 @@ int main(int argc, char** argv) {
 
   std::printf("%d problems of %d handles: median %.0f variables, %.0f terms\n\n", problems, handles, median(variables),
               median(terms));
-  std::printf("%-10s %10s %10s %10s %12s %10s %16s\n", "solver", "ms_median", "ms_min", "ms_max", "iterations",
+  std::printf("%-18s %10s %10s %10s %12s %10s %16s\n", "solver", "ms_median", "ms_min", "ms_max", "iterations",
               "converged", "gap_to_best_med");
   for (const auto& [name, r] : results) {
     std::vector<double> gap;
     for (std::size_t k = 0; k < set.size(); ++k) gap.push_back((r.objective[k] - best[k]) / std::max(best[k], 1e-300));
-    std::printf("%-10s %10.3f %10.3f %10.3f %12.0f %7d/%-3zu %16.2e\n", name.c_str(), median(r.ms),
+    std::printf("%-18s %10.3f %10.3f %10.3f %12.0f %7d/%-3zu %16.2e\n", name.c_str(), median(r.ms),
                 *std::min_element(r.ms.begin(), r.ms.end()), *std::max_element(r.ms.begin(), r.ms.end()),
                 median(r.iterations), r.converged, set.size(), median(gap));
   }

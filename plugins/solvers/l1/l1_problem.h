@@ -67,9 +67,12 @@ struct BlockReport {
 using BlockSolver = std::function<BlockReport(const L1Block& block, std::vector<double>& x)>;
 
 /// The common driver of the solver plugins: builds the L1 problem with `weights`, runs `solver`
-/// on every block, polishes (when `polish`), keeps every variable within its bounds and never
-/// returns a block whose objective is above its start, and fills in the solution (the YK14
-/// objective before and after, status, iterations summed over blocks, seconds).
+/// on every block and, when `polish`, snaps the answer onto its active set (polish_l1) and runs the
+/// active-set finish (finish_l1), whose certificate of optimality makes a block `converged`. It
+/// keeps every variable within its bounds, never returns a block whose objective is above its
+/// start, and fills in the solution: the YK14 objective before and after, the worst block status,
+/// iterations (the method's plus the finish steps, summed over blocks), seconds, and a message
+/// naming the blocks, how many were certified and what the method reported.
 /// `own_before` / `own_after`, when non-null, receive the objective with `weights`.
 PropagationSolution solve_l1(const PropagationProblem& problem, const std::vector<double>& weights, bool polish,
                              const BlockSolver& solver, double* own_before = nullptr, double* own_after = nullptr);
