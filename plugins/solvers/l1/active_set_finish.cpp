@@ -35,6 +35,7 @@ FinishReport finish_l1(const L1Block& block, std::vector<double>& x, int max_ste
   FinishReport report;
   report.objective_before = block_objective(block, x);
   const double tol = 1e-11;
+  int stalled = 0;
   auto residual_tolerance = [&](int i) { return tol * (1.0 + std::abs(b[i]) + (A.row(i).cwiseAbs() * X.cwiseAbs()).value()); };
 
   for (; report.steps < max_steps;) {
@@ -148,10 +149,15 @@ FinishReport finish_l1(const L1Block& block, std::vector<double>& x, int max_ste
     X += alpha * d;
     for (int j = 0; j < n; ++j) X[j] = std::min(std::max(X[j], lo[j]), hi[j]);
     ++report.steps;
-    if (!(block_objective(block, x) <= previous_objective)) {
+    const double objective = block_objective(block, x);
+    if (!(objective <= previous_objective)) {
       x = previous;
       break;
     }
+    // Degenerate vertices can make steps of length zero; give up after a run of them rather than
+    // cycle until max_steps.
+    stalled = objective < previous_objective * (1.0 - 1e-15) ? 0 : stalled + 1;
+    if (stalled > 50) break;
   }
   report.objective_after = block_objective(block, x);
   return report;

@@ -29,7 +29,9 @@ struct FinishReport {
 };
 
 /// Runs the active-set finish on `block` from the feasible point `x`, at most `max_steps` line
-/// searches; `x` is replaced by a point whose objective is not higher.
+/// searches (and it stops without a certificate after 50 consecutive steps that do not lower the
+/// objective, as degenerate vertices allow); `x` is replaced by a point whose objective is not
+/// higher.
 FinishReport finish_l1(const L1Block& block, std::vector<double>& x, int max_steps);
 
 }  // namespace cohandle::solvers
