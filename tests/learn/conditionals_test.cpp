@@ -127,6 +127,13 @@ TEST(RelationForest, keeps_one_edge_per_newly_linked_pair_and_splits_identities)
   EXPECT_EQ(all.identities, (std::vector<int>{0}));
   EXPECT_EQ(all.significant, (std::vector<int>{2, 4, 6}));
   EXPECT_TRUE(relation_forest({}, 0.01).significant.empty());
+  // Within one part a looser tolerance applies: the coupling of 3sx with 1r (1 - rho^2 = 0.04)
+  // becomes an identity once both sit on one segment.
+  std::vector<Conditional> within = c;
+  within[4].same_segment = true;
+  const RelationForest part = relation_forest(within, 0.01, 0.05);
+  EXPECT_EQ(part.identities, (std::vector<int>{0, 2, 4}));
+  EXPECT_EQ(part.significant, (std::vector<int>{6}));
 }
 
 TEST(RelationForest, learned_list_keeps_forest_edges_beyond_the_cap) {

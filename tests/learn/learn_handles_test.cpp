@@ -293,18 +293,23 @@ TEST(LearnHandles, significant_statistics_are_forest_edges_between_distinct_quan
   const HandleModel& m = learned().model;
   const LearnOptions defaults;
   ASSERT_FALSE(m.significant.empty() && m.identities.empty());
+  const auto tolerance = [&](const Conditional& c) {
+    return c.same_segment ? std::max(defaults.identity_tolerance, defaults.identity_tolerance_within_segment)
+                          : defaults.identity_tolerance;
+  };
   for (int k : m.significant) {
     ASSERT_GE(k, 0);
     ASSERT_LT(k, static_cast<int>(m.conditionals.size()));
-    const double rho = m.conditionals[k].correlation;
-    EXPECT_GT(1.0 - rho * rho, defaults.identity_tolerance);
+    const Conditional& c = m.conditionals[k];
+    EXPECT_GT(1.0 - c.correlation * c.correlation, tolerance(c));
   }
   for (int k : m.identities) {
-    const double rho = m.conditionals.at(k).correlation;
-    EXPECT_LE(1.0 - rho * rho, defaults.identity_tolerance);
+    const Conditional& c = m.conditionals.at(k);
+    EXPECT_LE(1.0 - c.correlation * c.correlation, tolerance(c));
   }
   // The stored lists are the forest of the stored conditionals.
-  const RelationForest again = relation_forest(m.conditionals, defaults.identity_tolerance);
+  const RelationForest again =
+      relation_forest(m.conditionals, defaults.identity_tolerance, defaults.identity_tolerance_within_segment);
   EXPECT_EQ(again.significant, m.significant);
   EXPECT_EQ(again.identities, m.identities);
 }

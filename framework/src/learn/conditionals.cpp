@@ -13,6 +13,7 @@ namespace {
 // A handle's DOF values in one model (several instances of the handle in a model are averaged).
 struct ModelValues {
   int shape = -1;
+  int segment = -1;  ///< the segment of the handle's instances in this model, -2 when they differ
   std::array<double, kDofCount> value{};
   std::array<bool, kDofCount> defined{};
 };
@@ -27,8 +28,10 @@ std::vector<ModelValues> per_model_values(const Handle& handle) {
     if (out.empty() || out.back().shape != inst.shape) {
       out.push_back({});
       out.back().shape = inst.shape;
+      out.back().segment = inst.segment;
       counts.push_back({});
     }
+    if (out.back().segment != inst.segment) out.back().segment = -2;
     for (const auto& [dof, v] : inst.values) {
       const int k = static_cast<int>(dof);
       out.back().value[k] += v;
@@ -89,7 +92,8 @@ int variable_id(int handle, Dof dof) { return handle * kDofCount + static_cast<i
 
 }  // namespace
 
-RelationForest relation_forest(const std::vector<Conditional>& conditionals, double identity_tolerance) {
+RelationForest relation_forest(const std::vector<Conditional>& conditionals, double identity_tolerance,
+                               double within_segment_tolerance) {
   int max_handle = -1;
   for (const Conditional& c : conditionals) max_handle = std::max({max_handle, c.dependent_handle, c.source_handle});
   std::vector<int> parent(static_cast<std::size_t>((max_handle + 1) * kDofCount));
@@ -102,7 +106,8 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, dou
     const int b = find_root(parent, variable_id(c.source_handle, c.source_dof));
     if (a == b) continue;
     parent[static_cast<std::size_t>(a)] = b;
-    (strength_key(c) <= identity_tolerance ? forest.identities : forest.significant).push_back(static_cast<int>(k));
+    const double tolerance = c.same_segment ? std::max(identity_tolerance, within_segment_tolerance) : identity_tolerance;
+    (strength_key(c) <= tolerance ? forest.identities : forest.significant).push_back(static_cast<int>(k));
   }
   return forest;
 }
@@ -141,6 +146,8 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
         }
       }
       if (shared.size() < min_models) continue;
+      bool same_segment = true;
+      for (const auto& [vi, vj] : shared) same_segment = same_segment && vi->segment >= 0 && vi->segment == vj->segment;
       for (int di = 0; di < kDofCount; ++di) {
         for (int dj = 0; dj < kDofCount; ++dj) {
           if (!varies[i][di] || !varies[j][dj]) continue;
@@ -179,6 +186,7 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
           c.residual_std = std_i * std::sqrt(std::max(0.0, 1.0 - rho * rho));  // and its spread
           c.correlation = rho;
           c.count = static_cast<int>(xy.size());
+          c.same_segment = same_segment;
           out.push_back(c);
         }
       }
@@ -201,7 +209,7 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
 
   // The cap keeps handles.json small; the relation forest's edges stay whatever the cap, so that
   // the most significant statistics are never cut (the forest of the kept list is the same).
-  const RelationForest forest = relation_forest(all, options.identity_tolerance);
+  const RelationForest forest = relation_forest(all, options.identity_tolerance, options.identity_tolerance_within_segment);
   std::vector<char> keep(all.size(), 0);
   for (int k : forest.significant) keep[static_cast<std::size_t>(k)] = 1;
   for (int k : forest.identities) keep[static_cast<std::size_t>(k)] = 1;

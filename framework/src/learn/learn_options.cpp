@@ -50,6 +50,9 @@ bool LearnOptions::is_valid(std::string* why) const {
   if (!(identity_tolerance >= 0 && identity_tolerance < 1)) {
     return fail(why, "identity_tolerance is " + show(identity_tolerance) + ", must be in [0, 1)");
   }
+  if (!(identity_tolerance_within_segment >= 0 && identity_tolerance_within_segment < 1)) {
+    return fail(why, "identity_tolerance_within_segment is " + show(identity_tolerance_within_segment) + ", must be in [0, 1)");
+  }
   if (statistics_frame != "collection" && statistics_frame != "unit") {
     return fail(why, "statistics_frame is '" + statistics_frame + "', must be 'collection' or 'unit'");
   }
@@ -84,6 +87,8 @@ ParamSchema learn_options_schema() {
              "conditionals on every DOF with variance, or only on DOFs at or above their fixing threshold");
   s.add_double("identity_tolerance", d.identity_tolerance,
                "two DOFs with 1 - rho^2 at or below this measure one quantity (an identity, not a relation)", 0.0, 1.0);
+  s.add_double("identity_tolerance_within_segment", d.identity_tolerance_within_segment,
+               "the identity tolerance for two DOFs of one part", 0.0, 1.0);
   s.add_enum("statistics_frame", d.statistics_frame, {"collection", "unit"},
              "length DOFs in the collection's frame (sizes comparable across models) or in each model's unit box");
   s.add_double("contact_distance", d.contact_distance, "surfaces closer than this touch", 0.0, {},
@@ -108,6 +113,8 @@ LearnOptions learn_options_from_json(const nlohmann::json& params) {
   o.max_conditionals_per_dof = params.value("max_conditionals_per_dof", o.max_conditionals_per_dof);
   o.condition_on = params.value("condition_on", o.condition_on);
   o.identity_tolerance = params.value("identity_tolerance", o.identity_tolerance);
+  o.identity_tolerance_within_segment =
+      params.value("identity_tolerance_within_segment", o.identity_tolerance_within_segment);
   o.statistics_frame = params.value("statistics_frame", o.statistics_frame);
   o.contact_distance = params.value("contact_distance", o.contact_distance);
   o.cubic_gain = params.value("cubic_gain", o.cubic_gain);

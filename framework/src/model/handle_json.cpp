@@ -175,7 +175,8 @@ void to_json(nlohmann::json& j, const Conditional& c) {
                      {"slope", c.slope},
                      {"residual_std", c.residual_std},
                      {"correlation", c.correlation},
-                     {"count", c.count}};
+                     {"count", c.count},
+                     {"same_segment", c.same_segment}};
 }
 void from_json(const nlohmann::json& j, Conditional& c) {
   c.dependent_handle = j.at("dependent_handle").get<int>();
@@ -188,6 +189,7 @@ void from_json(const nlohmann::json& j, Conditional& c) {
   c.residual_std = j.at("residual_std").get<double>();
   c.correlation = j.at("correlation").get<double>();
   c.count = j.value("count", 0);
+  c.same_segment = j.value("same_segment", false);
 }
 
 void to_json(nlohmann::json& j, const ContactEdge& e) {

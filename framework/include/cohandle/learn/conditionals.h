@@ -11,14 +11,17 @@ namespace cohandle {
 /// Chow–Liu forest, the tree-shaped joint that keeps the most mutual information. A conditional
 /// enters when it links two variables not yet connected by stronger ones, so statistics implied by
 /// stronger ones (the twelve pairs among four equal wheel radii) are left out. Forest edges with
-/// 1 − ρ² ≤ identity_tolerance go to `identities` (two measurements of one quantity), the others
+/// 1 − ρ² ≤ identity_tolerance (≤ max(identity_tolerance, within_segment_tolerance) for a
+/// conditional within one segment, Conditional::same_segment) go to `identities` (two
+/// measurements of one quantity), the others
 /// to `significant`; both are indices into `conditionals`, strongest first. Of the two directions
 /// of a pair the first in `conditionals` is taken. identity_tolerance in [0, 1).
 struct RelationForest {
   std::vector<int> significant;
   std::vector<int> identities;
 };
-COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& conditionals, double identity_tolerance);
+COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& conditionals, double identity_tolerance,
+                                               double within_segment_tolerance = 0.0);
 
 /// For every ordered pair of distinct handles (i, j) present together in at least
 /// options.min_shared_models models and every pair of DOFs with variance on both (with

@@ -37,6 +37,10 @@ struct COHANDLE_EXPORT LearnOptions {
   /// Two DOFs with 1 - rho^2 at or below this measure one quantity (an identity, not a relation);
   /// [0, 1).
   double identity_tolerance = 0.01;
+  /// The same for two DOFs of one part (Conditional::same_segment): a part built from a few
+  /// parameters restates each of them in many DOFs (an arch's length is twice its height), up to
+  /// its tessellation; [0, 1).
+  double identity_tolerance_within_segment = 0.04;
   /// "collection": length DOFs in the collection's frame (each model's unit-diagonal frame scaled
   /// by its size over the mean size, so that sizes stay comparable); "unit": each model's own
   /// unit-diagonal frame (YK14 §4.2's normalisation).

@@ -73,6 +73,9 @@ struct Conditional {
   double residual_std = 0.0;
   double correlation = 0.0;
   int count = 0;  ///< models in which both handles occur
+  /// In every one of those models, both handles' instances lie on one and the same segment: a
+  /// relation within one part.
+  bool same_segment = false;
 };
 
 /// Handles whose surfaces touch in at least one model (YK14 Fig. 10a).
