@@ -285,7 +285,9 @@ TEST(LearnHandles, collection_frame_scales_lengths_by_model_size_and_keeps_angle
     const double s = collection.model.shape_scale.at(a.shape);
     EXPECT_NEAR(a.values.at(Dof::Sx), s * b.values.at(Dof::Sx), 1e-12);
     EXPECT_NEAR(a.values.at(Dof::Tz), s * b.values.at(Dof::Tz), 1e-12);
-    if (b.values.count(Dof::Rz)) EXPECT_DOUBLE_EQ(a.values.at(Dof::Rz), b.values.at(Dof::Rz));
+    if (b.values.count(Dof::Rz)) {
+      EXPECT_DOUBLE_EQ(a.values.at(Dof::Rz), b.values.at(Dof::Rz));
+    }
   }
 }
 
