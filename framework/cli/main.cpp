@@ -1,4 +1,4 @@
-// The cohandle command: plugins, validate, run, generate, schema.
+// The cohandle command: plugins, validate, run, sweep, results, generate, schema.
 //
 // Exit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error.
 #include <cstdio>
@@ -20,6 +20,9 @@
 #include "cohandle/params/resolve_params.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/plugin/plugin_report.h"
+#include "cohandle/sweep/run_sweep.h"
+#include "cohandle/sweep/sweep.h"
+#include "cohandle/sweep/sweep_results.h"
 #include "cohandle/version.h"
 
 namespace {
@@ -28,6 +31,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitInput = 2;
 constexpr int kExitPlugin = 3;
+constexpr int kExitSweepFailures = 4;  // a sweep ran, and one or more of its runs failed
 
 struct Settings {
   std::vector<std::string> plugin_paths;
@@ -41,6 +45,13 @@ struct Settings {
   bool quiet = false;
   cohandle::GenerateOptions generate;
   int top = 10;
+  int jobs = 1;
+  bool resume = false;
+  bool fail_fast = false;
+  bool keep_going = false;
+  bool dry_run = false;
+  std::string format = "table";
+  bool per_run = false;
 };
 
 std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
@@ -141,6 +152,52 @@ int run(const Settings& s) {
   return kExitOk;
 }
 
+// The command itself, which each sweep run is handed to as `cohandle run`.
+std::string own_executable(const char* argv0) {
+  std::error_code ec;
+  std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) return self.string();
+  return std::filesystem::absolute(argv0).string();
+}
+
+int sweep(const Settings& s, const std::string& executable) {
+  auto host = make_host(s);
+  print_warnings(*host);
+  cohandle::Sweep sw = cohandle::load_sweep(s.pipeline, *host);
+  if (s.dry_run) {
+    if (s.json) {
+      std::cout << cohandle::to_json(sw).dump(2) << "\n";
+      return kExitOk;
+    }
+    std::cout << "sweep " << sw.name << ": " << sw.points << " points x " << sw.repeat << " = " << sw.runs.size()
+              << " runs of " << sw.pipeline_file << "; all validate\n";
+    for (const cohandle::SweepRun& r : sw.runs) {
+      std::cout << "  " << r.folder << "  " << (r.overrides.empty() ? std::string("(no overrides)") : cohandle::describe_overrides(r.overrides))
+                << "\n";
+    }
+    return kExitOk;
+  }
+  cohandle::SweepOptions options;
+  options.out_dir = s.out;
+  options.executable = executable;
+  options.plugin_paths = s.plugin_paths;
+  options.jobs = s.jobs;
+  options.threads = s.threads;
+  options.resume = s.resume;
+  options.fail_fast = s.fail_fast;
+  options.quiet = s.quiet;
+  cohandle::SweepSummary summary = cohandle::run_sweep(sw, options);
+  std::cout << cohandle::format_sweep_summary(summary);
+  return summary.failed > 0 ? kExitSweepFailures : kExitOk;
+}
+
+int results(const Settings& s) {
+  cohandle::ResultsFormat format = cohandle::results_format_from_string(s.format);
+  cohandle::SweepResults r = cohandle::read_sweep_results(s.name);
+  std::cout << cohandle::format_sweep_results(r, format, s.per_run);
+  return kExitOk;
+}
+
 int generate(const Settings& s) {
   std::string why;
   if (!s.generate.is_valid(&why)) throw cohandle::InputError(why);
@@ -216,6 +273,31 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   run_cmd->add_flag("--quiet", s.quiet, "no progress output");
 
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "run every point of a sweep file (a grid over a pipeline's keys), each in <out>/<index>-<hash>/ "
+               "(docs/ablations.md); exit 4 when a run failed");
+  sweep_cmd->add_option("SWEEP", s.pipeline, "sweep YAML file")->required();
+  sweep_cmd->add_option("--out", s.out, "the sweep's folder (default: runs/<sweep name>)");
+  sweep_cmd->add_option("--jobs,-j", s.jobs, "runs at the same time, each a cohandle run process")
+      ->check(CLI::Range(1, 1024));
+  sweep_cmd->add_option("--threads", s.threads, "threads per run (default: all cores divided by --jobs)")
+      ->check(CLI::Range(0, 1024));
+  sweep_cmd->add_flag("--resume", s.resume, "keep the runs whose folder holds a complete result of the same pipeline");
+  CLI::Option* fail_fast =
+      sweep_cmd->add_flag("--fail-fast", s.fail_fast, "start no more runs after one fails (running ones finish)");
+  sweep_cmd->add_flag("--keep-going", s.keep_going, "run every point even when some fail (the default)")
+      ->excludes(fail_fast);
+  sweep_cmd->add_flag("--dry-run", s.dry_run, "validate the sweep and list its runs without running them");
+  sweep_cmd->add_flag("--json", s.json, "with --dry-run: print the expanded sweep as JSON");
+  sweep_cmd->add_flag("--quiet", s.quiet, "no progress output");
+
+  CLI::App* results_cmd = app.add_subcommand(
+      "results", "tabulate a sweep's runs (or one run): swept values, status, metrics, stage timings");
+  results_cmd->add_option("DIR", s.name, "a sweep's folder (with sweep.json) or a run's folder (with results.json)")
+      ->required();
+  results_cmd->add_option("--format", s.format, "table, csv, md or json")->default_val("table");
+  results_cmd->add_flag("--per-run", s.per_run, "one row per run even when points were repeated over seeds");
+
   CLI::App* generate_cmd = app.add_subcommand("generate", "make a collection of a built-in family, with ground truth");
   generate_cmd->add_option("FAMILY", s.generate.family, "family: " + [] {
     std::string names;
@@ -257,6 +339,8 @@ int main(int argc, char** argv) {
     if (check->parsed()) return plugins_check(s);
     if (validate_cmd->parsed()) return validate(s);
     if (run_cmd->parsed()) return run(s);
+    if (sweep_cmd->parsed()) return sweep(s, own_executable(argv[0]));
+    if (results_cmd->parsed()) return results(s);
     if (generate_cmd->parsed()) return generate(s);
     if (schema_cmd->parsed()) return schema(s);
     if (inspect_handles_cmd->parsed()) return inspect_handles(s);
