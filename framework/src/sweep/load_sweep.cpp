@@ -391,6 +391,10 @@ class SweepLoader {
           }
           bool at_key = d.message.rfind("unknown", 0) == 0 || d.message.rfind("expected --set", 0) == 0 ||
                         d.message.find("does not exist") != std::string::npos;
+          // A key the pipeline does not have is reported at the key, once for all its values.
+          if (at_key && sweep_path.rfind("grid.", 0) == 0 && !sweep_path.empty() && sweep_path.back() == ']') {
+            sweep_path = sweep_path.substr(0, sweep_path.rfind('['));
+          }
           // A value in the grid is reported once, whichever points it takes part in.
           std::string message = "the pipeline rejects this: " + inner;
           if (reported_.insert(sweep_path + "\n" + message).second) tree_.error(sweep_path, message, at_key);
