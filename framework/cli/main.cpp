@@ -52,6 +52,7 @@ struct Settings {
   bool dry_run = false;
   std::string format = "table";
   bool per_run = false;
+  std::vector<std::string> columns;
 };
 
 std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
@@ -194,6 +195,7 @@ int sweep(const Settings& s, const std::string& executable) {
 int results(const Settings& s) {
   cohandle::ResultsFormat format = cohandle::results_format_from_string(s.format);
   cohandle::SweepResults r = cohandle::read_sweep_results(s.name);
+  cohandle::select_figures(&r, s.columns);
   std::cout << cohandle::format_sweep_results(r, format, s.per_run);
   return kExitOk;
 }
@@ -296,6 +298,9 @@ int main(int argc, char** argv) {
   results_cmd->add_option("DIR", s.name, "a sweep's folder (with sweep.json) or a run's folder (with results.json)")
       ->required();
   results_cmd->add_option("--format", s.format, "table, csv, md or json")->default_val("table");
+  results_cmd->add_option("--columns", s.columns,
+                          "only the figures matching these globs, e.g. --columns 'cluster.*,seconds' (default: all)")
+      ->delimiter(',');
   results_cmd->add_flag("--per-run", s.per_run, "one row per run even when points were repeated over seeds");
 
   CLI::App* generate_cmd = app.add_subcommand("generate", "make a collection of a built-in family, with ground truth");

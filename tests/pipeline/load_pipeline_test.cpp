@@ -142,3 +142,14 @@ TEST(PipelineSchema, lists_plugin_parameters) {
   EXPECT_NE(text.find("single-segment"), std::string::npos);
   EXPECT_EQ(s["properties"]["version"]["const"], 1);
 }
+
+TEST(LoadPipeline, relative_collection_path_of_a_file_named_without_folder) {
+  // `cohandle validate p.yaml` from the pipeline's own folder: the file has no parent folder.
+  TempDir dir;
+  write_file(dir / "p.yaml",
+             "version: 1\ncollection: { path: models }\nstages: { segment: { plugin: given-labels } }\n");
+  write_file(dir / "models/a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  auto r = cohandle::test::run_cohandle("validate p.yaml", dir.path().string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "ok\n");
+}

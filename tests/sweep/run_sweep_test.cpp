@@ -6,6 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cohandle/plugin/plugin_host.h"
+#include "cohandle/sweep/run_sweep.h"
+#include "cohandle/sweep/sweep.h"
 #include "support/test_support.h"
 
 using cohandle::test::read_file;
@@ -53,7 +56,7 @@ TEST(RunSweep, runs_every_point_in_its_folder_and_resume_keeps_finished_ones) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("4 runs, 4 ok, 0 failed"), std::string::npos) << r.out;
   // Progress on stderr: done/total, and the time left once a run has finished.
-  EXPECT_NE(r.err.find("/4 points"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/4 runs"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("left"), std::string::npos) << r.err;
 
   const fs::path out = dir.path() / "runs" / "two";
@@ -203,4 +206,39 @@ TEST(RunSweep, invalid_sweep_runs_nothing_and_exits_2) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("1 points x 1 = 1 runs"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir.path() / "runs"));
+}
+
+TEST(RunSweep, a_run_that_crashes_is_a_failed_run) {
+  TempDir dir;
+  write_file(dir / "p.yaml", kPipeline);
+  write_file(dir / "s.yaml",
+             "version: 1\nname: crash\npipeline: p.yaml\n"
+             "grid:\n  stages.segment.params.segment_name: [whole, crash_me, body]\n");
+  // Stands in for cohandle: dies of SIGSEGV when asked for the crash_me segment, else runs it.
+  write_file(dir / "cohandle.sh", "#!/bin/sh\ncase \"$*\" in *crash_me*) kill -SEGV $$ ;; esac\nexec '" +
+                                      std::string(COHANDLE_EXE) + "' \"$@\"\n");
+  fs::permissions(dir.path() / "cohandle.sh", fs::perms::owner_all);
+  cohandle::PluginHost::Options host_options;
+  host_options.search_path = {kFixturePlugins, COHANDLE_BUILD_PLUGIN_DIR};
+  cohandle::PluginHost host(host_options);
+  cohandle::Sweep sweep = cohandle::load_sweep(dir / "s.yaml", host);
+  cohandle::SweepOptions options;
+  options.out_dir = dir / "out";
+  options.executable = dir / "cohandle.sh";
+  options.plugin_paths = {kFixturePlugins};
+  options.jobs = 2;
+  options.quiet = true;
+  cohandle::SweepSummary summary = cohandle::run_sweep(sweep, options);
+  EXPECT_EQ(summary.ok, 2);
+  EXPECT_EQ(summary.failed, 1);
+  const auto& crashed = summary.sweep["runs"][1];
+  EXPECT_EQ(crashed["status"], "failed");
+  EXPECT_EQ(crashed["error"].get<std::string>().rfind("crashed: killed by signal 11", 0), 0u) << crashed.dump();
+  nlohmann::json point = read_json(dir.path() / "out" / crashed["folder"].get<std::string>() / "point.json");
+  EXPECT_EQ(point["exit_code"], 128 + 11);
+  EXPECT_NE(cohandle::format_sweep_summary(summary).find(crashed["folder"].get<std::string>() +
+                                                          " (stages.segment.params.segment_name=crash_me): crashed"),
+            std::string::npos)
+      << cohandle::format_sweep_summary(summary);
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / summary.sweep["runs"][2]["folder"].get<std::string>() / "results.json"));
 }

@@ -12,14 +12,14 @@ TEST(SweepProgress, status_line_names_counts_running_runs_and_time_left) {
   s.running = {"003-1a2b3c4d", "004-5e6f7a8b"};
   s.elapsed_seconds = 12.54;
   s.seconds_left = 40;
-  EXPECT_EQ(format_sweep_status(s), "3/12 points, 1 failed, running 003-1a2b3c4d 004-5e6f7a8b, 12.5 s, about 40.0 s left");
+  EXPECT_EQ(format_sweep_status(s), "3/12 runs, 1 failed, running 003-1a2b3c4d 004-5e6f7a8b, 12.5 s, about 40.0 s left");
   s.seconds_left = -1;
   s.failed = 0;
   s.running.clear();
-  EXPECT_EQ(format_sweep_status(s), "3/12 points, 12.5 s, time left not known yet");
+  EXPECT_EQ(format_sweep_status(s), "3/12 runs, 12.5 s, time left not known yet");
   s.done = 12;
   s.elapsed_seconds = 125;
-  EXPECT_EQ(format_sweep_status(s), "12/12 points, 2 min 05 s");
+  EXPECT_EQ(format_sweep_status(s), "12/12 runs, 2 min 05 s");
 }
 
 TEST(SweepProgress, estimate_shares_the_remaining_work_among_the_jobs) {

@@ -176,7 +176,7 @@ class Validator {
         tree_.error("collection.path", "expected a folder path, got " + describe(v));
       } else {
         fs::path folder = v.get<std::string>();
-        if (folder.is_relative()) folder = fs::absolute(fs::path(file_).parent_path()) / folder;
+        if (folder.is_relative()) folder = fs::absolute(file_).parent_path() / folder;
         folder = folder.lexically_normal();
         std::error_code ec;
         if (!fs::is_directory(folder, ec)) {

@@ -132,13 +132,15 @@ class SweepRunner {
     SweepProgress progress(static_cast<int>(sweep_.runs.size()), options_.quiet);
     std::size_t next = 0;
     bool stop = false;
-    for (;;) {
+    auto launch_more = [&] {
       while (!stop && running_.size() < static_cast<std::size_t>(options_.jobs)) {
         while (next < states_.size() && states_[next].status != "pending") ++next;
         if (next >= states_.size()) break;
         launch(next++);
-        progress.report(status(start), false);
       }
+    };
+    for (;;) {
+      launch_more();
       bool finished_any = false;
       for (std::size_t k = 0; k < running_.size();) {
         std::size_t i = running_[k];
@@ -160,7 +162,10 @@ class SweepRunner {
         progress.message(line);
         if (st.status == "failed" && options_.fail_fast) stop = true;
       }
-      if (finished_any) write_sweep_json();
+      if (finished_any) {
+        write_sweep_json();
+        launch_more();
+      }
       bool pending_left = false;
       for (const RunState& st : states_) pending_left = pending_left || st.status == "pending";
       if (running_.empty() && (stop || !pending_left)) break;

@@ -26,7 +26,7 @@ std::string seconds_text(double s) {
 }  // namespace
 
 std::string format_sweep_status(const SweepStatus& s) {
-  std::string text = std::to_string(s.done) + "/" + std::to_string(s.total) + " points";
+  std::string text = std::to_string(s.done) + "/" + std::to_string(s.total) + " runs";
   if (s.failed > 0) text += ", " + std::to_string(s.failed) + " failed";
   if (!s.running.empty()) {
     text += ", running";

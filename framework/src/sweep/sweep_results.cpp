@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fnmatch.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -446,6 +447,27 @@ std::string format_sweep_results(const SweepResults& results, ResultsFormat form
     case ResultsFormat::Json: break;
   }
   return "";
+}
+
+void select_figures(SweepResults* results, const std::vector<std::string>& patterns) {
+  if (patterns.empty()) return;
+  auto keep = [&](const std::string& name) {
+    return std::any_of(patterns.begin(), patterns.end(),
+                       [&](const std::string& p) { return fnmatch(p.c_str(), name.c_str(), 0) == 0; });
+  };
+  for (RunResult& r : results->runs) {
+    nlohmann::json metrics = nlohmann::json::object();
+    for (const auto& [k, v] : r.metrics.items()) {
+      if (keep(k)) metrics[k] = v;
+    }
+    r.metrics = metrics;
+    std::vector<std::pair<std::string, double>> stages;
+    for (const auto& st : r.stage_seconds) {
+      if (keep("seconds." + st.first)) stages.push_back(st);
+    }
+    r.stage_seconds = stages;
+    if (!keep("seconds")) r.seconds = nullptr;
+  }
 }
 
 ResultsFormat results_format_from_string(const std::string& name) {

@@ -1,5 +1,5 @@
 #pragma once
-// SweepProgress: "sweep: done/total points, running ..., elapsed, about N s left" on stderr.
+// SweepProgress: "sweep: done/total runs, running ..., elapsed, about N s left" on stderr.
 //
 // The style of core/progress.h: on a terminal one line redrawn in place, otherwise plain log
 // lines (one per finished run, and at most one every `log_interval_seconds` in between).
@@ -21,7 +21,7 @@ struct SweepStatus {
   double seconds_left = -1;  ///< < 0: not known yet
 };
 
-/// "3/12 points, 1 failed, running 003-1a2b3c4d 004-5e6f7a8b, 12.5 s, about 40 s left".
+/// "3/12 runs, 1 failed, running 003-1a2b3c4d 004-5e6f7a8b, 12.5 s, about 40 s left".
 COHANDLE_EXPORT std::string format_sweep_status(const SweepStatus& status);
 
 /// Time left: the runs not started and those running, at the mean duration of the runs that

@@ -55,6 +55,10 @@ COHANDLE_EXPORT SweepResults read_sweep_results(const std::string& dir);
 /// print grouped figures as "mean ± std".
 COHANDLE_EXPORT std::string format_sweep_results(const SweepResults& results, ResultsFormat format, bool per_run = false);
 
+/// Keeps only the figures (metrics, `seconds.<stage>`, `seconds`) whose name matches one of
+/// `patterns`, shell globs such as "cluster.*" or "seconds"; no patterns keeps everything.
+COHANDLE_EXPORT void select_figures(SweepResults* results, const std::vector<std::string>& patterns);
+
 /// "table", "csv", "md" (or "markdown"), "json"; throws InputError naming the valid ones.
 COHANDLE_EXPORT ResultsFormat results_format_from_string(const std::string& name);
 

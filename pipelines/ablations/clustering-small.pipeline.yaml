@@ -1,0 +1,13 @@
+# The pipeline that clustering-small.yaml varies: YK14's analysis (§4.1-4.4) of a small
+# generated collection. It runs alone too: cohandle run pipelines/ablations/clustering-small.pipeline.yaml
+version: 1
+name: clustering-small
+seed: 1
+collection: { generate: cars, count: 5, seed: 1 }
+stages:
+  segment:  { plugin: given-labels }
+  abstract: { plugin: primitive-fit, params: { coverage: 0.9 } }
+  seeds:    { distance_factor: 0.1 }
+  cluster:  { plugin: constrained-mean-shift }
+  learn:    { translation_std: 0.05, rotation_std_deg: 10, scale_std: 0.05, family_threshold: 0.9 }
+output: { segments: false }
