@@ -242,3 +242,37 @@ TEST(RunSweep, a_run_that_crashes_is_a_failed_run) {
       << cohandle::format_sweep_summary(summary);
   EXPECT_TRUE(fs::exists(dir.path() / "out" / summary.sweep["runs"][2]["folder"].get<std::string>() / "results.json"));
 }
+
+TEST(RunSweep, repeats_run_on_consecutive_seeds_and_results_group_them) {
+  TempDir dir;
+  write_file(dir / "p.yaml", kPipeline);
+  write_file(dir / "s.yaml", "version: 1\nname: rep\npipeline: p.yaml\nrepeat: 2\ngrid:\n  collection.count: [3, 4]\n");
+  auto r = run_cohandle(sweep_command("s.yaml --quiet --jobs 2"), dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  nlohmann::json sweep = read_json(dir.path() / "runs" / "rep" / "sweep.json");
+  ASSERT_EQ(sweep["runs"].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    nlohmann::json results =
+        read_json(dir.path() / "runs" / "rep" / sweep["runs"][i]["folder"].get<std::string>() / "results.json");
+    EXPECT_EQ(results["seed"], 1 + i % 2);  // the pipeline's seed 1, then 2
+  }
+  r = run_cohandle("results runs/rep --format json", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["points"].size(), 2u);
+  EXPECT_EQ(j["points"][1]["n"], 2);
+  EXPECT_EQ(j["points"][1]["values"]["collection.count"], 4);
+  EXPECT_EQ(j["points"][1]["figures"]["collection.shapes"]["mean"], 4.0);
+  EXPECT_EQ(j["points"][1]["figures"]["collection.shapes"]["std"], 0.0);
+  r = run_cohandle("results runs/rep", dir.path().string());
+  EXPECT_EQ(r.out.rfind("point  collection.count  n  status", 0), 0u) << r.out;
+}
+
+TEST(RunSweep, shipped_clustering_ablation_validates) {
+  auto r = run_cohandle("sweep '" + std::string(COHANDLE_SOURCE_DIR) + "/pipelines/ablations/clustering-small.yaml' --dry-run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("12 points x 1 = 12 runs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("collection.generate=airplanes, stages.cluster.plugin=hausdorff-mean-shift, collection.count=10"),
+            std::string::npos)
+      << r.out;
+}

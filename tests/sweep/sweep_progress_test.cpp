@@ -13,6 +13,8 @@ TEST(SweepProgress, status_line_names_counts_running_runs_and_time_left) {
   s.elapsed_seconds = 12.54;
   s.seconds_left = 40;
   EXPECT_EQ(format_sweep_status(s), "3/12 runs, 1 failed, running 003-1a2b3c4d 004-5e6f7a8b, 12.5 s, about 40.0 s left");
+  s.running = {"000-a", "001-b", "002-c", "003-d", "004-e", "005-f"};
+  EXPECT_EQ(format_sweep_status(s), "3/12 runs, 1 failed, running 000-a 001-b 002-c 003-d +2 more, 12.5 s, about 40.0 s left");
   s.seconds_left = -1;
   s.failed = 0;
   s.running.clear();

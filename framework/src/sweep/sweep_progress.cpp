@@ -29,8 +29,11 @@ std::string format_sweep_status(const SweepStatus& s) {
   std::string text = std::to_string(s.done) + "/" + std::to_string(s.total) + " runs";
   if (s.failed > 0) text += ", " + std::to_string(s.failed) + " failed";
   if (!s.running.empty()) {
+    // A long list would wrap the redrawn line: the first few, then how many more.
+    constexpr std::size_t kShown = 4;
     text += ", running";
-    for (const std::string& r : s.running) text += " " + r;
+    for (std::size_t i = 0; i < s.running.size() && i < kShown; ++i) text += " " + s.running[i];
+    if (s.running.size() > kShown) text += " +" + std::to_string(s.running.size() - kShown) + " more";
   }
   text += ", " + seconds_text(s.elapsed_seconds);
   if (s.done < s.total) {
