@@ -203,6 +203,8 @@ TEST(LoadSweep, nothing_to_sweep_and_duplicate_points) {
       << e;
   EXPECT_NE(sweep_errors(std::string(kHead) + "grid: { collection.count: 5 }\n").find("expected a list of values"),
             std::string::npos);
+  e = sweep_errors(std::string(kHead) + "set: { collection.count: 4 }\ngrid: { collection.count: [4, 5] }\n");
+  EXPECT_NE(e.find("s.yaml:5:9: error: grid.collection.count: also set under 'set:'"), std::string::npos) << e;
 }
 
 TEST(LoadSweep, broken_base_pipeline_is_reported_once_in_its_file) {
