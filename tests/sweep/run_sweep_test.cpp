@@ -276,3 +276,22 @@ TEST(RunSweep, shipped_clustering_ablation_validates) {
             std::string::npos)
       << r.out;
 }
+
+TEST(RunSweep, a_command_that_cannot_start_fails_every_run_with_the_reason) {
+  TempDir dir;
+  write_file(dir / "p.yaml", kPipeline);
+  write_file(dir / "s.yaml", "version: 1\nname: nostart\npipeline: p.yaml\ngrid:\n  collection.count: [3, 4]\n");
+  write_file(dir / "not-executable", "text");
+  cohandle::PluginHost::Options host_options;
+  host_options.search_path = {kFixturePlugins, COHANDLE_BUILD_PLUGIN_DIR};
+  cohandle::PluginHost host(host_options);
+  cohandle::SweepOptions options;
+  options.out_dir = dir / "out";
+  options.executable = dir / "not-executable";
+  options.quiet = true;
+  cohandle::SweepSummary summary = cohandle::run_sweep(cohandle::load_sweep(dir / "s.yaml", host), options);
+  EXPECT_EQ(summary.failed, 2);
+  for (const auto& run : summary.sweep["runs"]) {
+    EXPECT_EQ(run["error"].get<std::string>().rfind("cannot start " + (dir / "not-executable"), 0), 0u) << run.dump();
+  }
+}

@@ -151,7 +151,7 @@ class SweepRunner {
           continue;
         }
         running_.erase(running_.begin() + static_cast<std::ptrdiff_t>(k));
-        finalize(i, got == states_[i].pid ? wstatus : -1);
+        finalize(i, states_[i].pid >= 0 && got == states_[i].pid ? wstatus : -1);
         finished_any = true;
         const RunState& st = states_[i];
         const SweepRun& r = sweep_.runs[i];
