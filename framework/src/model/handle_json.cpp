@@ -216,12 +216,13 @@ void from_json(const nlohmann::json& j, HandleModel& m) {
 }
 
 void to_json(nlohmann::json& j, const DofTarget& t) {
-  j = nlohmann::json{{"dof", to_string(t.dof)}, {"value", t.value}, {"relative", t.relative}};
+  j = nlohmann::json{{"dof", to_string(t.dof)}, {"value", t.value}, {"relative", t.relative}, {"offset", t.offset}};
 }
 void from_json(const nlohmann::json& j, DofTarget& t) {
   t.dof = dof_from_string(j.at("dof").get<std::string>());
   t.value = j.at("value").get<double>();
   t.relative = j.value("relative", false);
+  t.offset = j.value("offset", false);
 }
 
 void to_json(nlohmann::json& j, const Edit& e) {
@@ -233,19 +234,105 @@ void from_json(const nlohmann::json& j, Edit& e) {
   e.targets = j.at("targets").get<std::vector<DofTarget>>();
 }
 
+void to_json(nlohmann::json& j, const TermProvenance& t) {
+  j = nlohmann::json{{"kind", t.kind},
+                     {"label", t.label},
+                     {"conditional", t.conditional},
+                     {"weight", t.weight},
+                     {"sigma", t.sigma},
+                     {"residual_before", t.residual_before},
+                     {"residual_after", t.residual_after}};
+}
+void from_json(const nlohmann::json& j, TermProvenance& t) {
+  t.kind = j.at("kind").get<std::string>();
+  t.label = j.at("label").get<std::string>();
+  t.conditional = j.value("conditional", -1);
+  t.weight = j.at("weight").get<double>();
+  t.sigma = j.at("sigma").get<double>();
+  t.residual_before = j.at("residual_before").get<double>();
+  t.residual_after = j.at("residual_after").get<double>();
+}
+
 void to_json(nlohmann::json& j, const PlannedHandle& p) {
-  j = nlohmann::json{{"handle", p.handle}, {"role", to_string(p.role)}, {"values", p.values}, {"reason", p.reason}};
+  j = nlohmann::json{{"handle", p.handle}, {"name", p.name},     {"role", to_string(p.role)},
+                     {"before", p.before}, {"values", p.values}, {"reason", p.reason}};
+  if (!p.provenance.empty()) j["provenance"] = p.provenance;
 }
 void from_json(const nlohmann::json& j, PlannedHandle& p) {
   p.handle = j.at("handle").get<int>();
   p.role = handle_role_from_string(j.at("role").get<std::string>());
   p.values = j.at("values").get<std::map<std::string, double>>();
   p.reason = j.value("reason", "");
+  p.name = j.value("name", "");
+  p.before = j.value("before", std::map<std::string, double>{});
+  p.provenance = j.value("provenance", std::map<std::string, std::vector<TermProvenance>>{});
+}
+
+void to_json(nlohmann::json& j, const SoftConstraintViolation& v) {
+  j = nlohmann::json{{"conditional", v.conditional},
+                     {"label", v.label},
+                     {"dependent_handle", v.dependent_handle},
+                     {"dependent_dof", to_string(v.dependent_dof)},
+                     {"source_handle", v.source_handle},
+                     {"source_dof", to_string(v.source_dof)},
+                     {"value", v.value},
+                     {"expected", v.expected},
+                     {"z", v.z}};
+}
+void from_json(const nlohmann::json& j, SoftConstraintViolation& v) {
+  v.conditional = j.at("conditional").get<int>();
+  v.label = j.value("label", "");
+  v.dependent_handle = j.at("dependent_handle").get<int>();
+  v.dependent_dof = dof_from_string(j.at("dependent_dof").get<std::string>());
+  v.source_handle = j.at("source_handle").get<int>();
+  v.source_dof = dof_from_string(j.at("source_dof").get<std::string>());
+  v.value = j.at("value").get<double>();
+  v.expected = j.at("expected").get<double>();
+  v.z = j.at("z").get<double>();
+}
+
+void to_json(nlohmann::json& j, const ResolvedDofValue& v) {
+  j = nlohmann::json{{"edit", v.edit},
+                     {"handle", v.handle},
+                     {"handle_name", v.handle_name},
+                     {"dof", to_string(v.dof)},
+                     {"requested", v.requested},
+                     {"before", v.before},
+                     {"value", v.value},
+                     {"beyond_range", v.beyond_range}};
+}
+void from_json(const nlohmann::json& j, ResolvedDofValue& v) {
+  v.edit = j.at("edit").get<int>();
+  v.handle = j.at("handle").get<int>();
+  v.handle_name = j.value("handle_name", "");
+  v.dof = dof_from_string(j.at("dof").get<std::string>());
+  v.requested = j.value("requested", "");
+  v.before = j.at("before").get<double>();
+  v.value = j.at("value").get<double>();
+  v.beyond_range = j.value("beyond_range", false);
 }
 
 void to_json(nlohmann::json& j, const EditPlan& p) {
-  j = nlohmann::json{{"shape_id", p.shape_id},     {"handles", p.handles},     {"converged", p.converged},
-                     {"iterations", p.iterations}, {"objective", p.objective}, {"message", p.message}};
+  j = nlohmann::json{{"shape_id", p.shape_id},
+                     {"task", p.task},
+                     {"kind", p.kind},
+                     {"constraints", p.constraints},
+                     {"plugin", p.plugin},
+                     {"status", p.status},
+                     {"converged", p.converged},
+                     {"iterations", p.iterations},
+                     {"objective_before", p.objective_before},
+                     {"objective", p.objective},
+                     {"seconds", p.seconds},
+                     {"message", p.message},
+                     {"variables", p.variables},
+                     {"terms", p.terms},
+                     {"user_values", p.user_values},
+                     {"notes", p.notes},
+                     {"soft_sigmas", p.soft_sigmas},
+                     {"violations_before", p.violations_before},
+                     {"violations_after", p.violations_after},
+                     {"handles", p.handles}};
 }
 void from_json(const nlohmann::json& j, EditPlan& p) {
   p.shape_id = j.at("shape_id").get<std::string>();
@@ -254,6 +341,20 @@ void from_json(const nlohmann::json& j, EditPlan& p) {
   p.iterations = j.at("iterations").get<int>();
   p.objective = j.at("objective").get<double>();
   p.message = j.value("message", "");
+  p.task = j.value("task", -1);
+  p.kind = j.value("kind", "");
+  p.constraints = j.value("constraints", "");
+  p.plugin = j.value("plugin", "");
+  p.status = j.value("status", "");
+  p.objective_before = j.value("objective_before", 0.0);
+  p.seconds = j.value("seconds", 0.0);
+  p.variables = j.value("variables", 0);
+  p.terms = j.value("terms", 0);
+  p.user_values = j.value("user_values", std::vector<ResolvedDofValue>{});
+  p.notes = j.value("notes", std::vector<std::string>{});
+  p.soft_sigmas = j.value("soft_sigmas", 0.0);
+  p.violations_before = j.value("violations_before", std::vector<SoftConstraintViolation>{});
+  p.violations_after = j.value("violations_after", std::vector<SoftConstraintViolation>{});
 }
 
 }  // namespace cohandle

@@ -1,5 +1,6 @@
 #pragma once
-// Edit: what a user asks; EditPlan: what the solver decided.
+// Edit: what a user asks; EditPlan: what propagation decided, per handle, and why
+// (YK14 §4.4, docs/propagation-core.md).
 #include <map>
 #include <string>
 #include <vector>
@@ -8,47 +9,117 @@
 
 namespace cohandle {
 
-/// A DOF target: absolute value, or relative to the rest value when `relative` (then `value`
-/// is a fraction, 0.2 meaning +20%).
+/// A DOF target: absolute value; relative to the current value when `relative` (then `value`
+/// is a fraction, 0.2 meaning +20%); a signed offset added to the current value when `offset`.
+/// At most one of `relative` and `offset` is set. Units: those of the DOF (degrees for
+/// rotations, unit-diagonal box for lengths).
 struct DofTarget {
   Dof dof = Dof::Tx;
   double value = 0.0;
   bool relative = false;
+  bool offset = false;
 };
 
 struct Edit {
   std::string shape_id;
-  std::string handle;  ///< handle name
+  std::string handle;  ///< handle name, or a glob (`*`, `?`, `[...]`) matched against Handle::name
   std::vector<DofTarget> targets;
 };
 
+/// user-edited, anchored (held fixed while the user edits), system-set (values chosen by the
+/// propagator), untouched (free: left as it is).
 enum class HandleRole { UserEdited, Anchored, SystemSet, Untouched };
 
 COHANDLE_EXPORT std::string to_string(HandleRole role);
 COHANDLE_EXPORT HandleRole handle_role_from_string(const std::string& name);
 
+/// One objective term that acts on a handle's value: its readable label and how far the
+/// configuration is from it before and after the solve (residual = Σ c x − target, in the
+/// units of the dependent DOF; z = residual / sigma).
+struct TermProvenance {
+  std::string kind;   ///< "conditional", "marginal" or "proximity"
+  std::string label;  ///< e.g. "P(wheel-front-right:radial r | wheel-front-left:radial r)"
+  int conditional = -1;  ///< index into HandleModel::conditionals, or -1
+  double weight = 0.0;
+  double sigma = 0.0;
+  double residual_before = 0.0;
+  double residual_after = 0.0;
+};
+
 struct PlannedHandle {
   int handle = -1;
   HandleRole role = HandleRole::Untouched;
-  std::map<std::string, double> values;  ///< DOF name -> value decided
-  std::string reason;                    ///< the statistics or constraint behind it
+  std::map<std::string, double> values;  ///< DOF name -> value after propagation (all its DOFs on the model)
+  std::string reason;                    ///< why it has its role, in words
+  std::string name;                      ///< Handle::name
+  std::map<std::string, double> before;  ///< DOF name -> value before the edit
+  /// System-set handles: the terms of the problem that involve each of its variables,
+  /// keyed by DOF name. Empty for the other roles.
+  std::map<std::string, std::vector<TermProvenance>> provenance;
+};
+
+/// A pairwise conditional (YK14 Eq. 3) that a configuration violates: the dependent DOF is
+/// more than the threshold number of residual standard deviations away from its conditional
+/// expectation given the source DOF (YK14 §4.4 "soft constraints").
+struct SoftConstraintViolation {
+  int conditional = -1;  ///< index into HandleModel::conditionals
+  std::string label;     ///< "P(dependent dof | source dof)" with handle names
+  int dependent_handle = -1;
+  Dof dependent_dof = Dof::Tx;
+  int source_handle = -1;
+  Dof source_dof = Dof::Tx;
+  double value = 0.0;     ///< x_dep in the configuration
+  double expected = 0.0;  ///< E[dep | src = x_src]
+  double z = 0.0;         ///< (value − expected) / residual_std
+};
+
+/// One user value as resolved against the model: what was asked and what it became.
+struct ResolvedDofValue {
+  int edit = -1;  ///< index of the edit in its task
+  int handle = -1;
+  std::string handle_name;
+  Dof dof = Dof::Tx;
+  std::string requested;  ///< as given: "0.3", "+20%", "-0.05"
+  double before = 0.0;    ///< the DOF's value on the model before the task
+  double value = 0.0;     ///< the value the handle is set to
+  bool beyond_range = false;  ///< outside [range_min, range_max] (±range_sigmas σ) of the collection
 };
 
 struct EditPlan {
   std::string shape_id;
-  std::vector<PlannedHandle> handles;
+  std::vector<PlannedHandle> handles;  ///< every handle present on the model, in handle order
   bool converged = false;
   int iterations = 0;
-  double objective = 0.0;
-  std::string message;
+  double objective = 0.0;  ///< after the solve
+  std::string message;     ///< what the solver said
+  int task = -1;           ///< index of the task in the pipeline
+  std::string kind;        ///< "edit" (YK14 Eq. 4) or "alter" (Eq. 6)
+  std::string constraints; ///< off | on | ranges
+  std::string plugin;      ///< the propagate stage that solved it
+  std::string status;      ///< PropagationSolution::status
+  double objective_before = 0.0;
+  double seconds = 0.0;    ///< the solve
+  std::vector<ResolvedDofValue> user_values;
+  std::vector<std::string> notes;  ///< things the user is told: overridden edits, values beyond range, dropped anchors
+  double soft_sigmas = 0.0;        ///< the threshold of the soft-constraint reports
+  std::vector<SoftConstraintViolation> violations_before;
+  std::vector<SoftConstraintViolation> violations_after;
+  int variables = 0;  ///< of the problem, free and fixed
+  int terms = 0;
 };
 
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const DofTarget& t);
 COHANDLE_EXPORT void from_json(const nlohmann::json& j, DofTarget& t);
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const Edit& e);
 COHANDLE_EXPORT void from_json(const nlohmann::json& j, Edit& e);
+COHANDLE_EXPORT void to_json(nlohmann::json& j, const TermProvenance& t);
+COHANDLE_EXPORT void from_json(const nlohmann::json& j, TermProvenance& t);
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const PlannedHandle& p);
 COHANDLE_EXPORT void from_json(const nlohmann::json& j, PlannedHandle& p);
+COHANDLE_EXPORT void to_json(nlohmann::json& j, const SoftConstraintViolation& v);
+COHANDLE_EXPORT void from_json(const nlohmann::json& j, SoftConstraintViolation& v);
+COHANDLE_EXPORT void to_json(nlohmann::json& j, const ResolvedDofValue& v);
+COHANDLE_EXPORT void from_json(const nlohmann::json& j, ResolvedDofValue& v);
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const EditPlan& p);
 COHANDLE_EXPORT void from_json(const nlohmann::json& j, EditPlan& p);
 
