@@ -1,0 +1,233 @@
+// The Eq. 4 and Eq. 6 problems, and plan_task from edits to an edit plan.
+#include <gtest/gtest.h>
+
+#include "cohandle/error.h"
+#include "cohandle/propagate/build_problem.h"
+#include "cohandle/propagate/dof_value.h"
+#include "cohandle/propagate/handle_configuration.h"
+#include "cohandle/propagate/plan_task.h"
+#include "propagate_fixture.h"
+
+using namespace cohandle;
+using propagate_test::make_model;
+
+namespace {
+
+ResolvedDofValue user_value(int handle, Dof dof, double before, double value) {
+  ResolvedDofValue u;
+  u.handle = handle;
+  u.dof = dof;
+  u.before = before;
+  u.value = value;
+  return u;
+}
+
+std::vector<HandleRole> roles(std::vector<std::pair<int, HandleRole>> set) {
+  std::vector<HandleRole> r(7, HandleRole::Untouched);
+  for (const auto& [h, role] : set) r[static_cast<std::size_t>(h)] = role;
+  return r;
+}
+
+int variable(const PropagationProblem& p, int handle, Dof dof) {
+  for (std::size_t i = 0; i < p.variables.size(); ++i) {
+    if (p.variables[i].handle == handle && p.variables[i].dof == dof) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Edit edit(const std::string& handle, Dof dof, const nlohmann::json& v, const std::string& shape = "car-2") {
+  return Edit{shape, handle, {parse_dof_target(dof, v)}};
+}
+
+}  // namespace
+
+TEST(EditProblem, fixes_user_and_anchor_dofs_and_links_system_handles_by_their_conditionals) {
+  const HandleModel m = make_model();
+  const HandleConfiguration c = handle_configuration(m, 2);
+  PropagationOptions o;
+  const PropagationProblem p = build_edit_problem(
+      m, c,
+      roles({{1, HandleRole::UserEdited}, {3, HandleRole::Anchored}, {4, HandleRole::SystemSet}, {6, HandleRole::SystemSet}}),
+      {user_value(1, Dof::Sz, 0.44, 0.46)}, o);
+  EXPECT_NO_THROW(check_propagation_problem(p));
+  ASSERT_EQ(p.variables.size(), 6u);  // body:+z tz sz, wheel-front-left tx r, front-right r, rear-left r
+  const int sz = variable(p, 1, Dof::Sz), tz = variable(p, 1, Dof::Tz), r3 = variable(p, 3, Dof::R);
+  const int r4 = variable(p, 4, Dof::R), r6 = variable(p, 6, Dof::R);
+  ASSERT_TRUE(sz >= 0 && tz >= 0 && r3 >= 0 && r4 >= 0 && r6 >= 0);
+  EXPECT_TRUE(p.variables[sz].fixed);
+  EXPECT_DOUBLE_EQ(p.variables[sz].fixed_value, 0.46);
+  EXPECT_TRUE(p.variables[tz].fixed);
+  EXPECT_DOUBLE_EQ(p.variables[tz].fixed_value, 0.16);  // not edited: held where it is
+  EXPECT_EQ(p.variables[r3].role, HandleRole::Anchored);
+  EXPECT_TRUE(p.variables[r3].fixed);
+  EXPECT_DOUBLE_EQ(p.variables[r3].fixed_value, 0.12);
+  EXPECT_FALSE(p.variables[r4].fixed);
+  EXPECT_EQ(p.variables[r4].lower, 0.0);  // a radius stays positive
+  EXPECT_TRUE(std::isinf(p.variables[r4].upper));
+  // The ranged rear wheel radius keeps its range in `on` mode.
+  EXPECT_NEAR(p.variables[r6].lower, 0.182, 1e-12);
+  EXPECT_NEAR(p.variables[r6].upper, 0.278, 1e-12);
+  // P(r4 | r3) (system <- anchor) and P(r6 | sz1) (system <- user); P(sz1 | r3) joins two fixed
+  // handles and P(sx2 | sx0) two untouched ones: left out.
+  ASSERT_EQ(p.terms.size(), 2u);
+  EXPECT_EQ(p.terms[0].conditional, 0);
+  EXPECT_EQ(p.terms[0].label, "P(wheel-front-right:radial r | wheel-front-left:radial r)");
+  EXPECT_DOUBLE_EQ(p.terms[0].weight, 1000.0);
+  EXPECT_EQ(p.terms[1].conditional, 1);
+  EXPECT_EQ(p.terms[1].coefficients, (std::vector<std::pair<int, double>>{{r6, 1.0}, {sz, -0.5}}));
+  EXPECT_NEAR(p.terms[1].target, 0.23 - 0.5 * 0.44, 1e-15);
+  EXPECT_DOUBLE_EQ(p.terms[1].weight, 500.0);
+  // Solved: the rear wheel follows the body, E[r6 | sz1 = 0.46] = 0.24.
+  const PropagationSolution s = propagate_test::coordinate_l1(p);
+  EXPECT_NEAR(s.values[r6], 0.24, 1e-12);
+  EXPECT_NEAR(s.values[r4], 0.12, 1e-12);
+  EXPECT_NEAR(propagation_objective(p, s.values), 0.0, 1e-9);
+}
+
+TEST(EditProblem, constraint_modes_choose_the_variables_and_their_bounds) {
+  const HandleModel m = make_model();
+  const HandleConfiguration c = handle_configuration(m, 2);
+  const auto r = roles({{1, HandleRole::UserEdited}, {3, HandleRole::SystemSet}});
+  const std::vector<ResolvedDofValue> u = {user_value(1, Dof::Sz, 0.44, 0.46)};
+  PropagationOptions o;
+  // `on`: the fixed tx of the wheel is not a variable; its free r is, unbounded above.
+  PropagationProblem on = build_edit_problem(m, c, r, u, o);
+  EXPECT_EQ(variable(on, 3, Dof::Tx), -1);
+  const int r3 = variable(on, 3, Dof::R);
+  ASSERT_GE(r3, 0);
+  EXPECT_TRUE(std::isinf(on.variables[r3].upper));
+  ASSERT_EQ(on.terms.size(), 1u);  // P(sz1 | r3)
+  EXPECT_EQ(on.terms[0].coefficients.size(), 2u);
+  EXPECT_NEAR(on.terms[0].target, 0.44 - 2.0 * 0.12, 1e-15);
+  // `off`: every DOF of a system handle is a variable.
+  o.constraints = ConstraintsMode::Off;
+  EXPECT_GE(variable(build_edit_problem(m, c, r, u, o), 3, Dof::Tx), 0);
+  // `ranges`: every DOF, bounded by its range.
+  o.constraints = ConstraintsMode::Ranges;
+  PropagationProblem ranges = build_edit_problem(m, c, r, u, o);
+  const int tx = variable(ranges, 3, Dof::Tx);
+  ASSERT_GE(tx, 0);
+  EXPECT_DOUBLE_EQ(ranges.variables[tx].lower, 0.25);  // std 0: the range is the value
+  EXPECT_NEAR(ranges.variables[variable(ranges, 3, Dof::R)].upper, 0.12 + 3 * 0.016, 1e-12);
+}
+
+TEST(AlterProblem, takes_the_subset_its_conditionals_marginals_and_free_form_proximity) {
+  HandleModel m = make_model();
+  m.handles[2].family = SurfaceFamily::FreeForm;
+  const HandleConfiguration c = handle_configuration(m, 0);
+  PropagationOptions o;
+  o.lambda = 2.0;
+  const std::vector<int> subset = {0, 2, 3, 4, 6};
+  const PropagationProblem p = build_alter_problem(m, c, 0, subset, {}, o);
+  EXPECT_NO_THROW(check_propagation_problem(p));
+  ASSERT_EQ(p.variables.size(), 5u);  // sx0, sx2, r3, r4, r6 (the tx are fixed DOFs)
+  int conditionals = 0, marginals = 0, proximity = 0;
+  for (const PropagationTerm& t : p.terms) {
+    conditionals += t.kind == TermKind::Conditional;
+    marginals += t.kind == TermKind::Marginal;
+    if (t.kind == TermKind::Proximity) {
+      ++proximity;
+      EXPECT_DOUBLE_EQ(t.weight, 2.0 / 4);  // λ over the 4 other models
+      EXPECT_EQ(t.coefficients.at(0).first, variable(p, 2, Dof::Sx));
+    }
+  }
+  EXPECT_EQ(conditionals, 2);  // P(r4 | r3), P(sx2 | sx0): both ends in the subset
+  EXPECT_EQ(marginals, 5);
+  EXPECT_EQ(proximity, 4);     // body:-x sx against car-1..car-4
+  o.lambda = 0;
+  EXPECT_EQ(build_alter_problem(m, c, 0, subset, {}, o).terms.size(), 7u);
+  // With a user value that handle is fixed and the rest still free.
+  const PropagationProblem u = build_alter_problem(m, c, 0, {1, 4, 5, 6}, {user_value(1, Dof::Sz, 0.40, 0.42)}, o);
+  EXPECT_TRUE(u.variables[variable(u, 1, Dof::Sz)].fixed);
+  EXPECT_FALSE(u.variables[variable(u, 6, Dof::R)].fixed);
+}
+
+TEST(PlanTask, an_edit_sets_the_coupled_handles_and_reports_provenance_and_soft_constraints) {
+  const HandleModel m = make_model();
+  EditTask task;
+  task.index = 0;
+  task.shape_id = "car-2";
+  task.edits = {edit("body:+z", Dof::Sz, "+0.02")};
+  PropagationOptions o;
+  const EditPlan plan = plan_task(m, propagate_test::shape_ids(), task, o, 5, propagate_test::coordinate_l1, "test");
+  EXPECT_EQ(plan.kind, "edit");
+  EXPECT_EQ(plan.constraints, "on");
+  EXPECT_EQ(plan.status, "converged");
+  EXPECT_TRUE(plan.converged);
+  ASSERT_EQ(plan.user_values.size(), 1u);
+  EXPECT_NEAR(plan.user_values[0].value, 0.46, 1e-12);
+  ASSERT_EQ(plan.handles.size(), 7u);
+  const PlannedHandle& body = plan.handles[1];
+  EXPECT_EQ(body.role, HandleRole::UserEdited);
+  EXPECT_NEAR(body.values.at("sz"), 0.46, 1e-12);
+  EXPECT_DOUBLE_EQ(body.before.at("sz"), 0.44);
+  // Its anchor body:-x touches it, so it is not held; the search leaves both neighbours free.
+  EXPECT_EQ(plan.handles[2].role, HandleRole::Untouched);
+  EXPECT_EQ(plan.handles[0].role, HandleRole::Untouched);
+  bool told = false;
+  for (const std::string& n : plan.notes) told = told || n.find("is not held") != std::string::npos;
+  EXPECT_TRUE(told);
+  // The rear wheel is alone in its segment: set by the system, through P(r6 | sz1).
+  const PlannedHandle& rear = plan.handles[6];
+  EXPECT_EQ(rear.role, HandleRole::SystemSet);
+  EXPECT_NEAR(rear.values.at("r"), 0.24, 1e-12);
+  EXPECT_DOUBLE_EQ(rear.before.at("r"), 0.23);
+  ASSERT_EQ(rear.provenance.count("r"), 1u);
+  const TermProvenance& why = rear.provenance.at("r").at(0);
+  EXPECT_EQ(why.label, "P(wheel-rear-left:radial r | body:+z sz)");
+  EXPECT_NEAR(why.residual_before, -0.01, 1e-12);
+  EXPECT_NEAR(why.residual_after, 0.0, 1e-12);
+  EXPECT_LE(plan.objective, plan.objective_before);
+  EXPECT_TRUE(plan.violations_before.empty());
+  // Untouched handles keep their values.
+  EXPECT_EQ(plan.handles[0].values, plan.handles[0].before);
+}
+
+TEST(PlanTask, style_transfer_moves_the_model_toward_the_collection) {
+  const HandleModel m = make_model();
+  EditTask task;
+  task.kind = TaskKind::Alter;
+  task.index = 1;
+  task.shape_id = "car-0";
+  const EditPlan plan = plan_task(m, propagate_test::shape_ids(), task, PropagationOptions{}, 1,
+                                  propagate_test::coordinate_l1, "test");
+  EXPECT_EQ(plan.kind, "alter");
+  EXPECT_LT(plan.objective, plan.objective_before);
+  // The rear wheel's only statistic in the subset is its marginal: it goes to the mean.
+  EXPECT_EQ(plan.handles[6].role, HandleRole::SystemSet);
+  EXPECT_NEAR(plan.handles[6].values.at("r"), 0.23, 1e-12);
+  EXPECT_EQ(plan.handles[1].role, HandleRole::Untouched);  // adjacent to body:+x and body:-x
+  EXPECT_NE(plan.notes.back().find("style transfer"), std::string::npos);
+}
+
+TEST(PlanTask, errors_name_the_task_and_the_solver) {
+  const HandleModel m = make_model();
+  EditTask task;
+  task.index = 3;
+  task.shape_id = "car-9";
+  task.edits = {edit("body:+z", Dof::Sz, 0.5, "car-9")};
+  try {
+    plan_task(m, propagate_test::shape_ids(), task, PropagationOptions{}, 1, propagate_test::coordinate_l1, "test");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tasks[3] (edit on 'car-9'): model 'car-9' is not in the collection"),
+              std::string::npos)
+        << e.what();
+  }
+  task.shape_id = "car-2";
+  task.edits = {edit("body:+z", Dof::Sz, 0.5)};
+  auto broken = [](const PropagationProblem& p) {
+    PropagationSolution s = propagate_test::coordinate_l1(p);
+    for (std::size_t i = 0; i < s.values.size(); ++i) {
+      if (p.variables[i].fixed) s.values[i] += 1.0;
+    }
+    return s;
+  };
+  try {
+    plan_task(m, propagate_test::shape_ids(), task, PropagationOptions{}, 1, broken, "test-broken");
+    FAIL() << "no error";
+  } catch (const PluginError& e) {
+    EXPECT_EQ(e.plugin(), "test-broken");
+    EXPECT_NE(e.message().find("is fixed at"), std::string::npos) << e.message();
+  }
+}
