@@ -121,9 +121,15 @@ TEST(LoadPipeline, missing_collection_folder_is_reported) {
   EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
 }
 
-TEST(LoadPipeline, tasks_are_rejected_until_task_kinds_exist) {
-  std::string e = load_errors(std::string(kGood) + "tasks:\n  - edit: { shape: car-01 }\n");
-  EXPECT_NE(e.find("p.yaml:7:5: error: tasks[0].edit: task kind 'edit' is not available"), std::string::npos) << e;
+TEST(LoadPipeline, tasks_need_the_cluster_and_propagate_stages) {
+  std::string e = load_errors(std::string(kGood) +
+                              "tasks:\n  - edit: { shape: car-01, handle: \"body:+x\", set: { sx: \"+5%\" } }\n");
+  EXPECT_NE(e.find("p.yaml:6:1: error: tasks: tasks need the 'cluster' stage"), std::string::npos) << e;
+  EXPECT_NE(e.find("tasks need the 'propagate' stage"), std::string::npos) << e;
+  // The form of a task is checked whatever the stages.
+  e = load_errors(std::string(kGood) + "tasks:\n  - edti: { shape: car-01 }\n");
+  EXPECT_NE(e.find("p.yaml:7:5: error: tasks[0].edti: unknown task kind 'edti' (did you mean 'edit'?)"), std::string::npos)
+      << e;
 }
 
 TEST(LoadPipeline, resolved_yaml_loads_back_to_the_same_pipeline) {

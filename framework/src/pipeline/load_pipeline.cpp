@@ -9,6 +9,8 @@
 #include "cohandle/params/resolve_params.h"
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
+#include "cohandle/propagate/dof_value.h"
+#include "cohandle/propagate/propagation_options.h"
 #include "yaml_tree.h"
 
 namespace fs = std::filesystem;
@@ -21,6 +23,9 @@ const std::vector<std::string> kTopKeys = {"version", "name", "seed", "collectio
 const std::vector<std::string> kCollectionKeys = {"generate", "count", "seed", "density", "path", "labels"};
 const std::vector<std::string> kLabelModes = {"auto", "obj-groups", "gltf-nodes", "label-files", "none"};
 const std::vector<std::string> kStageKeys = {"plugin", "params"};
+const std::vector<std::string> kTaskKinds = {"edit", "alter"};
+const std::vector<std::string> kTaskKeys = {"shape", "handle", "set", "edits"};
+const std::vector<std::string> kEditKeys = {"handle", "set"};
 const std::vector<std::string> kOutputKeys = {"dir", "segments", "format"};
 const std::vector<std::string> kOutputFormats = {"obj", "ply", "glb"};
 
@@ -82,12 +87,24 @@ class Validator {
       p.stages = stages(root["stages"]);
     }
 
-    if (root.contains("tasks")) tasks(root["tasks"]);
+    if (root.contains("tasks")) p.tasks = tasks(root["tasks"]);
+    if (!p.tasks.empty() && root.contains("stages") && root["stages"].is_object()) {
+      for (const char* needed : {"cluster", "propagate"}) {
+        if (!root["stages"].contains(needed)) {
+          tree_.error("tasks", std::string("tasks need the '") + needed + "' stage (" +
+                                   (std::string(needed) == "cluster" ? "the handle model is learned after it"
+                                                                     : "it solves the propagation") +
+                                   "); add stages." + needed + (std::string(needed) == "propagate" ? ", e.g. 'propagate: { plugin: sqp }'" : ""),
+                      true);
+        }
+      }
+    }
 
     p.output.dir = (fs::current_path() / "out" / p.name).string();
     if (root.contains("output")) output(root["output"], &p.output);
     p.seeds = seeds_;
     p.learn = learn_;
+    p.propagation = propagation_;
     return p;
   }
 
@@ -205,11 +222,16 @@ class Validator {
     }
     kinds.push_back("seeds");
     kinds.push_back("learn");
+    kinds.push_back("propagation");
     for (const auto& [key, value] : s.items()) {
       std::string path = "stages." + key;
       if (key == "seeds" || key == "learn") {
         nlohmann::json resolved = core_options(value, path, key == "seeds" ? seed_options_schema() : learn_options_schema());
         (key == "seeds" ? seeds_ : learn_) = resolved;
+        continue;
+      }
+      if (key == "propagation") {
+        propagation_ = core_options(value, path, propagation_options_schema());
         continue;
       }
       auto kind = stage_kind_from_string(key);
@@ -264,7 +286,8 @@ class Validator {
     }
     // Each stage consumes the product of the one before it.
     const std::vector<std::pair<std::string, std::string>> needs = {
-        {"cluster", "abstract"}, {"seeds", "cluster"}, {"learn", "cluster"}, {"propagate", "cluster"}, {"deform", "propagate"}};
+        {"cluster", "abstract"}, {"seeds", "cluster"},           {"learn", "cluster"},
+        {"propagate", "cluster"}, {"propagation", "propagate"}, {"deform", "propagate"}};
     for (const auto& [stage, needed] : needs) {
       if (s.contains(stage) && !s.contains(needed)) {
         tree_.error("stages." + stage, "needs the '" + needed + "' stage, whose result it works on; add stages." + needed, true);
@@ -293,24 +316,121 @@ class Validator {
     return resolve_params(schema, nullptr, &ignored);
   }
 
-  void tasks(const nlohmann::json& t) {
-    if (t.is_null()) return;
+  std::vector<TaskSpec> tasks(const nlohmann::json& t) {
+    std::vector<TaskSpec> result;
+    if (t.is_null()) return result;
     if (!t.is_array()) {
       tree_.error("tasks", "expected a list of tasks, got " + describe(t));
-      return;
+      return result;
     }
     for (std::size_t i = 0; i < t.size(); ++i) {
       std::string path = detail::join_index("tasks", i);
       const auto& task = t[i];
       if (!task.is_object() || task.size() != 1) {
-        tree_.error(path, "expected a task as a one-key mapping, e.g. '- edit: { ... }'");
+        tree_.error(path, "expected a task as a one-key mapping, e.g. '- edit: { shape: car-03, handle: "
+                          "\"wheel-front-left:radial\", set: { r: \"+20%\" } }' or '- alter: { shape: car-05 }'");
         continue;
       }
-      std::string kind = task.begin().key();
-      tree_.error(detail::join_key(path, kind),
-                  "task kind '" + kind + "' is not available: this version of cohandle runs no tasks yet; remove it "
-                  "or leave 'tasks' empty", true);
+      const std::string kind = task.begin().key();
+      const std::string task_path = detail::join_key(path, kind);
+      if (std::find(kTaskKinds.begin(), kTaskKinds.end(), kind) == kTaskKinds.end()) {
+        tree_.error(task_path, "unknown task kind '" + kind + "'" + did_you_mean(kind, kTaskKinds) +
+                                   "; task kinds: " + join(kTaskKinds), true);
+        continue;
+      }
+      TaskSpec spec;
+      spec.task.kind = kind == "edit" ? TaskKind::Edit : TaskKind::Alter;
+      spec.task.index = static_cast<int>(i);
+      spec.source = task;
+      spec.where = tree_.location(task_path);
+      if (task_body(task.begin().value(), task_path, kind, &spec.task)) result.push_back(spec);
     }
+    return result;
+  }
+
+  // `{ shape: S, handle: H, set: {...} }`, `{ shape: S, edits: [ { handle, set }, ... ] }`, and
+  // for alter also `{ shape: S }`. False when something was reported.
+  bool task_body(const nlohmann::json& body, const std::string& path, const std::string& kind, EditTask* task) {
+    const std::string example = kind == "edit" ? "{ shape: car-03, handle: \"wheel-front-left:radial\", set: { r: \"+20%\" } }"
+                                               : "{ shape: car-05 }";
+    if (!expect_object(body, path, example)) return false;
+    const std::size_t before = tree_.diagnostics().size();
+    check_keys(body, path, kTaskKeys);
+    if (!body.contains("shape")) {
+      tree_.error(path, "missing 'shape': the id of the model to " + kind + ", e.g. 'shape: car-03'");
+    } else if (!body["shape"].is_string() || body["shape"].get<std::string>().empty()) {
+      tree_.error(detail::join_key(path, "shape"), "expected a model id such as car-03, got " + describe(body["shape"]));
+    } else {
+      task->shape_id = body["shape"].get<std::string>();
+    }
+    const bool single = body.contains("handle") || body.contains("set");
+    if (single && body.contains("edits")) {
+      tree_.error(detail::join_key(path, "edits"), "give either 'handle' and 'set' (one edit) or 'edits' (a list), not both",
+                  true);
+    } else if (single) {
+      Edit e;
+      if (edit_body(body, path, &e)) task->edits.push_back(e);
+    } else if (body.contains("edits")) {
+      const auto& list = body["edits"];
+      const std::string list_path = detail::join_key(path, "edits");
+      if (!list.is_array() || list.empty()) {
+        tree_.error(list_path, "expected a non-empty list of edits, e.g. '[ { handle: \"body:+x\", set: { sx: \"+10%\" } } ]', got " +
+                                   describe(list));
+      } else {
+        for (std::size_t k = 0; k < list.size(); ++k) {
+          const std::string edit_path = detail::join_index(list_path, k);
+          if (!expect_object(list[k], edit_path, "{ handle: NAME, set: { DOF: VALUE } }")) continue;
+          check_keys(list[k], edit_path, kEditKeys);
+          Edit e;
+          if (edit_body(list[k], edit_path, &e)) task->edits.push_back(e);
+        }
+      }
+    } else if (kind == "edit") {
+      tree_.error(path, "missing the edit: add 'handle: NAME' and 'set: { DOF: VALUE }', or 'edits: [ ... ]'");
+    }
+    for (Edit& e : task->edits) e.shape_id = task->shape_id;
+    return tree_.diagnostics().size() == before;
+  }
+
+  // handle + set of one edit. False when something was reported.
+  bool edit_body(const nlohmann::json& body, const std::string& path, Edit* edit) {
+    bool ok = true;
+    if (!body.contains("handle")) {
+      tree_.error(path, "missing 'handle': a handle name or glob, e.g. 'handle: \"wheel-front-*:radial\"'");
+      ok = false;
+    } else if (!body["handle"].is_string() || body["handle"].get<std::string>().empty()) {
+      tree_.error(detail::join_key(path, "handle"), "expected a handle name or glob, got " + describe(body["handle"]));
+      ok = false;
+    } else {
+      edit->handle = body["handle"].get<std::string>();
+    }
+    const std::string set_path = detail::join_key(path, "set");
+    if (!body.contains("set")) {
+      tree_.error(path, "missing 'set': the DOF values, e.g. 'set: { r: \"+20%\", tx: 0.3 }'");
+      return false;
+    }
+    const auto& set = body["set"];
+    if (!set.is_object() || set.empty()) {
+      tree_.error(set_path, "expected a mapping of DOF values, e.g. '{ r: \"+20%\", tx: 0.3 }', got " + describe(set));
+      return false;
+    }
+    std::vector<std::string> dofs;
+    for (int k = 0; k < kDofCount; ++k) dofs.push_back(to_string(static_cast<Dof>(k)));
+    for (const auto& [name, value] : set.items()) {
+      const std::string value_path = detail::join_key(set_path, name);
+      if (std::find(dofs.begin(), dofs.end(), name) == dofs.end()) {
+        tree_.error(value_path, "unknown DOF '" + name + "'" + did_you_mean(name, dofs) + "; DOFs: " + join(dofs), true);
+        ok = false;
+        continue;
+      }
+      try {
+        edit->targets.push_back(parse_dof_target(dof_from_string(name), value));
+      } catch (const InputError& e) {
+        tree_.error(value_path, e.message());
+        ok = false;
+      }
+    }
+    return ok;
   }
 
   void output(const nlohmann::json& o, OutputSpec* spec) {
@@ -339,6 +459,7 @@ class Validator {
   std::string file_;
   nlohmann::json seeds_ = resolve_defaults(seed_options_schema());
   nlohmann::json learn_ = resolve_defaults(learn_options_schema());
+  nlohmann::json propagation_ = resolve_defaults(propagation_options_schema());
 };
 
 }  // namespace
@@ -392,12 +513,15 @@ nlohmann::json to_json(const Pipeline& p) {
     stages["seeds"] = p.seeds;
     stages["learn"] = p.learn;
   }
+  if (p.stage(StageKind::Propagate) != nullptr) stages["propagation"] = p.propagation;
+  nlohmann::json tasks = nlohmann::json::array();
+  for (const TaskSpec& t : p.tasks) tasks.push_back(t.source);
   return nlohmann::json{{"version", p.version},
                         {"name", p.name},
                         {"seed", p.seed},
                         {"collection", collection},
                         {"stages", stages},
-                        {"tasks", nlohmann::json::array()},
+                        {"tasks", tasks},
                         {"output", {{"dir", p.output.dir}, {"segments", p.output.segments}, {"format", p.output.format}}}};
 }
 

@@ -8,6 +8,7 @@
 #include "cohandle/learn/learn_handles.h"
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
+#include "cohandle/propagate/propagation_options.h"
 #include "cohandle/version.h"
 
 namespace cohandle {
@@ -17,7 +18,8 @@ namespace {
 // Keys a reader expects first, in the order docs/pipelines.md lists them; others follow sorted.
 const std::vector<std::string> kKeyOrder = {
     "version", "name",    "generate", "path",      "labels", "count",  "seed",   "density", "collection", "stages",
-    "segment", "abstract", "cluster", "propagate", "deform", "plugin", "params", "tasks",   "output",     "dir"};
+    "segment", "abstract", "cluster", "propagate", "deform", "plugin", "params", "tasks",   "output",     "dir",
+    "shape",   "handle",   "set",     "edits"};
 
 void emit(YAML::Emitter& out, const nlohmann::json& v) {
   if (v.is_object()) {
@@ -117,6 +119,52 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
   }
   stages["seeds"] = param_schema_to_json_schema(seed_options_schema());
   stages["learn"] = param_schema_to_json_schema(learn_options_schema());
+  stages["propagation"] = param_schema_to_json_schema(propagation_options_schema());
+  std::vector<std::string> dofs;
+  for (int k = 0; k < kDofCount; ++k) dofs.push_back(to_string(static_cast<Dof>(k)));
+  const nlohmann::json set = {
+      {"type", "object"},
+      {"description", "DOF values: a number (absolute), a signed percentage of the current value (\"+20%\"), or a "
+                      "signed offset (\"-0.05\")"},
+      {"propertyNames", {{"enum", dofs}}},
+      {"minProperties", 1},
+      {"additionalProperties",
+       {{"oneOf",
+         {{{"type", "number"}},
+          {{"type", "string"}, {"pattern", "^([0-9]*\\.?[0-9]+([eE][+-]?[0-9]+)?|[+-][0-9]*\\.?[0-9]+([eE][+-]?[0-9]+)?%?)$"}}}}}}};
+  const nlohmann::json handle = {{"type", "string"}, {"minLength", 1},
+                                 {"description", "a handle name or glob (*, ?, [...]) matched against the learned names"}};
+  const nlohmann::json one_edit = {{"type", "object"},
+                                   {"properties", {{"handle", handle}, {"set", set}}},
+                                   {"required", {"handle", "set"}},
+                                   {"additionalProperties", false}};
+  auto task_body = [&](bool edit) {
+    nlohmann::json body = {
+        {"type", "object"},
+        {"properties",
+         {{"shape", {{"type", "string"}, {"minLength", 1}, {"description", "id of the model in the collection"}}},
+          {"handle", handle},
+          {"set", set},
+          {"edits", {{"type", "array"}, {"minItems", 1}, {"items", one_edit}}}}},
+        {"required", {"shape"}},
+        {"additionalProperties", false}};
+    if (edit) {
+      body["oneOf"] = {{{"required", {"handle", "set"}}}, {{"required", {"edits"}}}};
+    }
+    return body;
+  };
+  const nlohmann::json task = {
+      {"oneOf",
+       {{{"type", "object"},
+         {"description", "YK14 Eq. 4: edit handles of one model; the system sets the coupled handles"},
+         {"properties", {{"edit", task_body(true)}}},
+         {"required", {"edit"}},
+         {"additionalProperties", false}},
+        {{"type", "object"},
+         {"description", "YK14 Eq. 6: reconfigure one model toward the collection, with optional user values"},
+         {"properties", {{"alter", task_body(false)}}},
+         {"required", {"alter"}},
+         {"additionalProperties", false}}}}};
   nlohmann::json generate = {
       {"type", "object"},
       {"properties",
@@ -147,7 +195,7 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
         {"seed", {{"type", "integer"}, {"minimum", 0}, {"default", 1}}},
         {"collection", {{"oneOf", {generate, folder}}}},
         {"stages", {{"type", "object"}, {"properties", stages}, {"required", {"segment"}}, {"additionalProperties", false}}},
-        {"tasks", {{"type", "array"}, {"maxItems", 0}, {"description", "no task kinds are defined in this version"}}},
+        {"tasks", {{"type", "array"}, {"items", task}, {"description", "edits and alterations run after learning"}}},
         {"output",
          {{"type", "object"},
           {"properties",

@@ -25,7 +25,11 @@
 #include "cohandle/learn/surface_truth.h"
 #include "cohandle/stages/abstractor.h"
 #include "cohandle/stages/clusterer.h"
+#include "cohandle/stages/propagator.h"
 #include "cohandle/stages/segmenter.h"
+#include "cohandle/propagate/handle_configuration.h"
+#include "cohandle/propagate/plan_task.h"
+#include "cohandle/propagate/propagation_options.h"
 #include "cohandle/version.h"
 
 namespace fs = std::filesystem;
@@ -265,6 +269,81 @@ void write_abstractions(const RunState& state, const std::vector<Abstraction>& a
   });
 }
 
+// The task's errors carry its place in the pipeline file; their message names the task.
+[[noreturn]] void rethrow_at(const InputError& e, const TaskSpec& spec) { throw InputError(e.message(), spec.where); }
+
+// Models named by tasks are checked as soon as the collection is there, before any stage runs.
+void check_task_shapes(const Pipeline& p, const Collection& collection) {
+  std::vector<std::string> ids;
+  for (const Shape& s : collection.shapes) ids.push_back(s.id);
+  for (const TaskSpec& spec : p.tasks) {
+    try {
+      shape_index(ids, spec.task.shape_id);
+    } catch (const InputError& e) {
+      rethrow_at(InputError("tasks[" + std::to_string(spec.task.index) + "] (" + to_string(spec.task.kind) + " on '" +
+                            spec.task.shape_id + "'): " + e.message()),
+                 spec);
+    }
+  }
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// propagate: every task against the learned model, one edit plan each (docs/propagation-core.md).
+void run_tasks(RunState& state, const HandleModel& model) {
+  const Pipeline& p = state.pipeline;
+  const StageSpec* spec = p.stage(StageKind::Propagate);
+  if (spec == nullptr || p.tasks.empty()) return;
+  const auto start = Clock::now();
+  const PropagationOptions options = propagation_options_from_json(p.propagation);
+  const unsigned long long seed = options.seed < 0 ? p.seed : static_cast<unsigned long long>(options.seed);
+  std::string plugin_name;
+  auto propagator = create_stage<Propagator>(state, *spec, &plugin_name);
+  std::vector<std::string> ids;
+  for (const Shape& s : state.collection.shapes) ids.push_back(s.id);
+  std::vector<double> seconds;
+  std::size_t before = 0, after = 0, converged = 0;
+  Progress progress("propagate", p.tasks.size(), state.quiet, "tasks");
+  StageContext context = make_context(state, progress);
+  context.progress = nullptr;  // a task is one solve; the host counts tasks
+  for (const TaskSpec& task : p.tasks) {
+    EditPlan plan;
+    try {
+      plan = plan_task(
+          model, ids, task.task, options, seed,
+          [&](const PropagationProblem& problem) {
+            return call_stage(plugin_name, spec->plugin, [&] { return propagator->solve(problem, context); });
+          },
+          spec->plugin);
+    } catch (const PipelineError&) {
+      throw;
+    } catch (const InputError& e) {
+      rethrow_at(e, task);
+    }
+    seconds.push_back(plan.seconds);
+    before += plan.violations_before.size();
+    after += plan.violations_after.size();
+    converged += plan.converged ? 1 : 0;
+    const std::string folder = "edits/" + std::to_string(task.task.index) + "-" + task.task.shape_id;
+    fs::create_directories(state.work_dir / folder);
+    write_text(state.work_dir / folder / "edit_plan.json", nlohmann::json(plan).dump(1) + "\n");
+    progress.advance();
+  }
+  progress.finish();
+  record_stage(state, *spec, start);
+  state.products.push_back("edits/");
+  state.metrics["propagate.tasks"] = p.tasks.size();
+  state.metrics["propagate.converged"] = converged;
+  state.metrics["propagate.seconds_median"] = median(seconds);
+  state.metrics["propagate.violations_before"] = before;
+  state.metrics["propagate.violations_after"] = after;
+}
+
 void run_stages(RunState& state) {
   const Pipeline& p = state.pipeline;
   Collection& collection = state.collection;
@@ -406,6 +485,8 @@ void run_stages(RunState& state) {
   state.products.push_back("handles.json");
   write_abstractions(state, learned.co_constrained, "co-constrained");
   state.products.push_back("co-constrained/");
+
+  run_tasks(state, learned.model);
 }
 
 }  // namespace
@@ -440,6 +521,7 @@ RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOpt
                              {"plugin", pipeline.collection.generate.empty() ? "folder" : "generate"},
                              {"seconds", seconds_since(t0)}});
 
+    check_task_shapes(pipeline, collection);
     RunState state{pipeline, host, collection, threads, options.quiet, metrics, stage_results, work_dir, {}};
     run_stages(state);
     std::vector<std::string>& products = state.products;

@@ -29,6 +29,13 @@ class YamlTree {
   void error(const std::string& key_path, const std::string& message, bool at_key = false);
   std::vector<Diagnostic>& diagnostics() { return diagnostics_; }
 
+  /// Where the value at `key_path` is (the closest enclosing key's place when it is missing;
+  /// "--set ARG" when it came from an override), for errors found after loading.
+  SourceLocation location(const std::string& key_path) const {
+    std::string override_arg;
+    return locate(key_path, false, &override_arg);
+  }
+
   const std::string& file() const { return file_; }
 
  private:

@@ -11,6 +11,7 @@
 
 #include "cohandle/params/param_schema.h"
 #include "cohandle/pipeline/diagnostics.h"
+#include "cohandle/propagate/plan_task.h"
 #include "cohandle/stages/stage.h"
 
 namespace cohandle {
@@ -33,6 +34,15 @@ struct StageSpec {
   nlohmann::json params;  ///< validated, every default filled in
 };
 
+/// One entry of `tasks:` (docs/pipelines.md): an edit (YK14 Eq. 4) or an alteration (Eq. 6).
+/// Its edits are checked for form when the pipeline loads; whether the model, handles and DOFs
+/// exist is checked once the handle model is learned.
+struct TaskSpec {
+  EditTask task;          ///< kind, index, model, edits
+  nlohmann::json source;  ///< the task as written (`{ edit: { ... } }`), for resolved.yaml
+  SourceLocation where;   ///< its place in the pipeline file, for later errors
+};
+
 struct OutputSpec {
   std::string dir;              ///< absolute; default "out/<name>" under the working directory
   bool segments = true;         ///< write one mesh per segment of each shape
@@ -48,6 +58,9 @@ struct Pipeline {
   std::vector<StageSpec> stages;  ///< plugin stages, in run order
   nlohmann::json seeds;  ///< SeedOptions keys (stages.seeds), every default filled in; used when a cluster stage runs
   nlohmann::json learn;  ///< LearnOptions keys (stages.learn), every default filled in; used when a cluster stage runs
+  /// PropagationOptions keys (stages.propagation), every default filled in; used by the tasks.
+  nlohmann::json propagation;
+  std::vector<TaskSpec> tasks;  ///< in file order; TaskSpec::task.index is the position
   OutputSpec output;
 
   /// The plugin stage of `kind`, or nullptr.
