@@ -221,3 +221,20 @@ TEST(PipelineTasks, the_schema_describes_tasks_and_the_propagation_options) {
   EXPECT_EQ(propagation["properties"]["soft_sigmas"]["default"], 3.0);
   EXPECT_TRUE(schema["properties"]["stages"]["properties"].contains("propagate"));
 }
+
+TEST(PipelineTasks, the_shipped_edit_pipeline_validates_with_a_propagator_in_place_of_sqp) {
+  const std::string file = std::string(COHANDLE_SOURCE_DIR) + "/pipelines/yk14-cars-edit.yaml";
+  auto r = run_cohandle(kPluginPath + "validate '" + file + "' --set stages.propagate.plugin=test-propagator");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(PipelineTasks, the_shipped_edit_pipeline_runs_with_sqp) {
+  if (run_cohandle("plugins inspect sqp").exit_code != 0) GTEST_SKIP() << "the sqp solver plugin is not built";
+  TempDir dir;
+  const std::string file = std::string(COHANDLE_SOURCE_DIR) + "/pipelines/yk14-cars-edit.yaml";
+  auto r = run_cohandle("run --quiet --out '" + (dir / "out") + "' '" + file + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json plan = read_json(dir.path() / "out" / "edits" / "0-car-03" / "edit_plan.json");
+  EXPECT_EQ(plan["plugin"], "sqp");
+  EXPECT_LE(plan["objective"].get<double>(), plan["objective_before"].get<double>() + 1e-9);
+}
