@@ -1,6 +1,7 @@
 // The cohandle command: plugins, validate, run, generate, schema.
 //
 // Exit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +21,7 @@
 #include "cohandle/params/resolve_params.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/plugin/plugin_report.h"
+#include "cohandle/propagate/edit_plan_report.h"
 #include "cohandle/version.h"
 
 namespace {
@@ -40,6 +42,7 @@ struct Settings {
   bool quiet = false;
   cohandle::GenerateOptions generate;
   int top = 10;
+  int task = -1;
 };
 
 std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
@@ -144,6 +147,52 @@ int inspect_handles(const Settings& s) {
   return kExitOk;
 }
 
+// The edit plans of a run (edits/<task>-<shape>/edit_plan.json), in task order.
+int inspect_edit(const Settings& s) {
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::path(s.name) / "edits";
+  std::error_code ec;
+  std::vector<std::pair<int, fs::path>> plans;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    const std::size_t dash = name.find('-');
+    if (dash == 0 || dash == std::string::npos || name.find_first_not_of("0123456789") != dash) continue;
+    if (fs::exists(entry.path() / "edit_plan.json")) plans.emplace_back(std::stoi(name.substr(0, dash)), entry.path() / "edit_plan.json");
+  }
+  if (plans.empty()) {
+    throw cohandle::InputError("no edit plans here; give the output folder of a run whose pipeline has tasks (each "
+                               "writes edits/<task>-<shape>/edit_plan.json)", {folder.string()});
+  }
+  std::sort(plans.begin(), plans.end());
+  bool shown = false;
+  nlohmann::json all = nlohmann::json::array();
+  for (const auto& [index, file] : plans) {
+    if (s.task >= 0 && index != s.task) continue;
+    std::ifstream in(file);
+    nlohmann::json j;
+    cohandle::EditPlan plan;
+    try {
+      in >> j;
+      plan = j.get<cohandle::EditPlan>();
+    } catch (const nlohmann::json::exception& e) {
+      throw cohandle::InputError(std::string("not an edit plan: ") + e.what(), {file.string()});
+    }
+    if (s.json) {
+      all.push_back(j);
+    } else {
+      std::cout << (shown ? "\n" : "") << cohandle::format_edit_plan(plan, s.top);
+    }
+    shown = true;
+  }
+  if (!shown) {
+    throw cohandle::InputError("no edit plan of task " + std::to_string(s.task) + " here; the run has " +
+                               std::to_string(plans.size()) + " (tasks " + std::to_string(plans.front().first) + " to " +
+                               std::to_string(plans.back().first) + ")", {folder.string()});
+  }
+  if (s.json) std::cout << all.dump(2) << "\n";
+  return kExitOk;
+}
+
 int schema(const Settings& s) {
   auto host = make_host(s);
   std::cout << cohandle::pipeline_json_schema(*host).dump(2) << "\n";
@@ -205,6 +254,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100000));
   inspect_handles_cmd->add_flag("--json", s.json, "print handles.json itself");
 
+  CLI::App* inspect_edit_cmd =
+      app.add_subcommand("inspect-edit", "summarise the edit plans a run wrote (edits/*/edit_plan.json)");
+  inspect_edit_cmd->add_option("RUN_DIR", s.name, "output folder of a run with tasks")->required();
+  inspect_edit_cmd->add_option("--task", s.task, "only the plan of this task index")->check(CLI::Range(0, 1000000));
+  inspect_edit_cmd->add_option("--top", s.top, "how many statistics to list per value, and violations")
+      ->default_val(3)
+      ->check(CLI::Range(0, 100000));
+  inspect_edit_cmd->add_flag("--json", s.json, "print the plans' JSON (a list)");
+
   CLI::App* schema_cmd = app.add_subcommand("schema", "print the JSON Schema of pipeline files, with every plugin's parameters");
 
   try {
@@ -227,6 +285,7 @@ int main(int argc, char** argv) {
     if (generate_cmd->parsed()) return generate(s);
     if (schema_cmd->parsed()) return schema(s);
     if (inspect_handles_cmd->parsed()) return inspect_handles(s);
+    if (inspect_edit_cmd->parsed()) return inspect_edit(s);
     std::cout << app.help();
     return kExitOk;
   } catch (const cohandle::InputError& e) {

@@ -34,7 +34,7 @@ TEST(Cli, version_names_the_plugin_abi) {
 }
 
 TEST(Cli, every_command_has_help) {
-  for (const char* cmd : {"", "plugins", "plugins list", "plugins inspect", "validate", "run", "generate", "schema"}) {
+  for (const char* cmd : {"", "plugins", "plugins list", "plugins inspect", "validate", "run", "generate", "schema", "inspect-edit"}) {
     auto r = run_cohandle(std::string(cmd) + " --help");
     EXPECT_EQ(r.exit_code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd << ": " << r.out;

@@ -115,6 +115,19 @@ TEST(PipelineTasks, an_edit_writes_its_plan_and_the_metrics) {
   EXPECT_NE(resolved.find("soft_sigmas"), std::string::npos) << resolved;
   auto again = run_cohandle(kPluginPath + "validate '" + (r.out / "resolved.yaml").string() + "'");
   EXPECT_EQ(again.exit_code, 0) << again.err;
+  // cohandle inspect-edit summarises the plans.
+  auto inspect = run_cohandle("inspect-edit '" + r.out.string() + "'");
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
+  EXPECT_NE(inspect.out.find("Task 0: edit on 'car-03', constraints on, solver test-propagator"), std::string::npos)
+      << inspect.out;
+  EXPECT_NE(inspect.out.find("wheel-front-left:radial r"), std::string::npos) << inspect.out;
+  EXPECT_NE(inspect.out.find("Task 1: alter on 'car-01'"), std::string::npos) << inspect.out;
+  EXPECT_NE(inspect.out.find("Soft constraints violated (|z| > 3)"), std::string::npos) << inspect.out;
+  auto one = run_cohandle("inspect-edit --task 1 --json '" + r.out.string() + "'");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(nlohmann::json::parse(one.out).at(0)["kind"], "alter");
+  EXPECT_EQ(run_cohandle("inspect-edit --task 7 '" + r.out.string() + "'").exit_code, 2);
+  EXPECT_EQ(run_cohandle("inspect-edit '" + dir.path().string() + "'").exit_code, 2);
 }
 
 TEST(PipelineTasks, several_edits_on_adjacent_handles_the_later_wins_and_the_plan_says_so) {
