@@ -37,11 +37,11 @@ struct RunResult {
   fs::path out;
 };
 
-RunResult run(const TempDir& dir, const std::string& yaml, const std::string& args = "") {
+RunResult run(const TempDir& dir, const std::string& yaml, bool quiet = true) {
   write_file(dir / "p.yaml", yaml);
   RunResult r;
   r.out = dir.path() / "out";
-  r.result = run_cohandle(kPluginPath + "run --quiet --threads 2 --out '" + r.out.string() + "' " + args + " p.yaml",
+  r.result = run_cohandle(kPluginPath + "run " + (quiet ? "--quiet " : "") + "--threads 2 --out '" + r.out.string() + "' p.yaml",
                           dir.path().string());
   return r;
 }
@@ -137,8 +137,12 @@ TEST(PipelineTasks, several_edits_on_adjacent_handles_the_later_wins_and_the_pla
                             "      edits:\n"
                             "        - { handle: \"housing-front-left:+z\", set: { sx: \"+5%\" } }\n"
                             "        - { handle: \"housing-front-left:+y\", set: { sz: \"-0.01\" } }\n",
-                            "{ mode: start }"));
+                            "{ mode: start }"),
+              false);
   ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+  EXPECT_NE(r.result.err.find("note: tasks[0]: edit 0 on 'housing-front-left:+z' is overridden by edit 1"),
+            std::string::npos)
+      << r.result.err;
   const nlohmann::json plan = read_json(r.out / "edits" / "0-car-02" / "edit_plan.json");
   ASSERT_EQ(plan["user_values"].size(), 1u) << plan["notes"].dump();
   EXPECT_EQ(plan["user_values"][0]["handle_name"], "housing-front-left:+y");

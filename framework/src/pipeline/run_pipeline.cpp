@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -324,6 +325,14 @@ void run_tasks(RunState& state, const HandleModel& model) {
       throw;
     } catch (const InputError& e) {
       rethrow_at(e, task);
+    }
+    // The user is told when an edit was overridden or went beyond the collection's range (YK14 §4.4).
+    if (!state.quiet) {
+      for (const std::string& note : plan.notes) {
+        if (note.find("overridden") != std::string::npos || note.find("beyond its range") != std::string::npos) {
+          std::fprintf(stderr, "note: tasks[%d]: %s\n", task.task.index, note.c_str());
+        }
+      }
     }
     seconds.push_back(plan.seconds);
     before += plan.violations_before.size();
