@@ -160,12 +160,20 @@ TEST(ModelJson, handle_model_round_trips) {
 }
 
 TEST(ModelJson, edit_plan_and_result_round_trip) {
-  Edit e{"car-03", "wheel-front-left:radial", {{Dof::R, 0.2, true}}};
+  Edit e{"car-03", "wheel-front-left:radial", {{Dof::R, 0.2, true, false}}};
   EXPECT_TRUE(round_trip(e).targets.at(0).relative);
   EditPlan p;
   p.shape_id = "car-03";
-  p.handles.push_back({0, HandleRole::UserEdited, {{"r", 0.36}}, "asked"});
-  p.handles.push_back({4, HandleRole::SystemSet, {{"r", 0.41}}, "E[r4 | r0] with rho 0.97"});
+  auto planned = [](int handle, HandleRole role, double r, const std::string& reason) {
+    PlannedHandle h;
+    h.handle = handle;
+    h.role = role;
+    h.values = {{"r", r}};
+    h.reason = reason;
+    return h;
+  };
+  p.handles.push_back(planned(0, HandleRole::UserEdited, 0.36, "asked"));
+  p.handles.push_back(planned(4, HandleRole::SystemSet, 0.41, "E[r4 | r0] with rho 0.97"));
   p.converged = true;
   p.iterations = 12;
   EXPECT_EQ(round_trip(p).handles.at(1).role, HandleRole::SystemSet);
