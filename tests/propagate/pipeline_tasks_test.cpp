@@ -1,6 +1,7 @@
 // Tasks in pipelines: validation with file:line:col, errors found after learning, and
 // end-to-end runs of `cohandle run` with the test propagator writing edit plans and metrics.
 #include <filesystem>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -106,6 +107,19 @@ TEST(PipelineTasks, an_edit_writes_its_plan_and_the_metrics) {
             plan["violations_before"].size() + alter["violations_before"].size());
   EXPECT_EQ(m["propagate.violations_after"].get<std::size_t>(),
             plan["violations_after"].size() + alter["violations_after"].size());
+  // A violation is flagged when one of its handles was left untouched.
+  std::size_t constrained = 0;
+  for (const nlohmann::json* p : {&plan, &alter}) {
+    std::map<int, std::string> role;
+    for (const auto& h : (*p)["handles"]) role[h["handle"].get<int>()] = h["role"].get<std::string>();
+    for (const auto& v : (*p)["violations_after"]) {
+      const bool untouched = role.at(v["dependent_handle"].get<int>()) == "untouched" ||
+                             role.at(v["source_handle"].get<int>()) == "untouched";
+      EXPECT_EQ(v["untouched"].get<bool>(), untouched) << v.dump();
+      constrained += untouched ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(m["propagate.violations_after_constrained"].get<std::size_t>(), constrained);
   bool listed = false;
   for (const auto& p : results["products"]) listed = listed || p == "edits/";
   EXPECT_TRUE(listed);

@@ -283,7 +283,8 @@ void to_json(nlohmann::json& j, const SoftConstraintViolation& v) {
                      {"source_dof", to_string(v.source_dof)},
                      {"value", v.value},
                      {"expected", v.expected},
-                     {"z", v.z}};
+                     {"z", v.z},
+                     {"untouched", v.untouched}};
 }
 void from_json(const nlohmann::json& j, SoftConstraintViolation& v) {
   v.conditional = j.at("conditional").get<int>();
@@ -295,6 +296,7 @@ void from_json(const nlohmann::json& j, SoftConstraintViolation& v) {
   v.value = j.at("value").get<double>();
   v.expected = j.at("expected").get<double>();
   v.z = j.at("z").get<double>();
+  v.untouched = j.value("untouched", false);
 }
 
 void to_json(nlohmann::json& j, const ResolvedDofValue& v) {

@@ -308,7 +308,7 @@ void run_tasks(RunState& state, const HandleModel& model) {
   std::vector<std::string> ids;
   for (const Shape& s : state.collection.shapes) ids.push_back(s.id);
   std::vector<double> seconds;
-  std::size_t before = 0, after = 0, converged = 0;
+  std::size_t before = 0, after = 0, after_constrained = 0, converged = 0;
   Progress progress("propagate", p.tasks.size(), state.quiet, "tasks");
   StageContext context = make_context(state, progress);
   context.progress = nullptr;  // a task is one solve; the host counts tasks
@@ -337,6 +337,7 @@ void run_tasks(RunState& state, const HandleModel& model) {
     seconds.push_back(plan.seconds);
     before += plan.violations_before.size();
     after += plan.violations_after.size();
+    for (const SoftConstraintViolation& v : plan.violations_after) after_constrained += v.untouched ? 0 : 1;
     converged += plan.converged ? 1 : 0;
     const std::string folder = "edits/" + std::to_string(task.task.index) + "-" + task.task.shape_id;
     fs::create_directories(state.work_dir / folder);
@@ -351,6 +352,7 @@ void run_tasks(RunState& state, const HandleModel& model) {
   state.metrics["propagate.seconds_median"] = median(seconds);
   state.metrics["propagate.violations_before"] = before;
   state.metrics["propagate.violations_after"] = after;
+  state.metrics["propagate.violations_after_constrained"] = after_constrained;
 }
 
 void run_stages(RunState& state) {

@@ -21,7 +21,7 @@ std::string pad(const std::string& s, std::size_t width) { return s.size() >= wi
 void list_violations(std::ostringstream& out, const std::vector<SoftConstraintViolation>& v, int top) {
   for (std::size_t i = 0; i < v.size() && static_cast<int>(i) < top; ++i) {
     out << "    " << pad(v[i].label, 64) << "z " << num(v[i].z) << " (value " << num(v[i].value) << ", expected "
-        << num(v[i].expected) << ")\n";
+        << num(v[i].expected) << ")" << (v[i].untouched ? " untouched" : "") << "\n";
   }
   if (static_cast<int>(v.size()) > top) out << "    ... " << v.size() - static_cast<std::size_t>(top) << " more\n";
 }
@@ -77,7 +77,10 @@ std::string format_edit_plan(const EditPlan& plan, int top_terms) {
     }
   }
   out << "\nSoft constraints violated (|z| > " << num(plan.soft_sigmas) << "): " << plan.violations_before.size()
-      << " before, " << plan.violations_after.size() << " after\n";
+      << " before, " << plan.violations_after.size() << " after ("
+      << std::count_if(plan.violations_after.begin(), plan.violations_after.end(),
+                       [](const SoftConstraintViolation& v) { return v.untouched; })
+      << " of them with an untouched handle)\n";
   if (!plan.violations_after.empty()) {
     out << "  after:\n";
     list_violations(out, plan.violations_after, top_terms);

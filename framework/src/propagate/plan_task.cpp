@@ -136,6 +136,12 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
   }
   plan.violations_before = soft_constraint_violations(model, before, options.soft_sigmas, options.min_sigma);
   plan.violations_after = soft_constraint_violations(model, after, options.soft_sigmas, options.min_sigma);
+  for (auto* list : {&plan.violations_before, &plan.violations_after}) {
+    for (SoftConstraintViolation& v : *list) {
+      v.untouched = roles[static_cast<std::size_t>(v.dependent_handle)] == HandleRole::Untouched ||
+                    roles[static_cast<std::size_t>(v.source_handle)] == HandleRole::Untouched;
+    }
+  }
 
   for (std::size_t h = 0; h < n; ++h) {
     if (before[h].empty()) continue;

@@ -71,6 +71,10 @@ struct SoftConstraintViolation {
   double value = 0.0;     ///< x_dep in the configuration
   double expected = 0.0;  ///< E[dep | src = x_src]
   double z = 0.0;         ///< (value − expected) / residual_std
+  /// In an edit plan: one of its two handles is untouched, i.e. keeps its value in the plan and
+  /// is left to the deformation (which moves it with its segment), so the violation may be
+  /// one of the handle configuration only.
+  bool untouched = false;
 };
 
 /// One user value as resolved against the model: what was asked and what it became.
