@@ -5,6 +5,7 @@
 #include "cohandle/propagate/build_problem.h"
 #include "cohandle/propagate/dof_value.h"
 #include "cohandle/propagate/handle_configuration.h"
+#include "cohandle/propagate/handle_motions.h"
 #include "cohandle/propagate/plan_task.h"
 #include "propagate_fixture.h"
 
@@ -230,4 +231,29 @@ TEST(PlanTask, errors_name_the_task_and_the_solver) {
     EXPECT_EQ(e.plugin(), "test-broken");
     EXPECT_NE(e.message().find("is fixed at"), std::string::npos) << e.message();
   }
+}
+
+TEST(PlanTask, its_constrained_handles_become_deformer_motions_with_user_edits_last) {
+  const HandleModel m = make_model();
+  EditTask task;
+  task.shape_id = "car-2";
+  task.edits = {edit("body:+z", Dof::Sz, "+0.02"), edit("wheel-front-left:radial", Dof::R, 0.13)};
+  const EditPlan plan = plan_task(m, propagate_test::shape_ids(), task, PropagationOptions{}, 5,
+                                  propagate_test::coordinate_l1, "test");
+  const std::vector<HandleMotion> motions = handle_motions(plan);
+  std::size_t constrained = 0;
+  for (const PlannedHandle& p : plan.handles) constrained += p.role != HandleRole::Untouched;
+  ASSERT_EQ(motions.size(), constrained);
+  ASSERT_GE(motions.size(), 3u);
+  // The user's handles come last, in the order of their edits.
+  EXPECT_EQ(motions[motions.size() - 2].handle, 1);
+  EXPECT_EQ(motions.back().handle, 3);
+  EXPECT_EQ(motions.back().role, HandleRole::UserEdited);
+  EXPECT_DOUBLE_EQ(motions.back().before.at(Dof::R), 0.12);
+  EXPECT_DOUBLE_EQ(motions.back().after.at(Dof::R), 0.13);
+  for (const HandleMotion& motion : motions) EXPECT_NE(motion.role, HandleRole::Untouched);
+  // The rear wheel, set by the system, moves with the body.
+  const auto rear = std::find_if(motions.begin(), motions.end(), [](const HandleMotion& x) { return x.handle == 6; });
+  ASSERT_NE(rear, motions.end());
+  EXPECT_NEAR(rear->after.at(Dof::R), 0.24, 1e-12);
 }
