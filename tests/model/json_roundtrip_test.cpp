@@ -160,15 +160,41 @@ TEST(ModelJson, handle_model_round_trips) {
 }
 
 TEST(ModelJson, edit_plan_and_result_round_trip) {
-  Edit e{"car-03", "wheel-front-left:radial", {{Dof::R, 0.2, true}}};
+  Edit e{"car-03", "wheel-front-left:radial", {{Dof::R, 0.2, true, false}}};
   EXPECT_TRUE(round_trip(e).targets.at(0).relative);
   EditPlan p;
   p.shape_id = "car-03";
-  p.handles.push_back({0, HandleRole::UserEdited, {{"r", 0.36}}, "asked"});
-  p.handles.push_back({4, HandleRole::SystemSet, {{"r", 0.41}}, "E[r4 | r0] with rho 0.97"});
+  auto planned = [](int handle, HandleRole role, double r, const std::string& reason) {
+    PlannedHandle h;
+    h.handle = handle;
+    h.role = role;
+    h.values = {{"r", r}};
+    h.reason = reason;
+    return h;
+  };
+  p.handles.push_back(planned(0, HandleRole::UserEdited, 0.36, "asked"));
+  p.handles.push_back(planned(4, HandleRole::SystemSet, 0.41, "E[r4 | r0] with rho 0.97"));
   p.converged = true;
   p.iterations = 12;
   EXPECT_EQ(round_trip(p).handles.at(1).role, HandleRole::SystemSet);
+  p.handles.at(1).before = {{"r", 0.4}};
+  p.handles.at(1).provenance["r"].push_back({"conditional", "P(a r | b r)", 3, 1000.0, 0.001, -0.01, 0.0});
+  p.violations_after.push_back({3, "P(a r | b r)", 4, Dof::R, 0, Dof::Sz, 0.41, 0.40, 10.0});
+  p.user_values.push_back({0, 0, "wheel", Dof::R, "+20%", 0.3, 0.36, true});
+  p.notes = {"edit 0 is overridden"};
+  p.kind = "edit";
+  p.objective_before = 2.5;
+  const EditPlan copy = round_trip(p);
+  EXPECT_EQ(copy.handles.at(1).provenance.at("r").at(0).residual_before, -0.01);
+  EXPECT_EQ(copy.handles.at(1).before.at("r"), 0.4);
+  EXPECT_EQ(copy.violations_after.at(0).source_dof, Dof::Sz);
+  EXPECT_EQ(copy.violations_after.at(0).z, 10.0);
+  EXPECT_EQ(copy.user_values.at(0).requested, "+20%");
+  EXPECT_TRUE(copy.user_values.at(0).beyond_range);
+  EXPECT_EQ(copy.notes, p.notes);
+  EXPECT_EQ(copy.objective_before, 2.5);
+  Edit offset{"car-03", "body:+x", {{Dof::Tx, -0.05, false, true}}};
+  EXPECT_TRUE(round_trip(offset).targets.at(0).offset);
   DeformResult r;
   r.shape_id = "car-03";
   r.V = tetrahedron().V;
