@@ -173,7 +173,20 @@ TEST(ModelJson, edit_plan_and_result_round_trip) {
   r.shape_id = "car-03";
   r.V = tetrahedron().V;
   r.converged = true;
-  EXPECT_EQ(round_trip(r).V, r.V);
+  r.tets = 1200;
+  r.inverted_tets = 3;
+  r.volume_change = 0.125;
+  r.salient_distortion = 0.0625;
+  r.factorizations = 2;
+  r.outside_vertices = 17;
+  const DeformResult back = round_trip(r);
+  EXPECT_EQ(back.V, r.V);
+  EXPECT_EQ(back.tets, 1200);
+  EXPECT_EQ(back.inverted_tets, 3);
+  EXPECT_EQ(back.volume_change, 0.125);
+  EXPECT_EQ(back.salient_distortion, 0.0625);
+  EXPECT_EQ(back.factorizations, 2);
+  EXPECT_EQ(back.outside_vertices, 17);
 }
 
 TEST(ModelJson, unknown_enum_name_is_an_input_error) {

@@ -63,7 +63,13 @@ void to_json(nlohmann::json& j, const DeformResult& r) {
                      {"converged", r.converged},
                      {"precompute_seconds", r.precompute_seconds},
                      {"solve_seconds", r.solve_seconds},
-                     {"message", r.message}};
+                     {"message", r.message},
+                     {"tets", r.tets},
+                     {"inverted_tets", r.inverted_tets},
+                     {"volume_change", r.volume_change},
+                     {"salient_distortion", r.salient_distortion},
+                     {"factorizations", r.factorizations},
+                     {"outside_vertices", r.outside_vertices}};
 }
 
 void from_json(const nlohmann::json& j, DeformResult& r) {
@@ -76,6 +82,13 @@ void from_json(const nlohmann::json& j, DeformResult& r) {
   r.precompute_seconds = j.at("precompute_seconds").get<double>();
   r.solve_seconds = j.at("solve_seconds").get<double>();
   r.message = j.value("message", "");
+  // Figures added with the volumetric deformers; absent in older files.
+  r.tets = j.value("tets", 0);
+  r.inverted_tets = j.value("inverted_tets", 0);
+  r.volume_change = j.value("volume_change", 0.0);
+  r.salient_distortion = j.value("salient_distortion", 0.0);
+  r.factorizations = j.value("factorizations", 0);
+  r.outside_vertices = j.value("outside_vertices", 0);
 }
 
 }  // namespace cohandle
