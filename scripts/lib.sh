@@ -8,7 +8,7 @@ COHANDLE_BUILD="${COHANDLE_BUILD:-$COHANDLE_ROOT/build}"
 # The Debian 12 packages the build needs (jq: scripts/sdk-check reads JSON output with it).
 COHANDLE_PACKAGES=(
   cmake ninja-build g++ pkg-config ccache
-  libeigen3-dev libcgal-dev libceres-dev libtet1.5-dev libyaml-cpp-dev
+  libeigen3-dev libcgal-dev libceres-dev libtet1.5-dev libsuitesparse-dev libyaml-cpp-dev
   libboost-dev libboost-filesystem-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev
   jq

@@ -1,0 +1,37 @@
+#pragma once
+// OutsideVertices: the original-mesh vertices outside every meshed volume follow the embedded
+// ones by ARAP (YK14 §5 "Deformation propagation"; Sorkine & Alexa 2007).
+#include <memory>
+#include <vector>
+
+#include "cohandle/geometry/arap.h"
+#include "cohandle/model/mesh.h"
+
+namespace cohandle::fem {
+
+class OutsideVertices {
+ public:
+  /// `embedded[v]` says whether vertex v of `mesh` is embedded in a tetrahedron. The ARAP problem
+  /// is the faces of `mesh` that touch a vertex outside, with their embedded vertices
+  /// fixed; it is factorised here, once. A connected piece of it with no embedded vertex (a part
+  /// wholly outside every volume) keeps its rest pose. Throws what ArapSolver throws for a
+  /// malformed mesh.
+  OutsideVertices(const Mesh& mesh, const std::vector<char>& embedded, int iterations, int threads);
+  ~OutsideVertices();
+
+  /// Vertices outside every volume (referenced by a face).
+  int count() const { return outside_; }
+
+  /// Moves the outside vertices of `V` (#V x 3, the embedded vertices already at their new
+  /// positions) by ARAP, starting from the previous call's answer (the rest shape the first
+  /// time); does nothing when there are none. Not thread-safe.
+  void follow(MatrixX3d& V);
+
+ private:
+  int outside_ = 0;
+  std::vector<int> sub_to_full_;  ///< vertices of the ARAP sub-mesh, in full-mesh indices
+  std::unique_ptr<ArapSolver> solver_;
+  MatrixX3d last_;  ///< the previous answer on the sub-mesh (warm start)
+};
+
+}  // namespace cohandle::fem

@@ -1,0 +1,155 @@
+#include "tet_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <Eigen/Geometry>
+#include <tetgen.h>
+
+#include "cohandle/error.h"
+#include "cohandle/geometry/check_closed_volume.h"
+
+namespace cohandle::fem {
+
+double signed_tet_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                         const Eigen::Vector3d& d) {
+  return (b - a).dot((c - a).cross(d - a)) / 6.0;
+}
+
+Eigen::Vector3d triangle_barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                     const Eigen::Vector3d& c) {
+  const Eigen::Vector3d e0 = b - a;
+  const Eigen::Vector3d e1 = c - a;
+  const Eigen::Vector3d r = p - a;
+  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1);
+  const double d20 = r.dot(e0), d21 = r.dot(e1);
+  const double den = d00 * d11 - d01 * d01;
+  if (!(den > 0.0)) return Eigen::Vector3d(1.0, 0.0, 0.0);
+  const double v = (d11 * d20 - d01 * d21) / den;
+  const double w = (d00 * d21 - d01 * d20) / den;
+  return Eigen::Vector3d(1.0 - v - w, v, w);
+}
+
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               const Eigen::Vector3d& c) {
+  const Eigen::Vector3d l = triangle_barycentric(p, a, b, c);
+  if (l.minCoeff() >= 0.0) return (p - (l(0) * a + l(1) * b + l(2) * c)).norm();
+  // Outside the triangle in its plane: the nearest point is on an edge.
+  const auto segment = [&](const Eigen::Vector3d& s, const Eigen::Vector3d& t) {
+    const Eigen::Vector3d e = t - s;
+    const double len2 = e.squaredNorm();
+    const double u = len2 > 0.0 ? std::clamp((p - s).dot(e) / len2, 0.0, 1.0) : 0.0;
+    return (p - (s + u * e)).norm();
+  };
+  return std::min({segment(a, b), segment(b, c), segment(c, a)});
+}
+
+namespace {
+
+std::string number(double x) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.9g", x);
+  return buffer;
+}
+
+}  // namespace
+
+TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options, const std::string& where) {
+  // TetGen is given only checked input: on its error path it may crash the process.
+  const VolumeCheck check = check_closed_volume(volume);
+  if (!check.ok) {
+    throw InputError(where + ": the abstraction volume cannot be tetrahedralised: " + check.problem +
+                     "; fix the abstraction (a closed, outward-oriented triangle volume is needed)");
+  }
+  if (!volume.V.allFinite()) throw InputError(where + ": the abstraction volume has non-finite vertices");
+
+  // Heap objects: leaked if TetGen throws (see the header).
+  auto* in = new tetgenio;
+  auto* out = new tetgenio;
+  in->firstnumber = 0;
+  in->numberofpoints = static_cast<int>(volume.V.rows());
+  in->pointlist = new REAL[static_cast<std::size_t>(3 * volume.V.rows())];
+  for (Eigen::Index v = 0; v < volume.V.rows(); ++v) {
+    for (int k = 0; k < 3; ++k) in->pointlist[3 * v + k] = volume.V(v, k);
+  }
+  in->numberoffacets = static_cast<int>(volume.F.rows());
+  in->facetlist = new tetgenio::facet[static_cast<std::size_t>(volume.F.rows())];
+  in->facetmarkerlist = new int[static_cast<std::size_t>(volume.F.rows())];
+  for (Eigen::Index f = 0; f < volume.F.rows(); ++f) {
+    tetgenio::facet& facet = in->facetlist[f];
+    tetgenio::init(&facet);
+    facet.numberofpolygons = 1;
+    facet.polygonlist = new tetgenio::polygon[1];
+    tetgenio::init(&facet.polygonlist[0]);
+    facet.polygonlist[0].numberofvertices = 3;
+    facet.polygonlist[0].vertexlist = new int[3];
+    for (int k = 0; k < 3; ++k) facet.polygonlist[0].vertexlist[k] = volume.F(f, k);
+    // Marker f + 1 (0 means "no facet" to TetGen): the output boundary faces name their facet.
+    in->facetmarkerlist[f] = static_cast<int>(f) + 1;
+  }
+  const double max_volume = options.max_tet_volume * std::abs(check.signed_volume);
+  // p: piecewise linear complex; z: zero-based; Q: quiet; M: keep coplanar facets apart, so that
+  // every output boundary face names one input triangle.
+  std::string switches = "pzQMq" + number(options.quality_ratio) + "a" + number(max_volume);
+  if (options.keep_boundary) switches += "Y";
+  std::vector<char> switch_buffer(switches.begin(), switches.end());
+  switch_buffer.push_back('\0');
+  try {
+    tetrahedralize(switch_buffer.data(), in, out);
+  } catch (int code) {
+    throw InputError(where + ": TetGen refused the abstraction volume (error " + std::to_string(code) +
+                     ", e.g. self-intersecting or nearly coincident triangles); fix the abstraction or "
+                     "re-wrap the segment");
+  }
+  if (out->numberoftetrahedra <= 0 || out->numberofpoints < in->numberofpoints) {
+    delete in;
+    delete out;
+    throw InputError(where + ": TetGen produced no tetrahedra for the abstraction volume");
+  }
+
+  TetMesh mesh;
+  const int n = out->numberofpoints;
+  mesh.V.resize(n, 3);
+  for (int v = 0; v < n; ++v) {
+    for (int k = 0; k < 3; ++k) mesh.V(v, k) = out->pointlist[3 * v + k];
+  }
+  mesh.T.resize(out->numberoftetrahedra, 4);
+  for (int t = 0; t < out->numberoftetrahedra; ++t) {
+    for (int k = 0; k < 4; ++k) mesh.T(t, k) = out->tetrahedronlist[t * out->numberofcorners + k];
+    const double vol = signed_tet_volume(mesh.V.row(mesh.T(t, 0)).transpose(), mesh.V.row(mesh.T(t, 1)).transpose(),
+                                         mesh.V.row(mesh.T(t, 2)).transpose(), mesh.V.row(mesh.T(t, 3)).transpose());
+    if (vol < 0.0) std::swap(mesh.T(t, 2), mesh.T(t, 3));
+  }
+
+  // Boundary vertices and the input triangles they lie on, from the output boundary faces.
+  mesh.boundary_faces.assign(static_cast<std::size_t>(n), {});
+  const bool have_markers = out->trifacelist != nullptr && out->trifacemarkerlist != nullptr;
+  for (int f = 0; have_markers && f < out->numberoftrifaces; ++f) {
+    const int marker = out->trifacemarkerlist[f];
+    if (marker <= 0 || marker > volume.F.rows()) continue;
+    for (int k = 0; k < 3; ++k) {
+      std::vector<int>& faces = mesh.boundary_faces[static_cast<std::size_t>(out->trifacelist[3 * f + k])];
+      if (std::find(faces.begin(), faces.end(), marker - 1) == faces.end()) faces.push_back(marker - 1);
+    }
+  }
+  delete in;
+  delete out;
+  if (!have_markers) {
+    throw InputError(where + ": TetGen returned no boundary faces for the abstraction volume");
+  }
+  mesh.boundary_weights.assign(static_cast<std::size_t>(n), Eigen::Vector3d::Zero());
+  for (int v = 0; v < n; ++v) {
+    std::vector<int>& faces = mesh.boundary_faces[static_cast<std::size_t>(v)];
+    if (faces.empty()) continue;
+    std::sort(faces.begin(), faces.end());
+    const Eigen::Vector3i f = volume.F.row(faces.front()).transpose();
+    mesh.boundary_weights[static_cast<std::size_t>(v)] =
+        triangle_barycentric(mesh.V.row(v).transpose(), volume.V.row(f(0)).transpose(),
+                             volume.V.row(f(1)).transpose(), volume.V.row(f(2)).transpose());
+  }
+  return mesh;
+}
+
+}  // namespace cohandle::fem
