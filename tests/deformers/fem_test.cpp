@@ -1,0 +1,368 @@
+// The fem deformer (YK14 §5), loaded from the build's plugin folder, on hand-made box volumes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "cohandle/error.h"
+#include "cohandle/geometry/primitive_mesh.h"
+#include "cohandle/params/resolve_params.h"
+#include "cohandle/plugin/plugin_host.h"
+#include "cohandle/stages/deformer.h"
+
+using namespace cohandle;
+
+namespace {
+
+PluginHost& host() {
+  static PluginHost h([] {
+    PluginHost::Options o;
+    o.search_path = {std::string(COHANDLE_BUILD_PLUGIN_DIR) + "/libcohandle-fem.so"};
+    o.scan_in_child = false;
+    return o;
+  }());
+  return h;
+}
+
+std::shared_ptr<Deformer> make_fem(const nlohmann::json& params = nlohmann::json::object()) {
+  return std::dynamic_pointer_cast<Deformer>(host().create(StageKind::Deform, "fem", params));
+}
+
+// Box parts (primitive_mesh.h): 2i is the face with outward normal +axis i, 2i + 1 with -axis i.
+constexpr int kPlusX = 0, kMinusX = 1, kPlusY = 2, kMinusY = 3, kPlusZ = 4;
+
+// Appends `part` to `mesh`; returns the index of its first vertex.
+int append(Mesh& mesh, const Mesh& part) {
+  const Eigen::Index v0 = mesh.V.rows();
+  const Eigen::Index f0 = mesh.F.rows();
+  mesh.V.conservativeResize(v0 + part.V.rows(), 3);
+  mesh.V.bottomRows(part.V.rows()) = part.V;
+  mesh.F.conservativeResize(f0 + part.F.rows(), 3);
+  mesh.F.bottomRows(part.F.rows()) = (part.F.array() + static_cast<int>(v0)).matrix();
+  return static_cast<int>(v0);
+}
+
+// An (nu + 1) x (nv + 1) grid of points origin + i/nu · u + j/nv · w, triangulated so that its
+// normal is u x w.
+Mesh grid(const Eigen::Vector3d& origin, const Eigen::Vector3d& u, const Eigen::Vector3d& w, int nu, int nv) {
+  Mesh m;
+  m.V.resize((nu + 1) * (nv + 1), 3);
+  for (int i = 0; i <= nu; ++i)
+    for (int j = 0; j <= nv; ++j) {
+      m.V.row(i * (nv + 1) + j) = (origin + u * i / nu + w * j / nv).transpose();
+    }
+  m.F.resize(2 * nu * nv, 3);
+  int f = 0;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const int a = i * (nv + 1) + j, b = (i + 1) * (nv + 1) + j, c = (i + 1) * (nv + 1) + j + 1, d = i * (nv + 1) + j + 1;
+      m.F.row(f++) << a, b, c;
+      m.F.row(f++) << a, c, d;
+    }
+  return m;
+}
+
+// The surface of the box [lo, hi] as six outward-facing grids of n x n quads (not welded).
+Mesh grid_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int n) {
+  Mesh m;
+  const Eigen::Vector3d e = hi - lo;
+  const Eigen::Vector3d x(e(0), 0, 0), y(0, e(1), 0), z(0, 0, e(2));
+  append(m, grid(lo + x, y, z, n, n));  // +x
+  append(m, grid(lo, z, y, n, n));      // -x
+  append(m, grid(lo + y, z, x, n, n));  // +y
+  append(m, grid(lo, x, z, n, n));      // -y
+  append(m, grid(lo + z, x, y, n, n));  // +z
+  append(m, grid(lo, y, x, n, n));      // -z
+  return m;
+}
+
+// One segment's abstraction: the box [lo, hi] with its six faces as surfaces.
+SegmentAbstraction box_abstraction(int segment, const std::string& name, const Eigen::Vector3d& lo,
+                                   const Eigen::Vector3d& hi) {
+  OrientedBox box;
+  box.center = 0.5 * (lo + hi);
+  box.half_extents = 0.5 * (hi - lo);
+  box.axes = Eigen::Matrix3d::Identity();
+  const PrimitiveMesh pm = box_mesh(box);
+  SegmentAbstraction s;
+  s.segment = segment;
+  s.volume = pm.mesh;
+  s.coverage = 1.0;
+  const char* tags[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  s.surfaces.resize(6);
+  for (int p = 0; p < 6; ++p) {
+    s.surfaces[static_cast<std::size_t>(p)].name = name + ":" + tags[p];
+    s.surfaces[static_cast<std::size_t>(p)].segment = segment;
+    s.surfaces[static_cast<std::size_t>(p)].family = SurfaceFamily::Plane;
+    s.surfaces[static_cast<std::size_t>(p)].primitive = "box";
+  }
+  for (std::size_t f = 0; f < pm.face_part.size(); ++f) s.surfaces[static_cast<std::size_t>(pm.face_part[f])].faces.push_back(static_cast<int>(f));
+  return s;
+}
+
+struct Fixture {
+  Shape shape;
+  ShapeSegmentation segmentation;
+  std::vector<std::string> names;
+  Abstraction abstraction;
+};
+
+// A box body whose original mesh is the tessellated surface of its abstraction box.
+Fixture box_fixture() {
+  Fixture fx;
+  const Eigen::Vector3d lo(-0.3, -0.2, -0.1), hi(0.3, 0.2, 0.1);
+  fx.shape.id = "box";
+  fx.shape.mesh = grid_box(lo, hi, 8);
+  fx.names = {"body"};
+  fx.segmentation.shape_id = "box";
+  fx.segmentation.face_segment.assign(static_cast<std::size_t>(fx.shape.mesh.F.rows()), 0);
+  fx.abstraction.shape_id = "box";
+  fx.abstraction.segments.push_back(box_abstraction(0, "body", lo, hi));
+  return fx;
+}
+
+SurfaceTarget translate(int surface, const Eigen::Vector3d& t, HandleRole role = HandleRole::UserEdited) {
+  SurfaceTarget target;
+  target.segment_index = 0;
+  target.surface = surface;
+  target.role = role;
+  target.transform = Eigen::Translation3d(t);
+  return target;
+}
+
+SurfaceTarget anchor(int surface) { return translate(surface, Eigen::Vector3d::Zero(), HandleRole::Anchored); }
+
+std::unique_ptr<DeformSession> prepare(const Fixture& fx, const nlohmann::json& params = nlohmann::json::object(),
+                                       int threads = 1) {
+  StageContext context;
+  context.threads = threads;
+  return make_fem(params)->prepare(fx.shape, fx.segmentation, fx.names, fx.abstraction, context);
+}
+
+DeformResult run(DeformSession& session, const DeformRequest& request) {
+  return session.deform(request, StageContext{});
+}
+
+}  // namespace
+
+TEST(Fem, translated_face_moves_exactly_and_the_anchored_face_stays) {
+  const Fixture fx = box_fixture();
+  auto session = prepare(fx);
+  const Eigen::Vector3d t(0.0, 0.05, 0.02);
+  const DeformResult r = run(*session, {{translate(kPlusY, t), anchor(kMinusY)}});
+  ASSERT_EQ(r.V.rows(), fx.shape.mesh.V.rows());
+  EXPECT_GT(r.tets, 0);
+  EXPECT_EQ(r.inverted_tets, 0);
+  EXPECT_LT(r.handle_residual, 1e-12);
+  EXPECT_EQ(r.outside_vertices, 0);
+  int on_plus = 0, on_minus = 0, moved_inside = 0;
+  for (Eigen::Index v = 0; v < r.V.rows(); ++v) {
+    const Eigen::RowVector3d p = fx.shape.mesh.V.row(v);
+    const Eigen::RowVector3d d = r.V.row(v) - p;
+    if (std::abs(p(1) - 0.2) < 1e-12) {
+      ++on_plus;
+      EXPECT_NEAR((d - t.transpose()).norm(), 0.0, 1e-9) << "vertex " << v;
+    } else if (std::abs(p(1) + 0.2) < 1e-12) {
+      ++on_minus;
+      EXPECT_NEAR(d.norm(), 0.0, 1e-9) << "vertex " << v;
+    } else if (d.norm() > 1e-3) {
+      ++moved_inside;
+    }
+  }
+  EXPECT_GT(on_plus, 0);
+  EXPECT_GT(on_minus, 0);
+  EXPECT_GT(moved_inside, 0);  // the free sides follow
+  EXPECT_GT(r.volume_change, 0.0);
+}
+
+TEST(Fem, rigid_translation_of_every_constraint_translates_the_whole_segment) {
+  const Fixture fx = box_fixture();
+  for (const std::string material : {"vulnerability", "homogeneous"}) {
+    auto session = prepare(fx, {{"material", material}});
+    const Eigen::Vector3d t(0.03, -0.01, 0.07);
+    const DeformResult r = run(*session, {{translate(kPlusY, t), translate(kMinusY, t)}});
+    for (Eigen::Index v = 0; v < r.V.rows(); ++v) {
+      EXPECT_NEAR((r.V.row(v) - fx.shape.mesh.V.row(v) - t.transpose()).norm(), 0.0, 1e-9) << material << " " << v;
+    }
+    EXPECT_NEAR(r.volume_change, 0.0, 1e-9);
+    EXPECT_NEAR(r.salient_distortion, 0.0, 1e-9);
+  }
+}
+
+TEST(Fem, factorisation_is_reused_for_the_same_constrained_vertices) {
+  const Fixture fx = box_fixture();
+  auto session = prepare(fx);
+  const DeformResult first = run(*session, {{translate(kPlusY, {0, 0.02, 0}), anchor(kMinusY)}});
+  EXPECT_EQ(first.factorizations, 1);
+  // Dragging: same handles, new values.
+  const DeformResult drag = run(*session, {{translate(kPlusY, {0, 0.04, 0.01}), anchor(kMinusY)}});
+  EXPECT_EQ(drag.factorizations, 0);
+  EXPECT_GT((drag.V - first.V).norm(), 1e-3);
+  // Another handle: a new set of constrained vertices.
+  const DeformResult other = run(*session, {{translate(kPlusX, {0.03, 0, 0}), anchor(kMinusX)}});
+  EXPECT_EQ(other.factorizations, 1);
+  // Back to the first handles: still cached.
+  const DeformResult again = run(*session, {{translate(kPlusY, {0, 0.02, 0}), anchor(kMinusY)}});
+  EXPECT_EQ(again.factorizations, 0);
+  EXPECT_EQ(again.V, first.V);
+  // With a cache of one, going back recomputes.
+  auto small = prepare(fx, {{"factorization_cache", 1}});
+  EXPECT_EQ(run(*small, {{translate(kPlusY, {0, 0.02, 0}), anchor(kMinusY)}}).factorizations, 1);
+  EXPECT_EQ(run(*small, {{translate(kPlusX, {0.03, 0, 0}), anchor(kMinusX)}}).factorizations, 1);
+  EXPECT_EQ(run(*small, {{translate(kPlusY, {0, 0.02, 0}), anchor(kMinusY)}}).factorizations, 1);
+}
+
+TEST(Fem, extreme_edit_reports_inverted_tets) {
+  const Fixture fx = box_fixture();
+  auto session = prepare(fx);
+  // The +y face pushed through the anchored -y face.
+  const DeformResult r = run(*session, {{translate(kPlusY, {0, -0.7, 0}), anchor(kMinusY)}});
+  EXPECT_GT(r.inverted_tets, 0);
+  EXPECT_NE(r.message.find("inverted"), std::string::npos) << r.message;
+  const DeformResult mild = run(*session, {{translate(kPlusY, {0, -0.05, 0}), anchor(kMinusY)}});
+  EXPECT_EQ(mild.inverted_tets, 0);
+}
+
+TEST(Fem, bad_targets_are_input_errors) {
+  const Fixture fx = box_fixture();
+  auto session = prepare(fx);
+  SurfaceTarget bad_segment = translate(kPlusY, {0, 0.1, 0});
+  bad_segment.segment_index = 3;
+  EXPECT_THROW(run(*session, {{bad_segment}}), InputError);
+  EXPECT_THROW(run(*session, {{translate(17, {0, 0.1, 0})}}), InputError);
+  SurfaceTarget bad_vertex = translate(kPlusY, {0, 0.1, 0});
+  bad_vertex.vertex_targets.push_back({99, Eigen::Vector3d::Zero()});
+  EXPECT_THROW(run(*session, {{bad_vertex}}), InputError);
+  SurfaceTarget nan_target = translate(kPlusY, {0, 0.1, 0});
+  nan_target.vertex_targets.push_back({0, Eigen::Vector3d(std::nan(""), 0, 0)});
+  EXPECT_THROW(run(*session, {{nan_target}}), InputError);
+  EXPECT_THROW(run(*session, {{translate(kPlusY, {std::nan(""), 0, 0})}}), InputError);
+  try {
+    run(*session, {{bad_segment}});
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("box"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Fem, explicit_vertex_targets_override_the_transform) {
+  const Fixture fx = box_fixture();
+  auto session = prepare(fx);
+  SurfaceTarget top = translate(kPlusY, Eigen::Vector3d::Zero());
+  // Lift one corner of the +y face only.
+  const SegmentAbstraction& s = fx.abstraction.segments[0];
+  const int corner = s.volume.F(s.surfaces[kPlusY].faces.front(), 0);
+  const Eigen::Vector3d p = s.volume.V.row(corner).transpose();
+  top.vertex_targets.push_back({corner, p + Eigen::Vector3d(0, 0.05, 0)});
+  const DeformResult r = run(*session, {{top, anchor(kMinusY)}});
+  // The original vertex at that corner (on the +y face) moves by the corner's displacement.
+  bool found = false;
+  for (Eigen::Index v = 0; v < r.V.rows(); ++v) {
+    if ((fx.shape.mesh.V.row(v).transpose() - p).norm() < 1e-12) {
+      found = true;
+      EXPECT_NEAR((r.V.row(v).transpose() - p - Eigen::Vector3d(0, 0.05, 0)).norm(), 0.0, 1e-9);
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(Fem, invalid_volume_is_an_input_error_naming_shape_and_segment) {
+  Fixture fx = box_fixture();
+  Mesh& volume = fx.abstraction.segments[0].volume;
+  volume.F.conservativeResize(volume.F.rows() - 1, 3);  // no longer closed
+  try {
+    prepare(fx);
+    FAIL() << "prepare accepted an open volume";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'box'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'body'"), std::string::npos) << what;
+  }
+}
+
+TEST(Fem, segments_without_targets_stay_in_place) {
+  Fixture fx = box_fixture();
+  // A second box, the roof, above the body.
+  const Eigen::Vector3d lo(-0.2, -0.15, 0.15), hi(0.2, 0.15, 0.3);
+  const int v0 = append(fx.shape.mesh, grid_box(lo, hi, 4));
+  fx.names.push_back("roof");
+  fx.segmentation.face_segment.resize(static_cast<std::size_t>(fx.shape.mesh.F.rows()), 1);
+  fx.abstraction.segments.push_back(box_abstraction(1, "roof", lo, hi));
+  auto session = prepare(fx);
+  const DeformResult r = run(*session, {{translate(kPlusY, {0, 0.05, 0}), anchor(kMinusY)}});
+  EXPECT_EQ(r.V.bottomRows(r.V.rows() - v0), fx.shape.mesh.V.bottomRows(r.V.rows() - v0));
+  EXPECT_GT((r.V.topRows(v0) - fx.shape.mesh.V.topRows(v0)).norm(), 1e-3);
+}
+
+TEST(Fem, vertices_outside_every_volume_follow_by_arap) {
+  Fixture fx = box_fixture();
+  // An antenna: a strip from inside the body (y = 0.1) to well outside it (y = 0.4).
+  const int v0 = append(fx.shape.mesh, grid({-0.01, 0.1, 0.0}, {0.02, 0, 0}, {0, 0.3, 0}, 1, 12));
+  fx.segmentation.face_segment.resize(static_cast<std::size_t>(fx.shape.mesh.F.rows()), 0);
+  auto session = prepare(fx);
+  const Eigen::Vector3d t(0.02, 0.03, -0.04);
+  std::vector<SurfaceTarget> all;
+  for (int p = 0; p < 6; ++p) all.push_back(translate(p, t));
+  const DeformResult r = run(*session, {all});
+  EXPECT_GT(r.outside_vertices, 0);
+  for (Eigen::Index v = v0; v < r.V.rows(); ++v) {
+    EXPECT_NEAR((r.V.row(v) - fx.shape.mesh.V.row(v) - t.transpose()).norm(), 0.0, 1e-4) << "antenna vertex " << v;
+  }
+}
+
+TEST(Fem, same_result_for_any_thread_count) {
+  Fixture fx = box_fixture();
+  const Eigen::Vector3d lo(-0.2, -0.15, 0.15), hi(0.2, 0.15, 0.3);
+  append(fx.shape.mesh, grid_box(lo, hi, 4));
+  fx.names.push_back("roof");
+  fx.segmentation.face_segment.resize(static_cast<std::size_t>(fx.shape.mesh.F.rows()), 1);
+  fx.abstraction.segments.push_back(box_abstraction(1, "roof", lo, hi));
+  SurfaceTarget roof = translate(kPlusZ, {0, 0, 0.05});
+  roof.segment_index = 1;
+  SurfaceTarget roof_anchor = anchor(kPlusZ + 1);
+  roof_anchor.segment_index = 1;
+  const DeformRequest request{{translate(kPlusY, {0, 0.05, 0}), anchor(kMinusY), roof, roof_anchor}};
+  auto one = prepare(fx, nlohmann::json::object(), 1);
+  auto two = prepare(fx, nlohmann::json::object(), 2);
+  StageContext c2;
+  c2.threads = 2;
+  const DeformResult a = one->deform(request, StageContext{});
+  const DeformResult b = two->deform(request, c2);
+  EXPECT_EQ(a.V, b.V);
+  EXPECT_EQ(a.tets, b.tets);
+  EXPECT_EQ(a.salient_distortion, b.salient_distortion);
+}
+
+// A hood with a groove: a height field z(y) with a 45°-walled channel along x, inside a box
+// abstraction. Stretching the box along y (across the groove) distorts the groove less with the
+// vulnerability material than with the homogeneous one (YK14 Fig. 12).
+TEST(Fem, vulnerability_material_distorts_salient_regions_less_than_homogeneous) {
+  Fixture fx;
+  fx.shape.id = "hood";
+  const int nx = 20, ny = 60;
+  const double h = 0.6 / ny;
+  Mesh sheet = grid({-0.3, -0.3, 0.0}, {0.6, 0, 0}, {0, 0.6, 0}, nx, ny);
+  for (Eigen::Index v = 0; v < sheet.V.rows(); ++v) {
+    if (std::abs(sheet.V(v, 1) - 0.0) < 0.03 + 1e-9) sheet.V(v, 2) = -2.0 * h;
+  }
+  fx.shape.mesh = sheet;
+  fx.names = {"body"};
+  fx.segmentation.shape_id = "hood";
+  fx.segmentation.face_segment.assign(static_cast<std::size_t>(sheet.F.rows()), 0);
+  fx.abstraction.shape_id = "hood";
+  fx.abstraction.segments.push_back(box_abstraction(0, "body", {-0.32, -0.32, -0.1}, {0.32, 0.32, 0.05}));
+  const DeformRequest stretch{{translate(kPlusY, {0, 0.1, 0}), anchor(kMinusY)}};
+  const nlohmann::json fine = {{"max_tet_volume", 0.0005}};
+  nlohmann::json homogeneous = fine;
+  homogeneous["material"] = "homogeneous";
+  const DeformResult with_vulnerability = run(*prepare(fx, fine), stretch);
+  const DeformResult with_homogeneous = run(*prepare(fx, homogeneous), stretch);
+  EXPECT_GT(with_homogeneous.salient_distortion, 0.0);
+  EXPECT_LT(with_vulnerability.salient_distortion, 0.8 * with_homogeneous.salient_distortion)
+      << "vulnerability " << with_vulnerability.salient_distortion << ", homogeneous "
+      << with_homogeneous.salient_distortion;
+  EXPECT_EQ(with_vulnerability.inverted_tets, 0);
+}
