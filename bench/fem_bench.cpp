@@ -1,0 +1,265 @@
+// The fem deformer's speed on generated cars of about 10k, 50k and 200k vertices: precomputation
+// (meshing, vulnerability, assembly, embedding), the drag update (same handles, new values:
+// solve + embedding) and the first edit of a new handle (including the refactorisation), and,
+// on the same model and a comparable handle, one iteration of CGAL's Surface_mesh_deformation
+// (SRE_ARAP). Segments from the generator's part labels (given-labels), volumes from
+// primitive-fit. Usage: fem_bench [density ...] (default 5 25 100).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_deformation.h>
+
+#include "cohandle/generate/generator.h"
+#include "cohandle/plugin/plugin_host.h"
+#include "cohandle/stages/abstractor.h"
+#include "cohandle/stages/deformer.h"
+#include "cohandle/stages/segmenter.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  return x.empty() ? 0.0 : x[x.size() / 2];
+}
+
+struct Row {
+  int vertices = 0;
+  int tets = 0;
+  int outside = 0;
+  double precompute_s = 0.0;
+  double drag_ms = 0.0;
+  double first_ms = 0.0;
+  double cgal_ms = -1.0;  ///< < 0 when CGAL could not build or deform the mesh
+  std::string cgal_note;
+};
+
+// The segment whose volume has the largest bounding box (the body), and its surfaces of largest
+// and smallest centroid y (top and bottom): the handle and its anchor.
+struct HandlePair {
+  int segment = 0;
+  int handle = 0;
+  int anchor = 0;
+};
+
+std::vector<HandlePair> handle_pairs(const cohandle::Abstraction& a) {
+  std::vector<HandlePair> pairs;
+  int body = 0;
+  double best = -1.0;
+  for (std::size_t i = 0; i < a.segments.size(); ++i) {
+    const auto& V = a.segments[i].volume.V;
+    const double size = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+    if (size > best) {
+      best = size;
+      body = static_cast<int>(i);
+    }
+  }
+  const auto& s = a.segments[static_cast<std::size_t>(body)];
+  // One pair per axis: the surfaces with the largest and smallest centroid coordinate.
+  for (int axis : {1, 2, 0}) {
+    HandlePair p;
+    p.segment = body;
+    double hi = -1e9, lo = 1e9;
+    for (std::size_t k = 0; k < s.surfaces.size(); ++k) {
+      const double c = s.surfaces[k].centroid(axis);
+      if (c > hi) {
+        hi = c;
+        p.handle = static_cast<int>(k);
+      }
+      if (c < lo) {
+        lo = c;
+        p.anchor = static_cast<int>(k);
+      }
+    }
+    if (p.handle != p.anchor) pairs.push_back(p);
+  }
+  return pairs;
+}
+
+cohandle::DeformRequest request_for(const HandlePair& p, const Eigen::Vector3d& t) {
+  cohandle::SurfaceTarget handle;
+  handle.segment_index = p.segment;
+  handle.surface = p.handle;
+  handle.transform = Eigen::Translation3d(t);
+  cohandle::SurfaceTarget anchor;
+  anchor.segment_index = p.segment;
+  anchor.surface = p.anchor;
+  anchor.role = cohandle::HandleRole::Anchored;
+  return {{handle, anchor}};
+}
+
+using Kernel = CGAL::Simple_cartesian<double>;
+using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+
+// One SRE_ARAP iteration of CGAL on the whole model, with the original vertices of the handle's
+// support faces as control vertices (moved by `t`) and those of the anchor's as fixed; the ROI is
+// every vertex. The mesh is the polygon soup repaired and oriented by CGAL (a model with
+// non-manifold parts may lose some faces there); returns the median over `runs` iterations.
+double cgal_arap_iteration_ms(const cohandle::Shape& shape, const cohandle::Surface& handle,
+                              const cohandle::Surface& anchor, const Eigen::Vector3d& t, int runs,
+                              std::string& note) {
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  std::vector<Kernel::Point_3> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  for (Eigen::Index v = 0; v < shape.mesh.V.rows(); ++v) {
+    points.emplace_back(shape.mesh.V(v, 0), shape.mesh.V(v, 1), shape.mesh.V(v, 2));
+  }
+  for (Eigen::Index f = 0; f < shape.mesh.F.rows(); ++f) {
+    polygons.push_back({static_cast<std::size_t>(shape.mesh.F(f, 0)), static_cast<std::size_t>(shape.mesh.F(f, 1)),
+                        static_cast<std::size_t>(shape.mesh.F(f, 2))});
+  }
+  // Which input point is a control or fixed vertex, by position (repair may renumber points).
+  std::set<std::array<double, 3>> control_points, fixed_points;
+  for (int f : handle.support_faces)
+    for (int k = 0; k < 3; ++k) {
+      const auto p = shape.mesh.V.row(shape.mesh.F(f, k));
+      control_points.insert({p(0), p(1), p(2)});
+    }
+  for (int f : anchor.support_faces)
+    for (int k = 0; k < 3; ++k) {
+      const auto p = shape.mesh.V.row(shape.mesh.F(f, k));
+      fixed_points.insert({p(0), p(1), p(2)});
+    }
+  PMP::repair_polygon_soup(points, polygons);
+  PMP::orient_polygon_soup(points, polygons);
+  SurfaceMesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  note = std::to_string(mesh.number_of_vertices()) + " of " + std::to_string(shape.mesh.V.rows()) +
+         " vertices in CGAL's mesh";
+  using Deformation = CGAL::Surface_mesh_deformation<SurfaceMesh, CGAL::Default, CGAL::Default, CGAL::SRE_ARAP>;
+  Deformation deformation(mesh);
+  deformation.insert_roi_vertices(vertices(mesh).begin(), vertices(mesh).end());
+  std::vector<SurfaceMesh::Vertex_index> controls;
+  int fixed = 0;
+  for (auto v : vertices(mesh)) {
+    const auto& p = mesh.point(v);
+    const std::array<double, 3> key = {p.x(), p.y(), p.z()};
+    if (control_points.count(key)) {
+      deformation.insert_control_vertex(v);
+      controls.push_back(v);
+    } else if (fixed_points.count(key)) {
+      deformation.insert_control_vertex(v);
+      ++fixed;
+    }
+  }
+  if (controls.empty() || fixed == 0 || !deformation.preprocess()) {
+    note += "; preprocess failed or no control vertices";
+    return -1.0;
+  }
+  std::vector<double> times;
+  for (int r = 0; r < runs; ++r) {
+    const double s = static_cast<double>(r + 1) / runs;
+    for (auto v : controls) {
+      const auto& p0 = mesh.point(v);
+      deformation.set_target_position(v, Kernel::Point_3(p0.x() + s * t(0), p0.y() + s * t(1), p0.z() + s * t(2)));
+    }
+    const auto start = Clock::now();
+    deformation.deform(1, 0.0);
+    times.push_back(ms_since(start));
+  }
+  return median(times);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<double> densities = {5.0, 25.0, 100.0};
+  if (argc > 1) {
+    densities.clear();
+    for (int i = 1; i < argc; ++i) densities.push_back(std::atof(argv[i]));
+  }
+  cohandle::PluginHost::Options host_options;
+  host_options.search_path = cohandle::plugin_search_path({});
+  cohandle::PluginHost host(host_options);
+  auto segmenter = std::dynamic_pointer_cast<cohandle::Segmenter>(
+      host.create(cohandle::StageKind::Segment, "given-labels", {{"missing", "error"}, {"single_segment_name", "whole"}}));
+  auto abstractor = std::dynamic_pointer_cast<cohandle::Abstractor>(
+      host.create(cohandle::StageKind::Abstract, "primitive-fit", nlohmann::json::object()));
+  // A cache of one factorisation per segment, so that alternating handles always refactorises.
+  auto deformer = std::dynamic_pointer_cast<cohandle::Deformer>(
+      host.create(cohandle::StageKind::Deform, "fem", {{"factorization_cache", 1}}));
+
+  std::vector<Row> rows;
+  for (double density : densities) {
+    cohandle::GenerateOptions g;
+    g.family = "cars";
+    g.count = 1;
+    g.seed = 1;
+    g.density = density;
+    g.threads = 1;
+    const cohandle::Collection collection = cohandle::generate_collection(g);
+    cohandle::StageContext context;
+    context.threads = 1;
+    const cohandle::Segmentation segmentation = segmenter->segment(collection, context);
+    const cohandle::Shape& shape = collection.shapes.front();
+    const cohandle::ShapeSegmentation& seg = segmentation.shapes.front();
+    const cohandle::Abstraction abstraction = abstractor->abstract(shape, seg, segmentation.segment_names, context);
+
+    Row row;
+    row.vertices = static_cast<int>(shape.mesh.V.rows());
+    const auto start = Clock::now();
+    auto session = deformer->prepare(shape, seg, segmentation.segment_names, abstraction, context);
+    row.precompute_s = ms_since(start) / 1000.0;
+
+    const std::vector<HandlePair> pairs = handle_pairs(abstraction);
+    const int drags = 40;
+    std::vector<double> drag, first;
+    cohandle::DeformResult last;
+    session->deform(request_for(pairs.front(), {0, 0.001, 0}), context);  // factorise
+    for (int k = 1; k <= drags; ++k) {
+      const auto t0 = Clock::now();
+      last = session->deform(request_for(pairs.front(), {0, 0.02 * k / drags, 0}), context);
+      drag.push_back(ms_since(t0));
+    }
+    for (int k = 0; k < 12; ++k) {
+      const HandlePair& p = pairs[static_cast<std::size_t>(k + 1) % pairs.size()];
+      const auto t0 = Clock::now();
+      const cohandle::DeformResult r = session->deform(request_for(p, {0.01, 0.01, 0.01}), context);
+      first.push_back(ms_since(t0));
+      if (r.factorizations == 0 && pairs.size() > 1) std::fprintf(stderr, "warning: first edit reused a factorisation\n");
+    }
+    std::printf("last drag: %s\n", last.message.c_str());
+    row.drag_ms = median(drag);
+    row.first_ms = median(first);
+    row.tets = last.tets;
+    row.outside = last.outside_vertices;
+    const auto& body = abstraction.segments[static_cast<std::size_t>(pairs.front().segment)];
+    row.cgal_ms = cgal_arap_iteration_ms(shape, body.surfaces[static_cast<std::size_t>(pairs.front().handle)],
+                                         body.surfaces[static_cast<std::size_t>(pairs.front().anchor)],
+                                         Eigen::Vector3d(0, 0.02, 0), 5, row.cgal_note);
+    rows.push_back(row);
+  }
+
+  std::printf("%10s %8s %8s %14s %10s %14s %14s %9s  %s\n", "vertices", "tets", "outside", "precompute_s", "drag_ms",
+              "first_edit_ms", "cgal_arap_ms", "speedup", "cgal mesh");
+  for (const Row& r : rows) {
+    std::printf("%10d %8d %8d %14.3f %10.3f %14.3f %14.3f %9.1f  %s\n", r.vertices, r.tets, r.outside, r.precompute_s,
+                r.drag_ms, r.first_ms, r.cgal_ms, r.cgal_ms > 0 ? r.cgal_ms / r.drag_ms : 0.0, r.cgal_note.c_str());
+  }
+  for (const Row& r : rows) {
+    std::printf("deform.drag_ms_median.%d=%.4f\n", r.vertices, r.drag_ms);
+    std::printf("deform.first_edit_ms_median.%d=%.4f\n", r.vertices, r.first_ms);
+    std::printf("deform.precompute_seconds.%d=%.4f\n", r.vertices, r.precompute_s);
+    if (r.cgal_ms > 0) {
+      std::printf("deform.cgal_arap_iteration_ms.%d=%.4f\n", r.vertices, r.cgal_ms);
+      std::printf("deform.speedup_vs_cgal_arap.%d=%.2f\n", r.vertices, r.cgal_ms / r.drag_ms);
+    }
+  }
+  return 0;
+}
