@@ -206,6 +206,8 @@ TEST(Arap, bent_bar_keeps_edge_lengths_better_than_laplacian_editing) {
   const ArapSolver::Result r = solver.solve(b.targets);
   const double arap = mean_edge_strain(m, r.V);
   const double linear = mean_edge_strain(m, laplacian_editing(m, b.fixed, b.targets));
+  RecordProperty("arap_mean_edge_strain", std::to_string(arap));
+  RecordProperty("laplacian_mean_edge_strain", std::to_string(linear));
   EXPECT_LT(arap, 0.5 * linear) << "ARAP " << arap << " vs Laplacian " << linear;
   EXPECT_GT(r.iterations, 1);
   EXPECT_TRUE(r.V.allFinite());
