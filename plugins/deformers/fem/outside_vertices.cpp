@@ -48,6 +48,29 @@ OutsideVertices::OutsideVertices(const Mesh& mesh, const std::vector<char>& embe
   for (std::size_t i = 0; i < sub_to_full_.size(); ++i) {
     if (embedded[static_cast<std::size_t>(sub_to_full_[i])]) fixed.push_back(static_cast<int>(i));
   }
+  // Multi-source breadth-first search over the sub-mesh's edges from the fixed vertices.
+  rest_ = sub.V;
+  nearest_fixed_.assign(sub_to_full_.size(), -1);
+  std::vector<std::vector<int>> neighbours(sub_to_full_.size());
+  for (Eigen::Index f = 0; f < sub.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      neighbours[static_cast<std::size_t>(sub.F(f, k))].push_back(sub.F(f, (k + 1) % 3));
+      neighbours[static_cast<std::size_t>(sub.F(f, (k + 1) % 3))].push_back(sub.F(f, k));
+    }
+  }
+  std::vector<int> queue;
+  for (std::size_t k = 0; k < fixed.size(); ++k) {
+    nearest_fixed_[static_cast<std::size_t>(fixed[k])] = static_cast<int>(k);
+    queue.push_back(fixed[k]);
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int v = queue[head];
+    for (int u : neighbours[static_cast<std::size_t>(v)]) {
+      if (nearest_fixed_[static_cast<std::size_t>(u)] >= 0) continue;
+      nearest_fixed_[static_cast<std::size_t>(u)] = nearest_fixed_[static_cast<std::size_t>(v)];
+      queue.push_back(u);
+    }
+  }
   ArapOptions options;
   options.max_iterations = iterations;
   options.threads = threads;
@@ -56,16 +79,19 @@ OutsideVertices::OutsideVertices(const Mesh& mesh, const std::vector<char>& embe
 
 OutsideVertices::~OutsideVertices() = default;
 
-void OutsideVertices::follow(MatrixX3d& V) {
+void OutsideVertices::follow(MatrixX3d& V) const {
   if (!solver_) return;
   const std::vector<int>& fixed = solver_->fixed();
   MatrixX3d targets(static_cast<Eigen::Index>(fixed.size()), 3);
   for (std::size_t k = 0; k < fixed.size(); ++k) {
     targets.row(static_cast<Eigen::Index>(k)) = V.row(sub_to_full_[static_cast<std::size_t>(fixed[k])]);
   }
-  // Warm start from the previous edit's answer: while dragging, the iterations stop early.
-  const ArapSolver::Result r = solver_->solve(targets, last_.rows() > 0 ? &last_ : nullptr);
-  last_ = r.V;
+  MatrixX3d initial = rest_;
+  for (Eigen::Index i = 0; i < initial.rows(); ++i) {
+    const int k = nearest_fixed_[static_cast<std::size_t>(i)];
+    if (k >= 0) initial.row(i) += targets.row(k) - rest_.row(fixed[static_cast<std::size_t>(k)]);
+  }
+  const ArapSolver::Result r = solver_->solve(targets, &initial);
   for (std::size_t i = 0; i < sub_to_full_.size(); ++i) V.row(sub_to_full_[i]) = r.V.row(static_cast<Eigen::Index>(i));
 }
 

@@ -23,15 +23,17 @@ class OutsideVertices {
   int count() const { return outside_; }
 
   /// Moves the outside vertices of `V` (#V x 3, the embedded vertices already at their new
-  /// positions) by ARAP, starting from the previous call's answer (the rest shape the first
-  /// time); does nothing when there are none. Not thread-safe.
-  void follow(MatrixX3d& V);
+  /// positions) by ARAP; does nothing when there are none. The iterations start from the rest
+  /// shape with every outside vertex displaced like its nearest embedded vertex (by edge hops),
+  /// so a rigid translation is reproduced exactly and the answer depends on the edit only.
+  void follow(MatrixX3d& V) const;
 
  private:
   int outside_ = 0;
   std::vector<int> sub_to_full_;  ///< vertices of the ARAP sub-mesh, in full-mesh indices
   std::unique_ptr<ArapSolver> solver_;
-  MatrixX3d last_;  ///< the previous answer on the sub-mesh (warm start)
+  MatrixX3d rest_;             ///< the sub-mesh's rest positions
+  std::vector<int> nearest_fixed_;  ///< per sub-mesh vertex the row of its nearest fixed vertex, or -1
 };
 
 }  // namespace cohandle::fem
