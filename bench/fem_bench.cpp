@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <map>
 #include <set>
 #include <string>
@@ -34,6 +35,14 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// CPU time of the calling thread: on a loaded machine the wall clock also counts time the thread
+// waited for a core.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1000.0 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) / 1e6;
+}
+
 double median(std::vector<double> x) {
   std::sort(x.begin(), x.end());
   return x.empty() ? 0.0 : x[x.size() / 2];
@@ -46,6 +55,8 @@ struct Row {
   double precompute_s = 0.0;
   double drag_ms = 0.0;
   double first_ms = 0.0;
+  double drag_cpu_ms = 0.0;
+  double first_cpu_ms = 0.0;
   double cgal_ms = -1.0;  ///< < 0 when CGAL could not build or deform the mesh
   std::string cgal_note;
 };
@@ -219,24 +230,31 @@ int main(int argc, char** argv) {
 
     const std::vector<HandlePair> pairs = handle_pairs(abstraction);
     const int drags = 40;
-    std::vector<double> drag, first;
+    std::vector<double> drag, first, drag_cpu, first_cpu;
     cohandle::DeformResult last;
     session->deform(request_for(pairs.front(), {0, 0.001, 0}), context);  // factorise
     for (int k = 1; k <= drags; ++k) {
       const auto t0 = Clock::now();
+      const double c0 = thread_cpu_ms();
       last = session->deform(request_for(pairs.front(), {0, 0.02 * k / drags, 0}), context);
+      drag_cpu.push_back(thread_cpu_ms() - c0);
       drag.push_back(ms_since(t0));
     }
     for (int k = 0; k < 12; ++k) {
       const HandlePair& p = pairs[static_cast<std::size_t>(k + 1) % pairs.size()];
       const auto t0 = Clock::now();
+      const double c0 = thread_cpu_ms();
       const cohandle::DeformResult r = session->deform(request_for(p, {0.01, 0.01, 0.01}), context);
+      first_cpu.push_back(thread_cpu_ms() - c0);
       first.push_back(ms_since(t0));
       if (r.factorizations == 0 && pairs.size() > 1) std::fprintf(stderr, "warning: first edit reused a factorisation\n");
     }
-    std::printf("last drag: %s\n", last.message.c_str());
+    std::printf("last drag (%d vertices, %.3f ms inside deform): %s\n", row.vertices, 1000.0 * last.solve_seconds,
+                last.message.c_str());
     row.drag_ms = median(drag);
     row.first_ms = median(first);
+    row.drag_cpu_ms = median(drag_cpu);
+    row.first_cpu_ms = median(first_cpu);
     row.tets = last.tets;
     row.outside = last.outside_vertices;
     const auto& body = abstraction.segments[static_cast<std::size_t>(pairs.front().segment)];
@@ -246,16 +264,19 @@ int main(int argc, char** argv) {
     rows.push_back(row);
   }
 
-  std::printf("%10s %8s %8s %14s %10s %14s %14s %9s  %s\n", "vertices", "tets", "outside", "precompute_s", "drag_ms",
-              "first_edit_ms", "cgal_arap_ms", "speedup", "cgal mesh");
+  std::printf("%10s %8s %8s %14s %10s %10s %14s %14s %14s %9s  %s\n", "vertices", "tets", "outside", "precompute_s",
+              "drag_ms", "drag_cpu", "first_edit_ms", "first_cpu", "cgal_arap_ms", "speedup", "cgal mesh");
   for (const Row& r : rows) {
-    std::printf("%10d %8d %8d %14.3f %10.3f %14.3f %14.3f %9.1f  %s\n", r.vertices, r.tets, r.outside, r.precompute_s,
-                r.drag_ms, r.first_ms, r.cgal_ms, r.cgal_ms > 0 ? r.cgal_ms / r.drag_ms : 0.0, r.cgal_note.c_str());
+    std::printf("%10d %8d %8d %14.3f %10.3f %10.3f %14.3f %14.3f %14.3f %9.1f  %s\n", r.vertices, r.tets, r.outside,
+                r.precompute_s, r.drag_ms, r.drag_cpu_ms, r.first_ms, r.first_cpu_ms, r.cgal_ms,
+                r.cgal_ms > 0 ? r.cgal_ms / r.drag_ms : 0.0, r.cgal_note.c_str());
   }
   for (const Row& r : rows) {
     std::printf("deform.drag_ms_median.%d=%.4f\n", r.vertices, r.drag_ms);
     std::printf("deform.first_edit_ms_median.%d=%.4f\n", r.vertices, r.first_ms);
     std::printf("deform.precompute_seconds.%d=%.4f\n", r.vertices, r.precompute_s);
+    std::printf("deform.drag_cpu_ms_median.%d=%.4f\n", r.vertices, r.drag_cpu_ms);
+    std::printf("deform.first_edit_cpu_ms_median.%d=%.4f\n", r.vertices, r.first_cpu_ms);
     if (r.cgal_ms > 0) {
       std::printf("deform.cgal_arap_iteration_ms.%d=%.4f\n", r.vertices, r.cgal_ms);
       std::printf("deform.speedup_vs_cgal_arap.%d=%.2f\n", r.vertices, r.cgal_ms / r.drag_ms);
