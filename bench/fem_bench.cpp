@@ -58,6 +58,7 @@ struct Row {
   double drag_cpu_ms = 0.0;
   double first_cpu_ms = 0.0;
   double cgal_ms = -1.0;  ///< < 0 when CGAL could not build or deform the mesh
+  double cgal_cpu_ms = -1.0;
   std::string cgal_note;
 };
 
@@ -124,7 +125,7 @@ using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 // non-manifold parts may lose some faces there); returns the median over `runs` iterations.
 double cgal_arap_iteration_ms(const cohandle::Shape& shape, const cohandle::Surface& handle,
                               const cohandle::Surface& anchor, const Eigen::Vector3d& t, int runs,
-                              std::string& note) {
+                              std::string& note, double& cpu_ms) {
   namespace PMP = CGAL::Polygon_mesh_processing;
   std::vector<Kernel::Point_3> points;
   std::vector<std::vector<std::size_t>> polygons;
@@ -173,7 +174,7 @@ double cgal_arap_iteration_ms(const cohandle::Shape& shape, const cohandle::Surf
     note += "; preprocess failed or no control vertices";
     return -1.0;
   }
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   for (int r = 0; r < runs; ++r) {
     const double s = static_cast<double>(r + 1) / runs;
     for (auto v : controls) {
@@ -181,9 +182,12 @@ double cgal_arap_iteration_ms(const cohandle::Shape& shape, const cohandle::Surf
       deformation.set_target_position(v, Kernel::Point_3(p0.x() + s * t(0), p0.y() + s * t(1), p0.z() + s * t(2)));
     }
     const auto start = Clock::now();
+    const double c0 = thread_cpu_ms();
     deformation.deform(1, 0.0);
+    cpu.push_back(thread_cpu_ms() - c0);
     times.push_back(ms_since(start));
   }
+  cpu_ms = median(cpu);
   return median(times);
 }
 
@@ -260,7 +264,7 @@ int main(int argc, char** argv) {
     const auto& body = abstraction.segments[static_cast<std::size_t>(pairs.front().segment)];
     row.cgal_ms = cgal_arap_iteration_ms(shape, body.surfaces[static_cast<std::size_t>(pairs.front().handle)],
                                          body.surfaces[static_cast<std::size_t>(pairs.front().anchor)],
-                                         Eigen::Vector3d(0, 0.02, 0), 5, row.cgal_note);
+                                         Eigen::Vector3d(0, 0.02, 0), 5, row.cgal_note, row.cgal_cpu_ms);
     rows.push_back(row);
   }
 
@@ -280,6 +284,8 @@ int main(int argc, char** argv) {
     if (r.cgal_ms > 0) {
       std::printf("deform.cgal_arap_iteration_ms.%d=%.4f\n", r.vertices, r.cgal_ms);
       std::printf("deform.speedup_vs_cgal_arap.%d=%.2f\n", r.vertices, r.cgal_ms / r.drag_ms);
+      std::printf("deform.cgal_arap_iteration_cpu_ms.%d=%.4f\n", r.vertices, r.cgal_cpu_ms);
+      std::printf("deform.speedup_vs_cgal_arap_cpu.%d=%.2f\n", r.vertices, r.cgal_cpu_ms / r.drag_cpu_ms);
     }
   }
   return 0;

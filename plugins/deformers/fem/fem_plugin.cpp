@@ -44,7 +44,7 @@ struct FemOptions {
   double min_vulnerability = 0.1;           ///< floor of E so that K_ff stays positive definite; (0, 1]
   double embed_tolerance = 0.01;            ///< vertices this close outside a volume use the nearest tet
   int factorization_cache = 4;              ///< factorisations kept per segment (least recently used goes)
-  int arap_iterations = 10;                 ///< ARAP iterations for the vertices outside every volume
+  int arap_iterations = 3;                  ///< ARAP iterations for the vertices outside every volume
 };
 
 /// One factorisation of K_ff for one set of constrained tet vertices.
