@@ -283,6 +283,27 @@ TEST(Fem, invalid_volume_is_an_input_error_naming_shape_and_segment) {
   }
 }
 
+TEST(Fem, self_intersecting_volume_is_an_input_error) {
+  Fixture fx = box_fixture();
+  // Two interpenetrating boxes in one volume: closed and oriented, but TetGen refuses it.
+  OrientedBox other;
+  other.center = Eigen::Vector3d(0.1, 0.05, 0.02);
+  other.half_extents = Eigen::Vector3d(0.3, 0.2, 0.1);
+  other.axes = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  SegmentAbstraction& s = fx.abstraction.segments[0];
+  const int f0 = static_cast<int>(s.volume.F.rows());
+  append(s.volume, box_mesh(other).mesh);
+  for (int f = f0; f < s.volume.F.rows(); ++f) s.surfaces[0].faces.push_back(f);
+  try {
+    prepare(fx);
+    FAIL() << "prepare accepted a self-intersecting volume";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'body'"), std::string::npos) << what;
+    EXPECT_NE(what.find("intersects itself"), std::string::npos) << what;
+  }
+}
+
 TEST(Fem, segments_without_targets_stay_in_place) {
   Fixture fx = box_fixture();
   // A second box, the roof, above the body.

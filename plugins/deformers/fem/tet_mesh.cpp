@@ -5,6 +5,10 @@
 #include <cstdio>
 #include <limits>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
 #include <Eigen/Geometry>
 #include <tetgen.h>
 
@@ -48,6 +52,23 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 
 namespace {
 
+// Whether two triangles of the closed volume intersect other than along shared edges and
+// vertices (CGAL's exact predicates). TetGen crashes on such input instead of reporting it.
+bool self_intersects(const Mesh& volume) {
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::vector<Kernel::Point_3> points;
+  points.reserve(static_cast<std::size_t>(volume.V.rows()));
+  for (Eigen::Index v = 0; v < volume.V.rows(); ++v) points.emplace_back(volume.V(v, 0), volume.V(v, 1), volume.V(v, 2));
+  std::vector<std::array<std::size_t, 3>> triangles;
+  for (Eigen::Index f = 0; f < volume.F.rows(); ++f) {
+    triangles.push_back({static_cast<std::size_t>(volume.F(f, 0)), static_cast<std::size_t>(volume.F(f, 1)),
+                         static_cast<std::size_t>(volume.F(f, 2))});
+  }
+  CGAL::Surface_mesh<Kernel::Point_3> mesh;
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, mesh);
+  return CGAL::Polygon_mesh_processing::does_self_intersect(mesh);
+}
+
 std::string number(double x) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.9g", x);
@@ -64,6 +85,10 @@ TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options,
                      "; fix the abstraction (a closed, outward-oriented triangle volume is needed)");
   }
   if (!volume.V.allFinite()) throw InputError(where + ": the abstraction volume has non-finite vertices");
+  if (self_intersects(volume)) {
+    throw InputError(where + ": the abstraction volume intersects itself, which TetGen cannot mesh; fix the "
+                     "abstraction or re-wrap the segment");
+  }
 
   // Heap objects: leaked if TetGen throws (see the header).
   auto* in = new tetgenio;

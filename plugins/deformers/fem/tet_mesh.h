@@ -35,8 +35,8 @@ struct TetMesh {
 
 /// Tetrahedralises `volume` (closed, outward oriented; check_closed_volume passes) with TetGen's
 /// switches "pzQ" + q<ratio> + a<volume> (+ Y). `where` names the shape and segment for
-/// messages. Throws InputError naming `where` when the volume is not a valid closed volume or
-/// TetGen refuses it (self-intersecting facets, for example). TetGen 1.5 may free memory twice on
+/// messages. Throws InputError naming `where` when the volume is not a valid closed volume, when
+/// two of its triangles intersect (CGAL's test; TetGen would crash on it) or when TetGen refuses it. TetGen 1.5 may free memory twice on
 /// its error path, so its input and output objects are deliberately leaked when it fails.
 TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options, const std::string& where);
 
