@@ -21,6 +21,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_deformation.h>
 
+#include "cohandle/core/parallel.h"
 #include "cohandle/generate/generator.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/abstractor.h"
@@ -268,6 +269,31 @@ int main(int argc, char** argv) {
     rows.push_back(row);
   }
 
+  // Precomputation of a 20-model collection (density 5, about 10k vertices a model), the models in
+  // parallel on all cores, one thread each.
+  double collection_s = 0.0;
+  {
+    cohandle::GenerateOptions g;
+    g.family = "cars";
+    g.count = 20;
+    g.seed = 1;
+    g.density = 5.0;
+    g.threads = 0;
+    const cohandle::Collection collection = cohandle::generate_collection(g);
+    cohandle::StageContext one;
+    one.threads = 1;
+    const cohandle::Segmentation segmentation = segmenter->segment(collection, one);
+    std::vector<cohandle::Abstraction> abstractions(collection.shapes.size());
+    cohandle::parallel_for(collection.shapes.size(), 0, [&](std::size_t i) {
+      abstractions[i] = abstractor->abstract(collection.shapes[i], segmentation.shapes[i], segmentation.segment_names, one);
+    });
+    const auto start = Clock::now();
+    cohandle::parallel_for(collection.shapes.size(), 0, [&](std::size_t i) {
+      deformer->prepare(collection.shapes[i], segmentation.shapes[i], segmentation.segment_names, abstractions[i], one);
+    });
+    collection_s = ms_since(start) / 1000.0;
+  }
+
   std::printf("%10s %8s %8s %14s %10s %10s %14s %14s %14s %9s  %s\n", "vertices", "tets", "outside", "precompute_s",
               "drag_ms", "drag_cpu", "first_edit_ms", "first_cpu", "cgal_arap_ms", "speedup", "cgal mesh");
   for (const Row& r : rows) {
@@ -275,6 +301,8 @@ int main(int argc, char** argv) {
                 r.precompute_s, r.drag_ms, r.drag_cpu_ms, r.first_ms, r.first_cpu_ms, r.cgal_ms,
                 r.cgal_ms > 0 ? r.cgal_ms / r.drag_ms : 0.0, r.cgal_note.c_str());
   }
+  std::printf("20 cars at density 5, prepared on %d threads: %.3f s\n", cohandle::resolve_threads(0), collection_s);
+  std::printf("deform.precompute_seconds.20models=%.4f\n", collection_s);
   for (const Row& r : rows) {
     std::printf("deform.drag_ms_median.%d=%.4f\n", r.vertices, r.drag_ms);
     std::printf("deform.first_edit_ms_median.%d=%.4f\n", r.vertices, r.first_ms);

@@ -381,6 +381,8 @@ TEST(Fem, vulnerability_material_distorts_salient_regions_less_than_homogeneous)
   homogeneous["material"] = "homogeneous";
   const DeformResult with_vulnerability = run(*prepare(fx, fine), stretch);
   const DeformResult with_homogeneous = run(*prepare(fx, homogeneous), stretch);
+  RecordProperty("salient_distortion_vulnerability", std::to_string(with_vulnerability.salient_distortion));
+  RecordProperty("salient_distortion_homogeneous", std::to_string(with_homogeneous.salient_distortion));
   EXPECT_GT(with_homogeneous.salient_distortion, 0.0);
   EXPECT_LT(with_vulnerability.salient_distortion, 0.8 * with_homogeneous.salient_distortion)
       << "vulnerability " << with_vulnerability.salient_distortion << ", homogeneous "
