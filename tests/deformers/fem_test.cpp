@@ -151,32 +151,35 @@ DeformResult run(DeformSession& session, const DeformRequest& request) {
 
 TEST(Fem, translated_face_moves_exactly_and_the_anchored_face_stays) {
   const Fixture fx = box_fixture();
-  auto session = prepare(fx);
-  const Eigen::Vector3d t(0.0, 0.05, 0.02);
-  const DeformResult r = run(*session, {{translate(kPlusY, t), anchor(kMinusY)}});
-  ASSERT_EQ(r.V.rows(), fx.shape.mesh.V.rows());
-  EXPECT_GT(r.tets, 0);
-  EXPECT_EQ(r.inverted_tets, 0);
-  EXPECT_LT(r.handle_residual, 1e-12);
-  EXPECT_EQ(r.outside_vertices, 0);
-  int on_plus = 0, on_minus = 0, moved_inside = 0;
-  for (Eigen::Index v = 0; v < r.V.rows(); ++v) {
-    const Eigen::RowVector3d p = fx.shape.mesh.V.row(v);
-    const Eigen::RowVector3d d = r.V.row(v) - p;
-    if (std::abs(p(1) - 0.2) < 1e-12) {
-      ++on_plus;
-      EXPECT_NEAR((d - t.transpose()).norm(), 0.0, 1e-9) << "vertex " << v;
-    } else if (std::abs(p(1) + 0.2) < 1e-12) {
-      ++on_minus;
-      EXPECT_NEAR(d.norm(), 0.0, 1e-9) << "vertex " << v;
-    } else if (d.norm() > 1e-3) {
-      ++moved_inside;
+  for (const bool keep_boundary : {false, true}) {
+    SCOPED_TRACE(keep_boundary ? "keep_boundary" : "Steiner points on the boundary");
+    auto session = prepare(fx, {{"keep_boundary", keep_boundary}});
+    const Eigen::Vector3d t(0.0, 0.05, 0.02);
+    const DeformResult r = run(*session, {{translate(kPlusY, t), anchor(kMinusY)}});
+    ASSERT_EQ(r.V.rows(), fx.shape.mesh.V.rows());
+    EXPECT_GT(r.tets, 0);
+    EXPECT_EQ(r.inverted_tets, 0);
+    EXPECT_LT(r.handle_residual, 1e-12);
+    EXPECT_EQ(r.outside_vertices, 0);
+    int on_plus = 0, on_minus = 0, moved_inside = 0;
+    for (Eigen::Index v = 0; v < r.V.rows(); ++v) {
+      const Eigen::RowVector3d p = fx.shape.mesh.V.row(v);
+      const Eigen::RowVector3d d = r.V.row(v) - p;
+      if (std::abs(p(1) - 0.2) < 1e-12) {
+        ++on_plus;
+        EXPECT_NEAR((d - t.transpose()).norm(), 0.0, 1e-9) << "vertex " << v;
+      } else if (std::abs(p(1) + 0.2) < 1e-12) {
+        ++on_minus;
+        EXPECT_NEAR(d.norm(), 0.0, 1e-9) << "vertex " << v;
+      } else if (d.norm() > 1e-3) {
+        ++moved_inside;
+      }
     }
+    EXPECT_GT(on_plus, 0);
+    EXPECT_GT(on_minus, 0);
+    EXPECT_GT(moved_inside, 0);  // the free sides follow
+    EXPECT_GT(r.volume_change, 0.0);
   }
-  EXPECT_GT(on_plus, 0);
-  EXPECT_GT(on_minus, 0);
-  EXPECT_GT(moved_inside, 0);  // the free sides follow
-  EXPECT_GT(r.volume_change, 0.0);
 }
 
 TEST(Fem, rigid_translation_of_every_constraint_translates_the_whole_segment) {
