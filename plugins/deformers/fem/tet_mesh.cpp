@@ -164,16 +164,7 @@ TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options,
   if (!have_markers) {
     throw InputError(where + ": TetGen returned no boundary faces for the abstraction volume");
   }
-  mesh.boundary_weights.assign(static_cast<std::size_t>(n), Eigen::Vector3d::Zero());
-  for (int v = 0; v < n; ++v) {
-    std::vector<int>& faces = mesh.boundary_faces[static_cast<std::size_t>(v)];
-    if (faces.empty()) continue;
-    std::sort(faces.begin(), faces.end());
-    const Eigen::Vector3i f = volume.F.row(faces.front()).transpose();
-    mesh.boundary_weights[static_cast<std::size_t>(v)] =
-        triangle_barycentric(mesh.V.row(v).transpose(), volume.V.row(f(0)).transpose(),
-                             volume.V.row(f(1)).transpose(), volume.V.row(f(2)).transpose());
-  }
+  for (std::vector<int>& faces : mesh.boundary_faces) std::sort(faces.begin(), faces.end());
   return mesh;
 }
 

@@ -29,8 +29,6 @@ struct TetMesh {
   /// Per vertex, the faces of the volume it lies on (empty for interior vertices); a vertex on an
   /// edge or corner of the volume lies on several.
   std::vector<std::vector<int>> boundary_faces;
-  /// Per vertex on the boundary, its barycentric coordinates in boundary_faces[v].front().
-  std::vector<Eigen::Vector3d> boundary_weights;
 };
 
 /// Tetrahedralises `volume` (closed, outward oriented; check_closed_volume passes) with TetGen's
