@@ -12,8 +12,8 @@ namespace cohandle::fem {
 class OutsideVertices {
  public:
   /// `embedded[v]` says whether vertex v of `mesh` is embedded in a tetrahedron. The ARAP problem
-  /// is the faces of `mesh` that touch a vertex outside, with their embedded vertices
-  /// fixed; it is factorised here, once. A connected piece of it with no embedded vertex (a part
+  /// is the faces of `mesh` that touch a vertex outside, with their embedded vertices fixed, split
+  /// into connected pieces, each factorised here, once. A piece with no embedded vertex (a part
   /// wholly outside every volume) keeps its rest pose. Throws what ArapSolver throws for a
   /// malformed mesh.
   OutsideVertices(const Mesh& mesh, const std::vector<char>& embedded, int iterations, int threads);
@@ -23,17 +23,16 @@ class OutsideVertices {
   int count() const { return outside_; }
 
   /// Moves the outside vertices of `V` (#V x 3, the embedded vertices already at their new
-  /// positions) by ARAP; does nothing when there are none. The iterations start from the rest
-  /// shape with every outside vertex displaced like its nearest embedded vertex (by edge hops),
-  /// so a rigid translation is reproduced exactly and the answer depends on the edit only.
+  /// positions) by ARAP, piece by piece; a piece whose embedded vertices did not move stays at
+  /// rest. The iterations start from the rest shape with every outside vertex displaced like its
+  /// nearest embedded vertex (by edge hops), so a rigid translation is reproduced exactly and the
+  /// answer depends on the edit only.
   void follow(MatrixX3d& V) const;
 
  private:
+  struct Piece;  ///< one connected piece of the ARAP problem with its solver
   int outside_ = 0;
-  std::vector<int> sub_to_full_;  ///< vertices of the ARAP sub-mesh, in full-mesh indices
-  std::unique_ptr<ArapSolver> solver_;
-  MatrixX3d rest_;             ///< the sub-mesh's rest positions
-  std::vector<int> nearest_fixed_;  ///< per sub-mesh vertex the row of its nearest fixed vertex, or -1
+  std::vector<std::unique_ptr<Piece>> pieces_;
 };
 
 }  // namespace cohandle::fem
