@@ -295,7 +295,7 @@ double median(std::vector<double> v) {
   return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-// propagate: every task against the learned model, one edit plan each (docs/propagation-core.md).
+// propagate: every task against the learned model, one edit plan each (docs/propagation.md).
 void run_tasks(RunState& state, const HandleModel& model) {
   const Pipeline& p = state.pipeline;
   const StageSpec* spec = p.stage(StageKind::Propagate);

@@ -1,6 +1,6 @@
 #pragma once
 // Edit: what a user asks; EditPlan: what propagation decided, per handle, and why
-// (YK14 §4.4, docs/propagation-core.md).
+// (YK14 §4.4).
 #include <map>
 #include <string>
 #include <vector>

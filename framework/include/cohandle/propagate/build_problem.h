@@ -31,7 +31,7 @@ COHANDLE_EXPORT PropagationProblem build_edit_problem(const HandleModel& model, 
 /// the subset, λ-weighted proximity terms standing for D_j: per translation and scale DOF and
 /// per other model m that has the handle, (λ / M) |x − v_m|, M the number of such models — the
 /// mean L1 distance of the handle's placement and extent to its instances on the other models
-/// (docs/propagation-core.md). No terms when λ = 0. `shape` is the model's collection index.
+/// (docs/propagation.md). No terms when λ = 0. `shape` is the model's collection index.
 COHANDLE_EXPORT PropagationProblem build_alter_problem(const HandleModel& model, const HandleConfiguration& configuration,
                                                        int shape, const std::vector<int>& subset,
                                                        const std::vector<ResolvedDofValue>& user_values,

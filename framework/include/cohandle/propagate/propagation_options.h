@@ -1,6 +1,6 @@
 #pragma once
 // PropagationOptions: the core options of edits and constraint propagation (the pipeline's
-// `stages.propagation` block; docs/propagation-core.md).
+// `stages.propagation` block; docs/propagation.md).
 #include <string>
 
 #include <nlohmann/json.hpp>
