@@ -182,7 +182,7 @@ void check_request(const HandleIndex& index, const DeformRequest& request) {
 }
 
 Eigen::Vector3d target_position(const HandleIndex& index, const SurfaceTarget& target, const Eigen::Vector3d& p) {
-  if (target.role == HandleRole::Anchored) return p;
+  if (!moves(target)) return p;
   if (target.vertex_targets.empty()) return target.transform * p;
   const SegmentAbstraction& seg = index.abstraction.segments[static_cast<std::size_t>(target.segment_index)];
   const Surface& surface = seg.surfaces[static_cast<std::size_t>(target.surface)];

@@ -59,6 +59,12 @@ struct VertexConstraint {
 /// naming one vertex the last in the request wins (DeformRequest's rule).
 std::vector<VertexConstraint> constrain_vertices(const HandleIndex& index, const DeformRequest& request);
 
+/// Whether a target moves its surface: UserEdited and SystemSet do; Anchored (and Untouched, which
+/// a propagation should not send) hold it where it is.
+inline bool moves(const SurfaceTarget& target) {
+  return target.role == HandleRole::UserEdited || target.role == HandleRole::SystemSet;
+}
+
 /// The position `p` takes under a target's own rule (transform, or the displacement of the
 /// nearest targeted volume vertex when the target has vertex_targets). Anchored targets: p.
 Eigen::Vector3d target_position(const HandleIndex& index, const SurfaceTarget& target, const Eigen::Vector3d& p);

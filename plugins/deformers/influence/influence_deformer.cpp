@@ -46,7 +46,7 @@ struct WheelEdit {
 
 std::optional<WheelEdit> wheel_edit(const cohandle::Surface& surface, const cohandle::SurfaceTarget& target) {
   if (surface.family != cohandle::SurfaceFamily::Cylinder || surface.parameters.size() < 8) return std::nullopt;
-  if (target.role == cohandle::HandleRole::Anchored || !target.vertex_targets.empty()) return std::nullopt;
+  if (!cohandle::deform::moves(target) || !target.vertex_targets.empty()) return std::nullopt;
   const std::vector<double>& q = surface.parameters;
   WheelEdit w;
   w.center = Eigen::Vector3d(q[0], q[1], q[2]);
@@ -113,7 +113,7 @@ struct ComponentField {
   static double factor(double d, double band_factor, const InfluenceOptions& o) {
     if (d < o.near) return 1.0;
     if (d <= o.far) return band_factor;
-    return 1.0 / d;
+    return std::min(1.0, 1.0 / d);  // a handle never moves a vertex farther than itself (far < 1)
   }
 
   Eigen::Vector3d position(const HandleIndex& index, const cohandle::DeformRequest& request,
@@ -122,7 +122,7 @@ struct ComponentField {
     const Handle& h = handles[static_cast<std::size_t>(region(p))];
     if (h.target < 0) return p;
     const cohandle::SurfaceTarget& target = request.targets[static_cast<std::size_t>(h.target)];
-    if (target.role == cohandle::HandleRole::Anchored) return p;
+    if (!cohandle::deform::moves(target)) return p;
     const double k = factor((p - h.center).norm() / h.depth, h.band_factor, o);
     return p + k * (cohandle::deform::target_position(index, target, p) - p);  // p_new = p + temp · k
   }
@@ -168,7 +168,7 @@ class InfluenceSession : public cohandle::DeformSession {
     int wheels = 0;
     for (std::size_t s = 0; s < ns; ++s) {
       bool moving = false;
-      for (int t : targets_of[s]) moving |= request.targets[static_cast<std::size_t>(t)].role != cohandle::HandleRole::Anchored;
+      for (int t : targets_of[s]) moving |= cohandle::deform::moves(request.targets[static_cast<std::size_t>(t)]);
       if (!moving || index_.segment_vertices[s].empty()) continue;
       field[s] = build_field(request, s, targets_of[s]);
       if (field[s]->wheel) ++wheels;
