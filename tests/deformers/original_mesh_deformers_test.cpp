@@ -5,17 +5,21 @@
 
 #include <cmath>
 #include <limits>
+#include <algorithm>
 #include <map>
 #include <memory>
+#include <set>
 #include <utility>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "cohandle/error.h"
+#include "cohandle/generate/generator.h"
 #include "cohandle/geometry/primitive_mesh.h"
 #include "cohandle/params/resolve_params.h"
 #include "cohandle/plugin/plugin_host.h"
+#include "cohandle/stages/abstractor.h"
 #include "cohandle/stages/deformer.h"
 
 using namespace cohandle;
@@ -372,24 +376,25 @@ TEST(InfluenceDeformer, without_an_anchor_the_mirrored_handle_holds_the_far_side
 }
 
 TEST(InfluenceDeformer, overlap_region_of_an_untouched_component_follows_the_moving_one) {
-  Prepared p = prepare("influence");
   DeformRequest r;
   r.targets.push_back(target(0, 2, HandleRole::UserEdited, translation(0.0, 0.05, 0.0)));  // body top up
   r.targets.push_back(target(0, 3, HandleRole::Anchored, Eigen::Affine3d::Identity()));    // body bottom stays
-  const DeformResult out = run(p, r);
-  const std::vector<int> roof_bottom = on_plane(p.fx, 2, 1, 0.08);  // inside the body's box
-  const std::vector<int> roof_top = on_plane(p.fx, 2, 1, 0.22);     // outside it
-  ASSERT_FALSE(roof_bottom.empty());
-  ASSERT_FALSE(roof_top.empty());
-  for (int v : roof_bottom) {
-    const double dy = out.V(v, 1) - p.fx.shape.mesh.V(v, 1);
-    EXPECT_GT(dy, 0.0) << "vertex " << v;
-    EXPECT_LE(dy, 0.05 + 1e-12);
+  for (const char* overlap : {"volume", "box"}) {
+    Prepared p = prepare("influence", {{"overlap", overlap}});
+    const DeformResult out = run(p, r);
+    const std::vector<int> roof_bottom = on_plane(p.fx, 2, 1, 0.08);  // inside the body
+    const std::vector<int> roof_top = on_plane(p.fx, 2, 1, 0.22);     // outside it
+    ASSERT_FALSE(roof_bottom.empty());
+    ASSERT_FALSE(roof_top.empty());
+    for (int v : roof_bottom) {
+      const double dy = out.V(v, 1) - p.fx.shape.mesh.V(v, 1);
+      EXPECT_GT(dy, 0.0) << overlap << " vertex " << v;
+      EXPECT_LE(dy, 0.05 + 1e-12);
+    }
+    for (int v : roof_top) EXPECT_EQ(out.V.row(v), p.fx.shape.mesh.V.row(v)) << overlap;
+    EXPECT_EQ(max_row_change(p.fx, out.V, 1), 0.0) << overlap;  // the wheel is outside the body
+    EXPECT_NE(out.message.find("by external constraints"), std::string::npos);
   }
-  for (int v : roof_top) EXPECT_EQ(out.V.row(v), p.fx.shape.mesh.V.row(v));
-  EXPECT_EQ(max_row_change(p.fx, out.V, 1), 0.0);  // the wheel is outside the body's box
-  EXPECT_NE(out.message.find("by external constraints"), std::string::npos);
-
   Prepared off = prepare("influence", {{"external_constraints", false}});
   EXPECT_EQ(max_row_change(off.fx, run(off, r).V, 2), 0.0);
 }
@@ -453,4 +458,95 @@ TEST(InfluenceDeformer, bad_targets_are_input_errors) {
 
 TEST(InfluenceDeformer, bad_parameters_are_refused) {
   EXPECT_ANY_THROW(make_deformer("influence", {{"near", 0.5}, {"far", 0.4}}));
+  EXPECT_ANY_THROW(make_deformer("influence", {{"overlap", "sphere"}}));
+}
+
+namespace {
+
+// A generated car (multi-part: body, wheels, ... as separate components) segmented by its part
+// labels and abstracted by the primitive-fit plugin: the deformers on real pipeline products.
+struct GeneratedCar {
+  Shape shape;
+  ShapeSegmentation segmentation;
+  std::vector<std::string> names;
+  Abstraction abstraction;
+};
+
+GeneratedCar generated_car() {
+  GeneratedCar car;
+  GenerateOptions options;
+  options.family = "cars";
+  options.count = 1;
+  options.seed = 4;
+  options.threads = 1;
+  car.shape = generate_collection(options).shapes.at(0);
+  std::set<std::string> names(car.shape.mesh.labels.begin(), car.shape.mesh.labels.end());
+  car.names.assign(names.begin(), names.end());
+  car.segmentation.shape_id = car.shape.id;
+  for (const std::string& label : car.shape.mesh.labels) {
+    car.segmentation.face_segment.push_back(
+        static_cast<int>(std::lower_bound(car.names.begin(), car.names.end(), label) - car.names.begin()));
+  }
+  PluginHost::Options o;
+  o.search_path = {std::string(COHANDLE_BUILD_PLUGIN_DIR) + "/libcohandle-primitive-fit.so"};
+  o.scan_in_child = false;
+  PluginHost abstractor_host(o);
+  auto abstractor = std::dynamic_pointer_cast<Abstractor>(
+      abstractor_host.create(StageKind::Abstract, "primitive-fit", nlohmann::json::object()));
+  car.abstraction = abstractor->abstract(car.shape, car.segmentation, car.names, StageContext{});
+  return car;
+}
+
+// The plane surface with the most support faces: a big flat panel of the car.
+std::pair<int, int> biggest_plane(const Abstraction& a) {
+  std::pair<int, int> best{-1, -1};
+  std::size_t most = 0;
+  for (std::size_t s = 0; s < a.segments.size(); ++s) {
+    for (std::size_t j = 0; j < a.segments[s].surfaces.size(); ++j) {
+      const Surface& surface = a.segments[s].surfaces[j];
+      if (surface.family == SurfaceFamily::Plane && surface.support_faces.size() > most) {
+        most = surface.support_faces.size();
+        best = {static_cast<int>(s), static_cast<int>(j)};
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST(ArapDeformer, generated_car_moves_one_panel_and_keeps_the_other_segments) {
+  const GeneratedCar car = generated_car();
+  const auto [segment, surface] = biggest_plane(car.abstraction);
+  ASSERT_GE(segment, 0);
+  const Surface& panel = car.abstraction.segments[static_cast<std::size_t>(segment)].surfaces[static_cast<std::size_t>(surface)];
+  const Eigen::Vector3d shift = 0.02 * panel.normal.normalized();
+  for (const std::string& name : {std::string("arap"), std::string("influence")}) {
+    auto deformer = make_deformer(name, {{"match_distance", 0.02}});
+    auto session = deformer->prepare(car.shape, car.segmentation, car.names, car.abstraction, StageContext{});
+    DeformRequest request;
+    request.targets.push_back(target(segment, surface, HandleRole::UserEdited,
+                                     Eigen::Affine3d(Eigen::Translation3d(shift))));
+    const DeformResult r = session->deform(request, StageContext{});
+    RecordProperty(name + "_message", r.message);
+    ASSERT_EQ(r.V.rows(), car.shape.mesh.V.rows()) << name;
+    EXPECT_TRUE(r.V.allFinite()) << name;
+    EXPECT_LT(r.handle_residual, 1e-9) << name << ": " << r.message;
+    // Some vertices moved by the full shift; none of another segment moved unless shared.
+    const int seg_id = car.abstraction.segments[static_cast<std::size_t>(segment)].segment;
+    std::vector<char> in_segment(static_cast<std::size_t>(r.V.rows()), 0);
+    for (Eigen::Index f = 0; f < car.shape.mesh.F.rows(); ++f) {
+      if (car.segmentation.face_segment[static_cast<std::size_t>(f)] != seg_id) continue;
+      for (int c = 0; c < 3; ++c) in_segment[static_cast<std::size_t>(car.shape.mesh.F(f, c))] = 1;
+    }
+    int full = 0;
+    for (Eigen::Index v = 0; v < r.V.rows(); ++v) {
+      const Eigen::Vector3d d = (r.V.row(v) - car.shape.mesh.V.row(v)).transpose();
+      if ((d - shift).norm() < 1e-9) ++full;
+      if (name == "arap" && !in_segment[static_cast<std::size_t>(v)]) {
+        EXPECT_EQ(d.norm(), 0.0) << name << " vertex " << v;
+      }
+    }
+    EXPECT_GT(full, 3) << name << ": " << r.message;
+  }
 }

@@ -21,6 +21,8 @@ double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a
   return (p - (a + t * ab)).norm();
 }
 
+}  // namespace
+
 double distance_to_faces(const Mesh& volume, const std::vector<int>& faces, const Eigen::Vector3d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (int f : faces) {
@@ -30,6 +32,8 @@ double distance_to_faces(const Mesh& volume, const std::vector<int>& faces, cons
   }
   return best;
 }
+
+namespace {
 
 std::string where(const HandleIndex& index, std::size_t segment) {
   return "shape '" + index.shape_id + "', abstraction segment " + std::to_string(segment);

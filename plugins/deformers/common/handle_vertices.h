@@ -69,6 +69,9 @@ inline bool moves(const SurfaceTarget& target) {
 /// nearest targeted volume vertex when the target has vertex_targets). Anchored targets: p.
 Eigen::Vector3d target_position(const HandleIndex& index, const SurfaceTarget& target, const Eigen::Vector3d& p);
 
+/// Distance from p to the nearest of the listed faces of `volume` (infinity for none).
+double distance_to_faces(const Mesh& volume, const std::vector<int>& faces, const Eigen::Vector3d& p);
+
 /// Distance from p to the triangle (a, b, c) (any shape, degenerate too).
 double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                const Eigen::Vector3d& c);

@@ -32,9 +32,29 @@ struct InfluenceOptions {
   double match_distance = 0.01;  ///< a surface moves original vertices within this distance of it (bbox diagonal 1)
   double near = 0.1;             ///< HS19's first threshold (k = 1 below it), in units of the handle's region depth
   double far = 1.0;              ///< HS19's second threshold (k = 1/d above it), same unit; > near
-  double overlap_margin = 0.01;  ///< the overlap region is a moving component's bounding box grown by this
+  /// The overlap region of a component: "volume", its abstraction volume (inside or within
+  /// overlap_margin of it), or "box", HS19's box: the bounding box of its vertices grown by
+  /// overlap_margin.
+  std::string overlap = "volume";
+  double overlap_margin = 0.01;  ///< bbox diagonal 1
   bool external_constraints = true;  ///< overlap regions of untouched components follow the moving one
 };
+
+// Generalised winding number of a closed triangle mesh at p: the sum of the solid angles of its
+// triangles (Van Oosterom & Strackee 1983) over 4π; about 1 inside, 0 outside.
+double winding_number(const cohandle::Mesh& volume, const Eigen::Vector3d& p) {
+  double total = 0.0;
+  for (Eigen::Index f = 0; f < volume.F.rows(); ++f) {
+    const Eigen::Vector3d a = volume.V.row(volume.F(f, 0)).transpose() - p;
+    const Eigen::Vector3d b = volume.V.row(volume.F(f, 1)).transpose() - p;
+    const Eigen::Vector3d c = volume.V.row(volume.F(f, 2)).transpose() - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double num = a.dot(b.cross(c));
+    const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    total += 2.0 * std::atan2(num, den);
+  }
+  return total / (4.0 * std::acos(-1.0));
+}
 
 // A cylinder target whose transform scales the radius (isotropically across the axis, any scale
 // along it, any translation): HS19's wheel rule applies.
@@ -130,7 +150,8 @@ struct ComponentField {
 
 class InfluenceSession : public cohandle::DeformSession {
  public:
-  InfluenceSession(HandleIndex index, const InfluenceOptions& options) : index_(std::move(index)), options_(options) {
+  InfluenceSession(HandleIndex index, const InfluenceOptions& options, int threads)
+      : index_(std::move(index)), options_(options) {
     const std::size_t ns = index_.segment_vertices.size();
     centroid_.resize(ns, Eigen::Vector3d::Zero());
     box_min_.resize(ns, Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()));
@@ -148,6 +169,39 @@ class InfluenceSession : public cohandle::DeformSession {
       if (!index_.segment_vertices[s].empty()) {
         centroid_[s] /= static_cast<double>(index_.segment_vertices[s].size());
         extent_[s] = (box_max_[s] - box_min_[s]).norm();
+      }
+    }
+    // The overlap regions do not depend on the edit: per component, the other components'
+    // vertices in it, found once here.
+    overlap_.resize(ns);
+    const Eigen::Index nv = index_.mesh.V.rows();
+    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(options_.overlap_margin);
+    for (std::size_t s = 0; s < ns; ++s) {
+      const cohandle::Mesh& volume = index_.abstraction.segments[s].volume;
+      const bool use_volume = options_.overlap == "volume" && volume.F.rows() > 0;
+      Eigen::Vector3d lo = box_min_[s], hi = box_max_[s];
+      if (use_volume) {
+        lo = volume.V.colwise().minCoeff().transpose();
+        hi = volume.V.colwise().maxCoeff().transpose();
+      }
+      lo -= margin;
+      hi += margin;
+      std::vector<char> inside(static_cast<std::size_t>(nv), 0);
+      cohandle::parallel_for(static_cast<std::size_t>(nv), threads, [&](std::size_t v) {
+        const Eigen::Vector3d p = index_.mesh.V.row(static_cast<Eigen::Index>(v)).transpose();
+        if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) return;
+        const std::vector<int>& own = vertex_segments_[v];
+        if (std::find(own.begin(), own.end(), static_cast<int>(s)) != own.end()) return;
+        if (!use_volume) {
+          inside[v] = 1;
+          return;
+        }
+        std::vector<int> all(static_cast<std::size_t>(volume.F.rows()));
+        for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
+        inside[v] = winding_number(volume, p) > 0.5 || cohandle::deform::distance_to_faces(volume, all, p) <= options_.overlap_margin;
+      });
+      for (Eigen::Index v = 0; v < nv; ++v) {
+        if (inside[static_cast<std::size_t>(v)]) overlap_[s].push_back(static_cast<int>(v));
       }
     }
   }
@@ -203,10 +257,7 @@ class InfluenceSession : public cohandle::DeformSession {
       if (any_target || !options_.external_constraints) return;
       for (std::size_t s = 0; s < ns; ++s) {
         if (!field[s] || std::find(own.begin(), own.end(), static_cast<int>(s)) != own.end()) continue;
-        const Eigen::Vector3d margin = Eigen::Vector3d::Constant(options_.overlap_margin);
-        if (((p - box_min_[s]).array() < -margin.array()).any() || ((p - box_max_[s]).array() > margin.array()).any()) {
-          continue;
-        }
+        if (!std::binary_search(overlap_[s].begin(), overlap_[s].end(), static_cast<int>(v))) continue;
         const Eigen::Vector3d q = field[s]->position(index_, request, options_, p);
         if ((q - p).norm() > best) {
           best = (q - p).norm();
@@ -313,6 +364,7 @@ class InfluenceSession : public cohandle::DeformSession {
   std::vector<Eigen::Vector3d> centroid_, box_min_, box_max_;
   std::vector<double> extent_;
   std::vector<std::vector<int>> vertex_segments_;  // per vertex, the abstraction segments it is in
+  std::vector<std::vector<int>> overlap_;          // per component, other components' vertices in its overlap region
 };
 
 class InfluenceDeformer : public cohandle::Deformer {
@@ -321,6 +373,10 @@ class InfluenceDeformer : public cohandle::Deformer {
     options_.match_distance = params.value("match_distance", options_.match_distance);
     options_.near = params.value("near", options_.near);
     options_.far = params.value("far", options_.far);
+    options_.overlap = params.value("overlap", options_.overlap);
+    if (options_.overlap != "volume" && options_.overlap != "box") {
+      throw cohandle::InputError("influence: overlap = '" + options_.overlap + "' must be 'volume' or 'box'");
+    }
     options_.overlap_margin = params.value("overlap_margin", options_.overlap_margin);
     options_.external_constraints = params.value("external_constraints", options_.external_constraints);
     if (!(options_.near > 0.0) || !(options_.far > options_.near)) {
@@ -340,7 +396,7 @@ class InfluenceDeformer : public cohandle::Deformer {
     return std::make_unique<InfluenceSession>(cohandle::deform::index_handles(shape, segmentation, segment_names,
                                                                               abstraction, options_.match_distance,
                                                                               context.threads),
-                                              options_);
+                                              options_, context.threads);
   }
 
  private:
@@ -359,8 +415,10 @@ COHANDLE_PLUGIN("influence", "1.0.0", "He & Sun 2019 component deformation by in
                     "handle region depths");
   schema.add_double("far", d.far, "HS19's second threshold: k = 1 / D farther than this", 0.0, {},
                     "handle region depths");
+  schema.add_enum("overlap", d.overlap, {"volume", "box"},
+                  "a moving component's overlap region: its abstraction volume, or HS19's bounding box");
   schema.add_double("overlap_margin", d.overlap_margin,
-                    "the overlap region is a moving component's bounding box grown by this", 0.0, {},
+                    "the overlap region reaches this far outside the volume or box", 0.0, {},
                     "fraction of the bbox diagonal");
   schema.add_bool("external_constraints", d.external_constraints,
                   "vertices of untouched components in a moving component's box follow it");
