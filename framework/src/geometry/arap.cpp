@@ -122,6 +122,7 @@ struct ArapSolver::Impl {
   std::vector<int> offset;
   std::vector<int> nbr;
   std::vector<double> weight;
+  std::vector<Eigen::Vector3d> rest_edge;  // p_i - p_j at rest, per (i, neighbour k)
   // Per vertex: its row in the free system (-1 if fixed or in an unconstrained part), its row in
   // fixed_positions (-1 if free), and whether its part has a fixed vertex.
   std::vector<int> free_index;
@@ -150,22 +151,19 @@ struct ArapSolver::Impl {
           cell_energy[i] = 0.0;
           continue;
         }
-        const Eigen::Vector3d pi = rest.row(static_cast<Eigen::Index>(i)).transpose();
         const Eigen::Vector3d qi = P.row(static_cast<Eigen::Index>(i)).transpose();
         Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
         for (int k = offset[i]; k < offset[i + 1]; ++k) {
           const Eigen::Index j = nbr[static_cast<std::size_t>(k)];
-          const Eigen::Vector3d e = pi - rest.row(j).transpose();
           const Eigen::Vector3d e_new = qi - P.row(j).transpose();
-          S.noalias() += weight[static_cast<std::size_t>(k)] * e * e_new.transpose();
+          S.noalias() += (weight[static_cast<std::size_t>(k)] * rest_edge[static_cast<std::size_t>(k)]) * e_new.transpose();
         }
         const Eigen::Matrix3d Ri = best_rotation(S);
         double e_sum = 0.0;
         for (int k = offset[i]; k < offset[i + 1]; ++k) {
           const Eigen::Index j = nbr[static_cast<std::size_t>(k)];
-          const Eigen::Vector3d e = pi - rest.row(j).transpose();
           const Eigen::Vector3d e_new = qi - P.row(j).transpose();
-          e_sum += weight[static_cast<std::size_t>(k)] * (e_new - Ri * e).squaredNorm();
+          e_sum += weight[static_cast<std::size_t>(k)] * (e_new - Ri * rest_edge[static_cast<std::size_t>(k)]).squaredNorm();
         }
         R[i] = Ri;
         cell_energy[i] = e_sum;
@@ -184,12 +182,11 @@ struct ArapSolver::Impl {
       const std::size_t end = std::min(m, (blk + 1) * kBlock);
       for (std::size_t r = blk * kBlock; r < end; ++r) {
         const std::size_t i = static_cast<std::size_t>(free_vertices[r]);
-        const Eigen::Vector3d pi = rest.row(static_cast<Eigen::Index>(i)).transpose();
         Eigen::Vector3d b = Eigen::Vector3d::Zero();
         for (int k = offset[i]; k < offset[i + 1]; ++k) {
           const std::size_t j = static_cast<std::size_t>(nbr[static_cast<std::size_t>(k)]);
           const double w = weight[static_cast<std::size_t>(k)];
-          b += 0.5 * w * ((R[i] + R[j]) * (pi - rest.row(static_cast<Eigen::Index>(j)).transpose()));
+          b += 0.5 * w * ((R[i] + R[j]) * rest_edge[static_cast<std::size_t>(k)]);
           if (fixed_slot[j] >= 0) b += w * fixed_positions.row(fixed_slot[j]).transpose();
         }
         B.row(static_cast<Eigen::Index>(r)) = b.transpose();
@@ -303,6 +300,13 @@ ArapSolver::ArapSolver(const Mesh& mesh, std::vector<int> fixed, const ArapOptio
       s.weight[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.a)]++)] = e.w;
       s.nbr[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.b)])] = e.a;
       s.weight[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.b)]++)] = e.w;
+    }
+  }
+
+  s.rest_edge.resize(s.nbr.size());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (int k = s.offset[static_cast<std::size_t>(i)]; k < s.offset[static_cast<std::size_t>(i) + 1]; ++k) {
+      s.rest_edge[static_cast<std::size_t>(k)] = (mesh.V.row(i) - mesh.V.row(s.nbr[static_cast<std::size_t>(k)])).transpose();
     }
   }
 
