@@ -2,9 +2,12 @@
 // set of fixed vertices) and one local/global iteration (median over repeated solves).
 //
 // The edit: vertices within 5% of the length from the rear stay, those within 5% from the front
-// move up by 2% of the diagonal; parts with neither stay at rest and cost nothing.
+// move up by 2% of the diagonal; parts with neither stay at rest and cost nothing. The iteration is
+// timed by the wall clock (2 threads) and by the process's CPU time (the work, summed over threads,
+// less sensitive to a shared machine).
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -30,7 +33,7 @@ int main() {
     std::string label;
     double density;
     long vertices, free, fixed;
-    double factorise_ms, iteration_ms;
+    double factorise_ms, iteration_ms, iteration_cpu_ms;
   };
   std::vector<Row> rows;
   const auto parameters = cohandle::sample_parameters("cars", 1, 0);
@@ -69,25 +72,28 @@ int main() {
     const auto start = std::chrono::steady_clock::now();
     cohandle::ArapSolver solver(mesh, fixed, options);
     const double factorise_ms = ms_since(start);
-    std::vector<double> per_iteration;
+    std::vector<double> per_iteration, per_iteration_cpu;
     for (int repeat = 0; repeat < 7; ++repeat) {
       const auto solve_start = std::chrono::steady_clock::now();
+      const std::clock_t cpu_start = std::clock();
       const cohandle::ArapSolver::Result r = solver.solve(positions);
+      per_iteration_cpu.push_back(1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC / r.iterations);
       per_iteration.push_back(ms_since(solve_start) / r.iterations);
     }
     rows.push_back({label, density, static_cast<long>(mesh.V.rows()), solver.free_vertex_count(),
-                    static_cast<long>(fixed.size()), factorise_ms, median(per_iteration)});
+                    static_cast<long>(fixed.size()), factorise_ms, median(per_iteration), median(per_iteration_cpu)});
   }
-  std::printf("%-6s %8s %10s %10s %8s %14s %14s\n", "model", "density", "vertices", "free", "fixed", "factorise ms",
-              "iteration ms");
+  std::printf("%-6s %8s %10s %10s %8s %14s %14s %16s\n", "model", "density", "vertices", "free", "fixed",
+              "factorise ms", "iteration ms", "iteration cpu ms");
   for (const Row& r : rows) {
-    std::printf("%-6s %8.1f %10ld %10ld %8ld %14.2f %14.3f\n", r.label.c_str(), r.density, r.vertices, r.free, r.fixed,
-                r.factorise_ms, r.iteration_ms);
+    std::printf("%-6s %8.1f %10ld %10ld %8ld %14.2f %14.3f %16.3f\n", r.label.c_str(), r.density, r.vertices, r.free,
+                r.fixed, r.factorise_ms, r.iteration_ms, r.iteration_cpu_ms);
   }
   for (const Row& r : rows) {
     std::printf("deform.arap_vertices.%s=%ld\n", r.label.c_str(), r.vertices);
     std::printf("deform.arap_factorise_ms.%s=%.3f\n", r.label.c_str(), r.factorise_ms);
     std::printf("deform.arap_iteration_ms.%s=%.3f\n", r.label.c_str(), r.iteration_ms);
+    std::printf("deform.arap_iteration_cpu_ms.%s=%.3f\n", r.label.c_str(), r.iteration_cpu_ms);
   }
   return 0;
 }
