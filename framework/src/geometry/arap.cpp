@@ -40,8 +40,9 @@ std::string vertex_text(Eigen::Index i) { return std::to_string(static_cast<long
 
 // The rotation R maximising tr(R S) (Sorkine & Alexa 2007, Eq. 6: S = U Σ V^T, R = V U^T, the
 // sign of U's last column flipped when V U^T is a reflection). Computed from the eigenvectors of
-// S^T S (closed form, several times faster than an iterative 3x3 SVD): V = eigenvectors,
-// u_k = S v_k / σ_k for the two largest σ, u_3 = u_1 x u_2, and V made proper by flipping v_3.
+// S^T S (closed form; it made a whole ARAP iteration 1.8-3x faster than Eigen's JacobiSVD did,
+// bench/arap_bench): v_1, v_2 the eigenvectors of the two largest eigenvalues, v_3 = v_1 x v_2,
+// u_k = S v_k / σ_k for k = 1, 2 (u_2 orthogonalised against u_1), u_3 = u_1 x u_2.
 // Both factors proper is the reflection fix: the smallest singular value takes the sign that
 // keeps det R = +1. A flat one-ring (rank 2) is fine: u_3 is completed by the cross product.
 // Near rank 1 (sigma_2 < 1e-3 sigma_1: collinear one-rings, fins) the eigenvectors of the small

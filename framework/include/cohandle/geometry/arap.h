@@ -32,7 +32,7 @@ struct COHANDLE_EXPORT ArapOptions {
 ///
 /// The energy is E = sum_i sum_{j in N(i)} w_ij |(p'_i - p'_j) - R_i (p_i - p_j)|^2 (Sorkine &
 /// Alexa 2007, Eq. 7), in squared length units of the mesh. Faces that repeat a vertex are
-/// ignored. solve() is const and may run concurrently on one solver.
+/// ignored. solve() does not change the solver. docs/deformation.md ("ARAP core") has the details.
 class COHANDLE_EXPORT ArapSolver {
  public:
   /// Throws InputError for an empty mesh, faces indexing missing vertices, non-finite vertices,
@@ -59,8 +59,10 @@ class COHANDLE_EXPORT ArapSolver {
   };
 
   /// Positions for every vertex, with fixed()[k] at row k of `fixed_positions` (#fixed x 3).
-  /// Starts from `initial` (#V x 3) when given, else from the rest shape. Throws InputError for a
-  /// size mismatch or non-finite targets.
+  /// Starts from `initial` (#V x 3) when given, else from the rest shape (rows of parts without a
+  /// fixed vertex are ignored: those parts stay at rest). Iterates until the relative energy
+  /// change is at most options.tolerance (converged), or options.max_iterations. Throws
+  /// InputError for a size mismatch or non-finite targets or initial positions.
   Result solve(const MatrixX3d& fixed_positions, const MatrixX3d* initial = nullptr) const;
 
  private:
