@@ -1,2 +1,6 @@
 # The plugins under test are loaded from the build's plugin folder.
+<<<<<<< HEAD
 add_dependencies(test_deformers cohandle_plugin_arap cohandle_plugin_influence cohandle_plugin_fem)
+=======
+add_dependencies(test_deformers cohandle_plugin_arap cohandle_plugin_influence cohandle_plugin_primitive_fit)
+>>>>>>> deform-arap

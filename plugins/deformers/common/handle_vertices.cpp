@@ -21,6 +21,8 @@ double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a
   return (p - (a + t * ab)).norm();
 }
 
+}  // namespace
+
 double distance_to_faces(const Mesh& volume, const std::vector<int>& faces, const Eigen::Vector3d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (int f : faces) {
@@ -30,6 +32,8 @@ double distance_to_faces(const Mesh& volume, const std::vector<int>& faces, cons
   }
   return best;
 }
+
+namespace {
 
 std::string where(const HandleIndex& index, std::size_t segment) {
   return "shape '" + index.shape_id + "', abstraction segment " + std::to_string(segment);
@@ -182,7 +186,7 @@ void check_request(const HandleIndex& index, const DeformRequest& request) {
 }
 
 Eigen::Vector3d target_position(const HandleIndex& index, const SurfaceTarget& target, const Eigen::Vector3d& p) {
-  if (target.role == HandleRole::Anchored) return p;
+  if (!moves(target)) return p;
   if (target.vertex_targets.empty()) return target.transform * p;
   const SegmentAbstraction& seg = index.abstraction.segments[static_cast<std::size_t>(target.segment_index)];
   const Surface& surface = seg.surfaces[static_cast<std::size_t>(target.surface)];

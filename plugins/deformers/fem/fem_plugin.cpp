@@ -2,7 +2,7 @@
 // anisotropic vulnerability material, the stiffness K assembled once, CHOLMOD factorisations of
 // the free block cached per set of constrained vertices, the original vertices embedded by
 // barycentric coordinates, and ARAP for the vertices outside every volume.
-// docs/deformation-fem.md describes the method, its parameters and its figures.
+// docs/deformation.md describes the method, its parameters and its figures.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
