@@ -148,6 +148,13 @@ TEST(DeformRequest, moved_handles_become_targets_and_anchors_are_held) {
   expect_near(r.targets[0].transform * Eigen::Vector3d(0.2, 0.0, 0.2), Eigen::Vector3d(0.3, 0.0, 0.3));
   EXPECT_EQ(r.targets[1].role, HandleRole::Anchored);
   EXPECT_TRUE(r.targets[1].transform.matrix().isApprox(Eigen::Matrix4d::Identity()));
+  // An anchor that keeps its place but follows a size: scaled about its own centre.
+  HandleMotion grow{1, HandleRole::Anchored, {{Dof::Sx, 0.8}}, {{Dof::Sx, 1.6}}};
+  const DeformRequest g = deform_request(m, 1, two_face_abstraction(), {grow});
+  ASSERT_EQ(g.targets.size(), 1u);
+  expect_near(g.targets[0].transform * Eigen::Vector3d(0.2, 0.0, -0.2), Eigen::Vector3d(0.4, 0.0, -0.2));
+  const DeformRequest u = deform_request(m, 1, two_face_abstraction(), {HandleMotion{1, HandleRole::Untouched, {{Dof::Sx, 0.8}}, {{Dof::Sx, 1.6}}}});
+  EXPECT_TRUE(u.targets[0].transform.matrix().isApprox(Eigen::Matrix4d::Identity()));
 }
 
 TEST(DeformRequest, bad_references_are_refused) {

@@ -81,7 +81,9 @@ TEST(PipelineTasks, an_edit_writes_its_plan_and_the_metrics) {
   const nlohmann::json* pair = find_handle(plan, "wheel-front-right:radial");
   ASSERT_NE(pair, nullptr);
   EXPECT_EQ((*pair)["role"], "anchored");
-  EXPECT_EQ((*pair)["values"], (*pair)["before"]);
+  // The anchor keeps its pose (anchor_holds: pose) and its radius follows the edited wheel's.
+  for (const char* pose : {"tx", "ty", "tz"}) EXPECT_EQ((*pair)["values"][pose], (*pair)["before"][pose]) << pose;
+  EXPECT_NEAR((*pair)["values"]["r"].get<double>(), 1.2 * (*pair)["before"]["r"].get<double>(), 0.02 * before);
   // Every system-set handle carries the statistics behind each of its variables.
   int system = 0;
   for (const auto& h : plan["handles"]) {

@@ -46,6 +46,7 @@ TEST(EditProblem, fixes_user_and_anchor_dofs_and_links_system_handles_by_their_c
   const HandleModel m = make_model();
   const HandleConfiguration c = handle_configuration(m, 2);
   PropagationOptions o;
+  o.anchor_holds = "all";
   const PropagationProblem p = build_edit_problem(
       m, c,
       roles({{1, HandleRole::UserEdited}, {3, HandleRole::Anchored}, {4, HandleRole::SystemSet}, {6, HandleRole::SystemSet}}),
@@ -83,6 +84,30 @@ TEST(EditProblem, fixes_user_and_anchor_dofs_and_links_system_handles_by_their_c
   EXPECT_NEAR(s.values[r6], 0.24, 1e-12);
   EXPECT_NEAR(s.values[r4], 0.12, 1e-12);
   EXPECT_NEAR(propagation_objective(p, s.values), 0.0, 1e-9);
+}
+
+TEST(EditProblem, an_anchor_holds_its_pose_and_its_sizes_follow_the_statistics) {
+  const HandleModel m = make_model();
+  const HandleConfiguration c = handle_configuration(m, 2);
+  const PropagationOptions o;  // anchor_holds: pose
+  ASSERT_EQ(o.anchor_holds, "pose");
+  const PropagationProblem p = build_edit_problem(
+      m, c,
+      roles({{1, HandleRole::UserEdited}, {3, HandleRole::Anchored}, {4, HandleRole::SystemSet}, {6, HandleRole::SystemSet}}),
+      {user_value(1, Dof::Sz, 0.44, 0.46)}, o);
+  EXPECT_NO_THROW(check_propagation_problem(p));
+  const int tx3 = variable(p, 3, Dof::Tx), r3 = variable(p, 3, Dof::R), r4 = variable(p, 4, Dof::R);
+  ASSERT_TRUE(tx3 >= 0 && r3 >= 0 && r4 >= 0);
+  EXPECT_TRUE(p.variables[tx3].fixed);   // the anchor stays where it is
+  EXPECT_FALSE(p.variables[r3].fixed);   // and its radius is the system's to set
+  // P(sz1 | r3) now links the user's edit to the anchor's radius.
+  bool user_to_anchor = false;
+  for (const PropagationTerm& t : p.terms) {
+    for (const auto& [v, coefficient] : t.coefficients) user_to_anchor = user_to_anchor || v == r3;
+  }
+  EXPECT_TRUE(user_to_anchor);
+  const PropagationSolution s = propagate_test::coordinate_l1(p);
+  EXPECT_LE(propagation_objective(p, s.values), propagation_objective(p, propagation_start(p)) + 1e-12);
 }
 
 TEST(EditProblem, constraint_modes_choose_the_variables_and_their_bounds) {

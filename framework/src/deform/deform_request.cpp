@@ -40,7 +40,8 @@ DeformRequest deform_request(const HandleModel& model, int shape, const Abstract
                        std::to_string(model.handles.size()) + ")");
     }
     const Handle& handle = model.handles[static_cast<std::size_t>(motion.handle)];
-    const bool held = motion.role == HandleRole::Anchored || motion.role == HandleRole::Untouched;
+    // An untouched handle is held; an anchor keeps its pose but may change size (anchor_holds: pose).
+    const bool held = motion.role == HandleRole::Untouched;
     for (const HandleInstance& inst : handle.instances) {
       if (inst.shape != shape) continue;
       // HandleInstance::segment indexes Abstraction::segments (see model/handle_model.h).

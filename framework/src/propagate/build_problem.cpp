@@ -33,8 +33,12 @@ class ProblemBuilder {
   }
 
   // Every DOF of a user or anchored handle, fixed at the user's value or its current one.
-  void add_fixed_handle(int h, HandleRole role, const std::vector<ResolvedDofValue>& user_values) {
+  // `only`: which DOFs to add (all when empty).
+  using DofFilter = bool (*)(Dof);
+  void add_fixed_handle(int h, HandleRole role, const std::vector<ResolvedDofValue>& user_values,
+                        DofFilter only = nullptr) {
     for (const auto& [dof, current] : configuration_[static_cast<std::size_t>(h)]) {
+      if (only != nullptr && !only(dof)) continue;
       PropagationVariable v;
       v.handle = h;
       v.dof = dof;
@@ -50,9 +54,10 @@ class ProblemBuilder {
   }
 
   // The manipulable DOFs of a system-set handle, free within their bounds.
-  void add_system_handle(int h) {
+  void add_system_handle(int h, DofFilter only = nullptr) {
     const Handle& handle = model_.handles[static_cast<std::size_t>(h)];
     for (const auto& [dof, current] : configuration_[static_cast<std::size_t>(h)]) {
+      if (only != nullptr && !only(dof)) continue;
       const DofStatistics* stats = statistics_of(handle, dof);
       bool bounded = false;
       switch (options_.constraints) {
@@ -187,6 +192,11 @@ class ProblemBuilder {
 
 bool constrained(HandleRole r) { return r != HandleRole::Untouched; }
 
+bool pose_dof(Dof d) {
+  return d == Dof::Tx || d == Dof::Ty || d == Dof::Tz || d == Dof::Rx || d == Dof::Ry || d == Dof::Rz;
+}
+bool size_dof(Dof d) { return !pose_dof(d); }
+
 }  // namespace
 
 PropagationProblem build_edit_problem(const HandleModel& model, const HandleConfiguration& configuration,
@@ -197,7 +207,11 @@ PropagationProblem build_edit_problem(const HandleModel& model, const HandleConf
   ProblemBuilder builder(model, configuration, options);
   for (std::size_t h = 0; h < roles.size(); ++h) {
     if (configuration[h].empty()) continue;
-    if (roles[h] == HandleRole::UserEdited || roles[h] == HandleRole::Anchored) {
+    if (roles[h] == HandleRole::Anchored && options.anchor_holds == "pose") {
+      // The anchor keeps its pose; its sizes are free like a system-set handle's.
+      builder.add_fixed_handle(static_cast<int>(h), roles[h], user_values, &pose_dof);
+      builder.add_system_handle(static_cast<int>(h), &size_dof);
+    } else if (roles[h] == HandleRole::UserEdited || roles[h] == HandleRole::Anchored) {
       builder.add_fixed_handle(static_cast<int>(h), roles[h], user_values);
     } else if (roles[h] == HandleRole::SystemSet) {
       builder.add_system_handle(static_cast<int>(h));
@@ -209,7 +223,11 @@ PropagationProblem build_edit_problem(const HandleModel& model, const HandleConf
     const Conditional& c = model.conditionals[i];
     const HandleRole rd = roles.at(static_cast<std::size_t>(c.dependent_handle));
     const HandleRole rs = roles.at(static_cast<std::size_t>(c.source_handle));
-    const bool links = (rd == HandleRole::SystemSet && constrained(rs)) || (rs == HandleRole::SystemSet && constrained(rd));
+    // With anchor_holds "pose" an anchor's sizes are set by the system too.
+    const auto sets = [&](HandleRole r, Dof d) {
+      return r == HandleRole::SystemSet || (r == HandleRole::Anchored && options.anchor_holds == "pose" && size_dof(d));
+    };
+    const bool links = (sets(rd, c.dependent_dof) && constrained(rs)) || (sets(rs, c.source_dof) && constrained(rd));
     if (links) builder.add_conditional(static_cast<int>(i));
   }
   return builder.take();

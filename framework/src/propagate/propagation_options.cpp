@@ -31,6 +31,7 @@ bool PropagationOptions::is_valid(std::string* why) const {
   if (!(soft_sigmas > 0)) return fail("soft_sigmas is " + format_number(soft_sigmas) + ", must be > 0");
   if (!(lambda >= 0)) return fail("lambda is " + format_number(lambda) + ", must be >= 0");
   if (!(min_sigma > 0)) return fail("min_sigma is " + format_number(min_sigma) + ", must be > 0");
+  if (anchor_holds != "pose" && anchor_holds != "all") return fail("anchor_holds is '" + anchor_holds + "', must be 'pose' or 'all'");
   if (seed < -1) return fail("seed is " + std::to_string(seed) + ", must be >= -1 (-1: the pipeline's seed)");
   return true;
 }
@@ -45,6 +46,9 @@ ParamSchema propagation_options_schema() {
                "a conditional is a violated soft constraint when its z-score exceeds this", 1e-9, 1000.0, "std");
   s.add_double("lambda", d.lambda, "YK14 Eq. 6 weight of the free-form proximity term", 0.0, 1e9);
   s.add_double("min_sigma", d.min_sigma, "floor on the sigmas of weights and z-scores", 1e-15, 1e9, "DOF units");
+  s.add_enum("anchor_holds", d.anchor_holds, {"pose", "all"},
+             "pose: an anchor keeps its translation and rotation, its sizes are set by the statistics; all: "
+             "every DOF of an anchor stays");
   s.add_int("seed", d.seed, "seed of the random entry handle of segments without edits; -1: the pipeline's seed",
             -1, {});
   return s;
@@ -56,6 +60,7 @@ PropagationOptions propagation_options_from_json(const nlohmann::json& j) {
   o.soft_sigmas = j.at("soft_sigmas").get<double>();
   o.lambda = j.at("lambda").get<double>();
   o.min_sigma = j.at("min_sigma").get<double>();
+  o.anchor_holds = j.value("anchor_holds", o.anchor_holds);
   o.seed = j.at("seed").get<long long>();
   std::string why;
   if (!o.is_valid(&why)) throw InputError("stages.propagation: " + why);

@@ -25,7 +25,8 @@ struct HandleMotion {
 /// translations and angles by after − before, spans, r and l by after / before, applied to the
 /// instance's own values, through handle_transform on the instance's surface in `abstraction`
 /// (the abstraction the instances index: the co-constrained one) with HandleModel::shape_scale.
-/// Anchored handles and Untouched ones give identity targets (held in place). Throws InputError
+/// Untouched handles give identity targets (held in place); an anchored handle's pose DOFs do
+/// not change (the propagation holds them), so its target moves it only by its size changes. Throws InputError
 /// for a handle index out of range, a shape outside the model, or an instance naming a segment or
 /// surface `abstraction` does not have.
 COHANDLE_EXPORT DeformRequest deform_request(const HandleModel& model, int shape, const Abstraction& abstraction,

@@ -31,6 +31,10 @@ struct PropagationOptions {
   /// Floor on σ (residual std of a conditional, std of a DOF) in weights and z-scores, so that a
   /// perfectly correlated pair does not get an infinite weight; > 0, in the DOF's units.
   double min_sigma = 1e-6;
+  /// What an anchor holds (YK14 §4.4: "kept fixed to prevent rigid body transformations"):
+  /// "pose" holds its t and θ and lets the system set its s, r, l like any system-set handle (the
+  /// mirrored wheel keeps its place and follows the edited wheel's radius); "all" holds every DOF.
+  std::string anchor_holds = "pose";
   /// Seed of the random entry handle of segments without edits (YK14 §4.4); -1: the pipeline's seed.
   long long seed = -1;
 
