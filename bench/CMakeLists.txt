@@ -8,7 +8,7 @@ foreach(source ${COHANDLE_BENCH_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   # Lets a benchmark find the shared data next to the source tree when run without arguments.
   target_compile_definitions(${name} PRIVATE COHANDLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    COHANDLE_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+    COHANDLE_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data" COHANDLE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
 # The fem benchmark runs the given-labels, primitive-fit and fem plugins, and compares with CGAL's
