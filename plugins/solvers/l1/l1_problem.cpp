@@ -244,6 +244,10 @@ PropagationSolution solve_l1(const PropagationProblem& problem, const std::vecto
         ++certified;
         // The multipliers prove the point optimal, whatever the method reported on its way there.
         report.status = BlockReport::Status::Converged;
+      } else if (report.status == BlockReport::Status::Converged) {
+        // The method stopped, but its point (even polished) is not provably optimal: the best
+        // feasible point found, not a converged one.
+        report.status = BlockReport::Status::MaxIterations;
       }
     }
     // The answer is never worse than where the block started (the start is feasible).
