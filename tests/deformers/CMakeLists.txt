@@ -1,3 +1,3 @@
 # The plugins under test are loaded from the build's plugin folder.
 add_dependencies(test_deformers cohandle_plugin_arap cohandle_plugin_influence cohandle_plugin_fem
-  cohandle_plugin_primitive_fit)
+  cohandle_plugin_primitive_fit cohandle_plugin_given_labels cohandle_plugin_constrained_mean_shift cohandle_plugin_sqp)

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 
 #include <cerrno>
@@ -28,7 +29,10 @@
 #include "cohandle/stages/clusterer.h"
 #include "cohandle/stages/propagator.h"
 #include "cohandle/stages/segmenter.h"
+#include "cohandle/deform/deform_request.h"
 #include "cohandle/propagate/handle_configuration.h"
+#include "cohandle/propagate/handle_motions.h"
+#include "cohandle/stages/deformer.h"
 #include "cohandle/propagate/plan_task.h"
 #include "cohandle/propagate/propagation_options.h"
 #include "cohandle/version.h"
@@ -296,10 +300,20 @@ double median(std::vector<double> v) {
 }
 
 // propagate: every task against the learned model, one edit plan each (docs/propagation.md).
-void run_tasks(RunState& state, const HandleModel& model) {
+void run_tasks(RunState& state, const HandleModel& model, const Segmentation& segmentation,
+               const std::vector<Abstraction>& co_constrained) {
   const Pipeline& p = state.pipeline;
   const StageSpec* spec = p.stage(StageKind::Propagate);
   if (spec == nullptr || p.tasks.empty()) return;
+  // deform: each plan applied to its model's original mesh (docs/deformation.md).
+  const StageSpec* deform_spec = p.stage(StageKind::Deform);
+  std::shared_ptr<Deformer> deformer;
+  std::string deform_plugin;
+  if (deform_spec != nullptr) deformer = create_stage<Deformer>(state, *deform_spec, &deform_plugin);
+  std::map<int, std::unique_ptr<DeformSession>> sessions;  // one per edited model, prepared once
+  std::vector<double> deform_seconds;
+  double precompute_seconds = 0.0, worst_residual = 0.0, worst_volume_change = 0.0, distortion_sum = 0.0;
+  long long inverted = 0;
   const auto start = Clock::now();
   const PropagationOptions options = propagation_options_from_json(p.propagation);
   const unsigned long long seed = options.seed < 0 ? p.seed : static_cast<unsigned long long>(options.seed);
@@ -342,10 +356,57 @@ void run_tasks(RunState& state, const HandleModel& model) {
     const std::string folder = "edits/" + std::to_string(task.task.index) + "-" + task.task.shape_id;
     fs::create_directories(state.work_dir / folder);
     write_text(state.work_dir / folder / "edit_plan.json", nlohmann::json(plan).dump(1) + "\n");
+    if (deformer) {
+      const int shape = shape_index(ids, task.task.shape_id);
+      const Shape& model_shape = state.collection.shapes[static_cast<std::size_t>(shape)];
+      StageContext deform_context = make_context(state, progress);
+      deform_context.progress = nullptr;
+      auto& session = sessions[shape];
+      if (!session) {
+        const auto t = Clock::now();
+        session = call_stage(deform_plugin, deform_spec->plugin, [&] {
+          return deformer->prepare(model_shape, segmentation.shapes[static_cast<std::size_t>(shape)],
+                                   segmentation.segment_names, co_constrained[static_cast<std::size_t>(shape)],
+                                   deform_context);
+        });
+        if (!session) throw PluginError(deform_plugin, deform_spec->plugin, "prepare returned no session");
+        precompute_seconds += seconds_since(t);
+      }
+      const DeformRequest request =
+          deform_request(model, shape, co_constrained[static_cast<std::size_t>(shape)], handle_motions(plan));
+      DeformResult result =
+          call_stage(deform_plugin, deform_spec->plugin, [&] { return session->deform(request, deform_context); });
+      if (result.V.rows() != model_shape.mesh.V.rows() || !result.V.allFinite()) {
+        throw PluginError(deform_plugin, deform_spec->plugin,
+                          "returned " + std::to_string(result.V.rows()) + " vertices (finite: " +
+                              (result.V.allFinite() ? "yes" : "no") + ") for a mesh of " +
+                              std::to_string(model_shape.mesh.V.rows()));
+      }
+      Mesh deformed = model_shape.mesh;
+      deformed.V = to_original(result.V, model_shape.frame);
+      write_mesh((state.work_dir / folder / ("deformed." + p.output.format)).string(), deformed);
+      nlohmann::json figures = result;
+      figures.erase("V");
+      write_text(state.work_dir / folder / "deform.json", figures.dump(1) + "\n");
+      deform_seconds.push_back(result.solve_seconds);
+      worst_residual = std::max(worst_residual, result.handle_residual);
+      worst_volume_change = std::max(worst_volume_change, result.volume_change);
+      distortion_sum += result.salient_distortion;
+      inverted += result.inverted_tets;
+    }
     progress.advance();
   }
   progress.finish();
   record_stage(state, *spec, start);
+  if (deformer) {
+    state.metrics["deform.edits"] = deform_seconds.size();
+    state.metrics["deform.seconds_median"] = median(deform_seconds);
+    state.metrics["deform.precompute_seconds"] = precompute_seconds;
+    state.metrics["deform.handle_residual"] = worst_residual;
+    state.metrics["deform.volume_change"] = worst_volume_change;
+    state.metrics["deform.salient_distortion"] = deform_seconds.empty() ? 0.0 : distortion_sum / deform_seconds.size();
+    state.metrics["deform.inverted_tets"] = inverted;
+  }
   state.products.push_back("edits/");
   state.metrics["propagate.tasks"] = p.tasks.size();
   state.metrics["propagate.converged"] = converged;
@@ -505,7 +566,7 @@ void run_stages(RunState& state) {
   write_abstractions(state, learned.co_constrained, "co-constrained");
   state.products.push_back("co-constrained/");
 
-  run_tasks(state, learned.model);
+  run_tasks(state, learned.model, segmentation, learned.co_constrained);
 }
 
 }  // namespace
