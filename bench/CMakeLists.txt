@@ -11,9 +11,9 @@ foreach(source ${COHANDLE_BENCH_SOURCES})
     COHANDLE_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data" COHANDLE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
-# The fem benchmark runs the given-labels, primitive-fit and fem plugins, and compares with CGAL's
+# The deformation benchmark runs the given-labels, primitive-fit and fem plugins, and compares with CGAL's
 # Surface_mesh_deformation (linked by this benchmark only).
-if(TARGET fem_bench)
-  target_link_libraries(fem_bench PRIVATE CGAL::CGAL)
-  add_dependencies(fem_bench cohandle_plugin_fem cohandle_plugin_primitive_fit cohandle_plugin_given_labels)
+if(TARGET deformation_bench)
+  target_link_libraries(deformation_bench PRIVATE CGAL::CGAL)
+  add_dependencies(deformation_bench cohandle_plugin_fem cohandle_plugin_primitive_fit cohandle_plugin_given_labels)
 endif()

@@ -3,7 +3,7 @@
 // solve + embedding) and the first edit of a new handle (including the refactorisation), and,
 // on the same model and a comparable handle, one iteration of CGAL's Surface_mesh_deformation
 // (SRE_ARAP). Segments from the generator's part labels (given-labels), volumes from
-// primitive-fit. Usage: fem_bench [density ...] (default 5 25 100).
+// primitive-fit. Usage: deformation_bench [density ...] (default 5 25 100).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
