@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> figures;
   std::printf("%-8s %-8s %8s %12s %12s %10s %s\n", "models", "solver", "edits", "ms median", "ms max", "handles", "status");
   for (int models : sizes) {
-    for (const std::string solver : {"sqp", "ceres", "he-sun"}) {
+    for (const std::string solver : {"sqp", "ceres", "he-sun", "lp"}) {
       const fs::path dir = work / (std::to_string(models) + "-" + solver);
       const fs::path file = work / (std::to_string(models) + "-" + solver + ".yaml");
       std::ofstream(file) << pipeline_text(models, solver, dir);

@@ -11,7 +11,7 @@ COHANDLE_PACKAGES=(
   libeigen3-dev libcgal-dev libceres-dev libtet1.5-dev libsuitesparse-dev libyaml-cpp-dev
   libboost-dev libboost-filesystem-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev
-  libnlopt-dev libsuitesparse-dev jq
+  libnlopt-dev libsuitesparse-dev libglpk-dev jq
 )
 
 cohandle_install_packages() {

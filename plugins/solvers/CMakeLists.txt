@@ -1,6 +1,6 @@
 # Propagators (stage kind "propagate"): sqp (NLopt SLSQP), ceres (Ceres, smoothed L1), he-sun (HS19
-# Eq. 6). They share the internal L1 code under l1/ through static libraries; NLopt and Ceres are
-# dependencies of these plugins only.
+# Eq. 6), lp (GLPK simplex). They share the internal L1 code under l1/ through static libraries; NLopt,
+# Ceres and GLPK are dependencies of these plugins only.
 # NLopt: its C API (nlopt.h, libnlopt-dev), which reports results as codes rather than exceptions.
 find_package(NLopt REQUIRED CONFIG)
 find_package(Ceres REQUIRED)
@@ -29,3 +29,11 @@ set_target_properties(cohandle_plugin_ceres PROPERTIES OUTPUT_NAME ceres)
 cohandle_add_plugin(cohandle_plugin_he_sun he_sun.cpp)
 target_link_libraries(cohandle_plugin_he_sun PRIVATE cohandle_solvers_slsqp cohandle_solvers_smoothed)
 set_target_properties(cohandle_plugin_he_sun PROPERTIES OUTPUT_NAME he-sun)
+
+# lp: GLPK's simplex on the split form of the L1 objective (libglpk-dev).
+find_path(COHANDLE_GLPK_INCLUDE glpk.h REQUIRED)
+find_library(COHANDLE_GLPK_LIBRARY glpk REQUIRED)
+cohandle_add_plugin(cohandle_plugin_lp lp.cpp)
+target_include_directories(cohandle_plugin_lp PRIVATE ${COHANDLE_GLPK_INCLUDE})
+target_link_libraries(cohandle_plugin_lp PRIVATE cohandle_solvers_l1 ${COHANDLE_GLPK_LIBRARY})
+set_target_properties(cohandle_plugin_lp PROPERTIES OUTPUT_NAME lp)

@@ -1,2 +1,3 @@
 # The solver tests load the shipped propagator plugins from the build's plugin folder.
-add_dependencies(test_solvers cohandle_plugin_sqp cohandle_plugin_ceres cohandle_plugin_he_sun)
+add_dependencies(test_solvers cohandle_plugin_sqp cohandle_plugin_ceres cohandle_plugin_he_sun cohandle_plugin_lp
+  cohandle_plugin_given_labels cohandle_plugin_primitive_fit cohandle_plugin_constrained_mean_shift)

@@ -40,7 +40,7 @@ nlohmann::json plan(const std::filesystem::path& run, const std::string& folder)
 
 TEST(SolverAgreement, sqp_and_ceres_reach_the_same_objective_on_a_generated_collection) {
   TempDir dir;
-  for (const std::string solver : {"sqp", "ceres"}) {
+  for (const std::string solver : {"sqp", "ceres", "lp"}) {
     write_file(dir / (solver + ".yaml"), pipeline(solver));
     const CommandResult r = run_cohandle("run " + solver + ".yaml --quiet --out out-" + solver, dir.path().string());
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -70,4 +70,24 @@ TEST(SolverAgreement, sqp_and_ceres_reach_the_same_objective_on_a_generated_coll
     }
   }
   EXPECT_GE(both_converged, 1);
+}
+
+// lp solves the same LP exactly (simplex, then the certificate of the shared finish): it converges on
+// every task, and no other solver ends below it by more than the certificate's tolerance.
+TEST(SolverAgreement, lp_certifies_every_task_and_bounds_the_others) {
+  TempDir dir;
+  for (const std::string solver : {"lp", "sqp", "ceres"}) {
+    write_file(dir / (solver + ".yaml"), pipeline(solver));
+    const CommandResult r = run_cohandle("run " + solver + ".yaml --quiet --out out-" + solver, dir.path().string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const std::string folder : {"0-car-02", "1-car-04", "2-car-06"}) {
+    const nlohmann::json lp = plan(dir.path() / "out-lp", folder);
+    EXPECT_EQ(lp.at("status"), "converged") << folder << ": " << lp.at("message");
+    const double best = lp.at("objective").get<double>();
+    for (const std::string other : {"sqp", "ceres"}) {
+      const double f = plan(dir.path() / ("out-" + other), folder).at("objective").get<double>();
+      EXPECT_GE(f, best - 1e-4 * std::max(1.0, best)) << folder << ": " << other << " " << f << " below lp " << best;
+    }
+  }
 }

@@ -349,7 +349,7 @@ TEST_P(Solvers, reject_bad_parameters) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Propagators, Solvers, ::testing::Values("sqp", "ceres", "he-sun"),
+INSTANTIATE_TEST_SUITE_P(Propagators, Solvers, ::testing::Values("sqp", "ceres", "he-sun", "lp"),
                          [](const auto& info) { return info.param == "he-sun" ? std::string("he_sun") : info.param; });
 
 TEST(SqpAndCeres, agree_on_random_problems) {
