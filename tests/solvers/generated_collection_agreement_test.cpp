@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -32,6 +33,15 @@ std::string pipeline(const std::string& solver) {
          "output: { segments: false }\n";
 }
 
+// Runs the pipeline with each solver into out-<solver>/ under `dir`.
+void run_with(const TempDir& dir, const std::vector<std::string>& solvers) {
+  for (const std::string& solver : solvers) {
+    write_file(dir / (solver + ".yaml"), pipeline(solver));
+    const CommandResult r = run_cohandle("run " + solver + ".yaml --quiet --out out-" + solver, dir.path().string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+}
+
 nlohmann::json plan(const std::filesystem::path& run, const std::string& folder) {
   return nlohmann::json::parse(read_file((run / "edits" / folder / "edit_plan.json").string()));
 }
@@ -40,11 +50,8 @@ nlohmann::json plan(const std::filesystem::path& run, const std::string& folder)
 
 TEST(SolverAgreement, sqp_and_ceres_reach_the_same_objective_on_a_generated_collection) {
   TempDir dir;
-  for (const std::string solver : {"sqp", "ceres", "lp"}) {
-    write_file(dir / (solver + ".yaml"), pipeline(solver));
-    const CommandResult r = run_cohandle("run " + solver + ".yaml --quiet --out out-" + solver, dir.path().string());
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
+  run_with(dir, {"sqp", "ceres"});
+  if (HasFatalFailure()) return;
   int both_converged = 0;
   for (const std::string folder : {"0-car-02", "1-car-04", "2-car-06"}) {
     const nlohmann::json a = plan(dir.path() / "out-sqp", folder);
@@ -76,11 +83,8 @@ TEST(SolverAgreement, sqp_and_ceres_reach_the_same_objective_on_a_generated_coll
 // every task, and no other solver ends below it by more than the certificate's tolerance.
 TEST(SolverAgreement, lp_certifies_every_task_and_bounds_the_others) {
   TempDir dir;
-  for (const std::string solver : {"lp", "sqp", "ceres"}) {
-    write_file(dir / (solver + ".yaml"), pipeline(solver));
-    const CommandResult r = run_cohandle("run " + solver + ".yaml --quiet --out out-" + solver, dir.path().string());
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
+  run_with(dir, {"lp", "sqp", "ceres"});
+  if (HasFatalFailure()) return;
   for (const std::string folder : {"0-car-02", "1-car-04", "2-car-06"}) {
     const nlohmann::json lp = plan(dir.path() / "out-lp", folder);
     EXPECT_EQ(lp.at("status"), "converged") << folder << ": " << lp.at("message");
