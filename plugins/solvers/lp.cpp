@@ -121,15 +121,12 @@ class Lp : public cohandle::Propagator {
 
   cohandle::PropagationSolution solve(const cohandle::PropagationProblem& problem,
                                       const cohandle::StageContext&) override {
-    std::vector<double> weights;
-    weights.reserve(problem.terms.size());
-    for (const cohandle::PropagationTerm& term : problem.terms) weights.push_back(term.weight);  // YK14: 1/sigma
-    cohandle::PropagationSolution s = cohandle::solvers::solve_l1(
-        problem, weights, polish_, [this](const cohandle::solvers::L1Block& block, std::vector<double>& x) {
+    return cohandle::solvers::solve_l1_yk14(
+        problem, polish_,
+        [this](const cohandle::solvers::L1Block& block, std::vector<double>& x) {
           return solve_block_glpk(block, x, options_);
-        });
-    s.message = "GLPK simplex (YK14 weights), " + s.message;
-    return s;
+        },
+        "GLPK simplex");
   }
 
  private:

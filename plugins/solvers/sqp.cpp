@@ -21,15 +21,12 @@ class Sqp : public cohandle::Propagator {
 
   cohandle::PropagationSolution solve(const cohandle::PropagationProblem& problem,
                                       const cohandle::StageContext&) override {
-    std::vector<double> weights;
-    weights.reserve(problem.terms.size());
-    for (const cohandle::PropagationTerm& term : problem.terms) weights.push_back(term.weight);  // YK14 Eq. 4: 1/sigma
-    cohandle::PropagationSolution s = cohandle::solvers::solve_l1(
-        problem, weights, polish_, [this](const cohandle::solvers::L1Block& block, std::vector<double>& x) {
+    return cohandle::solvers::solve_l1_yk14(
+        problem, polish_,
+        [this](const cohandle::solvers::L1Block& block, std::vector<double>& x) {
           return cohandle::solvers::solve_block_slsqp(block, x, options_);
-        });
-    s.message = "SLSQP (YK14 weights), " + s.message;
-    return s;
+        },
+        "SLSQP");
   }
 
  private:

@@ -274,4 +274,14 @@ PropagationSolution solve_l1(const PropagationProblem& problem, const std::vecto
   return solution;
 }
 
+PropagationSolution solve_l1_yk14(const PropagationProblem& problem, bool polish, const BlockSolver& solver,
+                                  const std::string& method) {
+  std::vector<double> weights;
+  weights.reserve(problem.terms.size());
+  for (const PropagationTerm& term : problem.terms) weights.push_back(term.weight);  // YK14 Eq. 4: 1/sigma
+  PropagationSolution s = solve_l1(problem, weights, polish, solver);
+  s.message = method + " (YK14 weights), " + s.message;
+  return s;
+}
+
 }  // namespace cohandle::solvers

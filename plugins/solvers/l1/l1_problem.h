@@ -77,6 +77,11 @@ using BlockSolver = std::function<BlockReport(const L1Block& block, std::vector<
 PropagationSolution solve_l1(const PropagationProblem& problem, const std::vector<double>& weights, bool polish,
                              const BlockSolver& solver, double* own_before = nullptr, double* own_after = nullptr);
 
+/// solve_l1 with YK14's weights (each term's own weight, 1/σ for statistics), the message prefixed
+/// with "<method> (YK14 weights), ": the common body of the YK14 propagators.
+PropagationSolution solve_l1_yk14(const PropagationProblem& problem, bool polish, const BlockSolver& solver,
+                                  const std::string& method);
+
 /// "converged", "max-iterations" or "failed".
 std::string to_string(BlockReport::Status status);
 
