@@ -73,6 +73,7 @@ set(COHANDLE_SDK_HEADERS
   geometry/check_closed_volume.h
   geometry/dominant_axis_tags.h
   geometry/fit_primitives.h
+  geometry/face_set_moments.h
   geometry/pca.h
   geometry/primitive_mesh.h
   geometry/sample_surface.h

@@ -16,6 +16,7 @@
 #include "cohandle/core/format_number.h"
 #include "cohandle/error.h"
 #include "cohandle/geometry/dominant_axis_tags.h"
+#include "cohandle/geometry/face_set_moments.h"
 #include "cohandle/geometry/fit_primitives.h"
 #include "cohandle/geometry/pca.h"
 #include "cohandle/geometry/primitive_mesh.h"
@@ -193,22 +194,10 @@ class PrimitiveFit : public cohandle::SegmentAbstractor {
   }
 
   void fill_geometry(const cohandle::Mesh& volume, std::uint64_t seed, cohandle::Surface& surface) const {
-    double area = 0.0;
-    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (int f : surface.faces) {
-      Eigen::Vector3d a = volume.V.row(volume.F(f, 0)).transpose();
-      Eigen::Vector3d b = volume.V.row(volume.F(f, 1)).transpose();
-      Eigen::Vector3d c = volume.V.row(volume.F(f, 2)).transpose();
-      Eigen::Vector3d cross = (b - a).cross(c - a);
-      const double face_area = 0.5 * cross.norm();
-      area += face_area;
-      normal += 0.5 * cross;  // area times unit normal
-      centroid += face_area * (a + b + c) / 3.0;
-    }
-    surface.area = area;
-    surface.normal = normal / area;
-    surface.centroid = centroid / area;
+    const cohandle::FaceSetMoments m = cohandle::face_set_moments(volume.V, volume.F, surface.faces);
+    surface.area = m.area;
+    surface.normal = m.area_normal / m.area;
+    surface.centroid = m.area_centroid / m.area;
     surface.samples = cohandle::sample_surface(volume.V, volume.F, surface.faces, options_.surface_samples, seed).points;
     surface.pca_frame = cohandle::pca(surface.samples).axes;
   }
