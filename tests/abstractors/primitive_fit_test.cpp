@@ -16,23 +16,16 @@
 #include "cohandle/io/mesh_io.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/abstractor.h"
+#include "support/plugin_stages.h"
 
 using namespace cohandle;
 
 namespace {
 
-PluginHost& host() {
-  static PluginHost h([] {
-    PluginHost::Options o;
-    o.search_path = {std::string(COHANDLE_BUILD_PLUGIN_DIR) + "/libcohandle-primitive-fit.so"};
-    o.scan_in_child = false;
-    return o;
-  }());
-  return h;
-}
+PluginHost& host() { return test::build_plugin_host("libcohandle-primitive-fit.so"); }
 
 std::shared_ptr<Abstractor> make_abstractor(const nlohmann::json& params = nlohmann::json::object()) {
-  return std::dynamic_pointer_cast<Abstractor>(host().create(StageKind::Abstract, "primitive-fit", params));
+  return test::make_stage<Abstractor>(host(), StageKind::Abstract, "primitive-fit", params);
 }
 
 struct Labelled {

@@ -11,23 +11,15 @@
 #include "cohandle/learn/seed_clusters.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "learn/abstraction_fixture.h"
+#include "support/plugin_stages.h"
 
 namespace cohandle {
 namespace {
 
-PluginHost& host() {
-  static PluginHost* h = [] {
-    PluginHost::Options o;
-    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
-    return new PluginHost(o);
-  }();
-  return *h;
-}
+PluginHost& host() { return test::build_plugin_host(); }
 
 std::shared_ptr<Clusterer> make(const std::string& name, const nlohmann::json& params = nlohmann::json::object()) {
-  auto stage = std::dynamic_pointer_cast<Clusterer>(host().create(StageKind::Cluster, name, params));
-  if (!stage) throw std::runtime_error("not a clusterer: " + name);
-  return stage;
+  return test::make_stage<Clusterer>(host(), StageKind::Cluster, name, params);
 }
 
 struct Fixture {

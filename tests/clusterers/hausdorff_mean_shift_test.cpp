@@ -13,24 +13,16 @@
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/abstractor.h"
 #include "cohandle/stages/segmenter.h"
+#include "support/plugin_stages.h"
 
 namespace cohandle {
 namespace {
 
-PluginHost& plugins() {
-  static PluginHost* h = [] {
-    PluginHost::Options o;
-    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
-    return new PluginHost(o);
-  }();
-  return *h;
-}
+PluginHost& plugins() { return test::build_plugin_host(); }
 
 template <class T>
 std::shared_ptr<T> make(StageKind kind, const std::string& name, const nlohmann::json& params = nlohmann::json::object()) {
-  auto stage = std::dynamic_pointer_cast<T>(plugins().create(kind, name, params));
-  if (!stage) throw std::runtime_error("not the expected kind of stage: " + name);
-  return stage;
+  return test::make_stage<T>(plugins(), kind, name, params);
 }
 
 std::shared_ptr<Clusterer> clusterer(const nlohmann::json& params = nlohmann::json::object()) {

@@ -13,23 +13,16 @@
 #include "cohandle/params/resolve_params.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/deformer.h"
+#include "support/plugin_stages.h"
 
 using namespace cohandle;
 
 namespace {
 
-PluginHost& host() {
-  static PluginHost h([] {
-    PluginHost::Options o;
-    o.search_path = {std::string(COHANDLE_BUILD_PLUGIN_DIR) + "/libcohandle-fem.so"};
-    o.scan_in_child = false;
-    return o;
-  }());
-  return h;
-}
+PluginHost& host() { return test::build_plugin_host("libcohandle-fem.so"); }
 
 std::shared_ptr<Deformer> make_fem(const nlohmann::json& params = nlohmann::json::object()) {
-  return std::dynamic_pointer_cast<Deformer>(host().create(StageKind::Deform, "fem", params));
+  return test::make_stage<Deformer>(host(), StageKind::Deform, "fem", params);
 }
 
 // Box parts (primitive_mesh.h): 2i is the face with outward normal +axis i, 2i + 1 with -axis i.

@@ -21,6 +21,7 @@
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/abstractor.h"
 #include "cohandle/stages/deformer.h"
+#include "support/plugin_stages.h"
 
 using namespace cohandle;
 
@@ -38,7 +39,7 @@ PluginHost& host() {
 }
 
 std::shared_ptr<Deformer> make_deformer(const std::string& name, const nlohmann::json& params = nlohmann::json::object()) {
-  return std::dynamic_pointer_cast<Deformer>(host().create(StageKind::Deform, name, params));
+  return test::make_stage<Deformer>(host(), StageKind::Deform, name, params);
 }
 
 // Splits every triangle in four (shared edge midpoints welded); children keep the parent's part.

@@ -9,6 +9,7 @@
 #include "cohandle/io/mesh_io.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/segmenter.h"
+#include "support/plugin_stages.h"
 
 using namespace cohandle;
 
@@ -17,17 +18,10 @@ namespace {
 const char* const kWheels[] = {"wheel-front-left", "wheel-front-right", "wheel-back-left", "wheel-back-right"};
 const char* const kKenneyCars[] = {"sedan", "police", "taxi", "race", "suv", "hatchback-sports", "van", "ambulance"};
 
-PluginHost& host() {
-  static PluginHost h([] {
-    PluginHost::Options o;
-    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
-    return o;
-  }());
-  return h;
-}
+PluginHost& host() { return test::build_plugin_host(); }
 
 std::shared_ptr<Segmenter> segmenter(const nlohmann::json& params = nlohmann::json::object()) {
-  return std::dynamic_pointer_cast<Segmenter>(host().create(StageKind::Segment, "components-creases", params));
+  return test::make_stage<Segmenter>(host(), StageKind::Segment, "components-creases", params);
 }
 
 }  // namespace

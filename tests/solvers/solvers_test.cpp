@@ -15,23 +15,15 @@
 #include "cohandle/params/resolve_params.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "solvers/random_propagation_problem.h"
+#include "support/plugin_stages.h"
 
 namespace cohandle {
 namespace {
 
-PluginHost& host() {
-  static PluginHost* h = [] {
-    PluginHost::Options o;
-    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
-    return new PluginHost(o);
-  }();
-  return *h;
-}
+PluginHost& host() { return test::build_plugin_host(); }
 
 std::shared_ptr<Propagator> make(const std::string& name, const nlohmann::json& params = nlohmann::json::object()) {
-  auto stage = std::dynamic_pointer_cast<Propagator>(host().create(StageKind::Propagate, name, params));
-  if (!stage) throw std::runtime_error("not a propagator: " + name);
-  return stage;
+  return test::make_stage<Propagator>(host(), StageKind::Propagate, name, params);
 }
 
 PropagationSolution solve(const std::string& name, const PropagationProblem& p,
