@@ -384,6 +384,19 @@ int main(int argc, char** argv) {
 
   CLI::App* schema_cmd = app.add_subcommand("schema", "print the JSON Schema of pipeline files, with every plugin's parameters");
 
+  // A first word that is neither an option nor a command is a misspelt command: say so, rather
+  // than the parser's "arguments were not expected".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> commands;
+    for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
+    if (std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+      std::string list;
+      for (const std::string& c : commands) list += (list.empty() ? "" : ", ") + c;
+      std::cerr << "error: unknown command '" << argv[1] << "'" << cohandle::did_you_mean(argv[1], commands)
+                << "; commands: " << list << " (cohandle --help)\n";
+      return kExitInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -93,7 +93,7 @@ TEST(BadInput, obj_errors_name_the_line) {
       {"empty.obj", "# nothing\n" + kTriangle, 0, "no faces"},
       {"range.obj", kTriangle + "f 1 2 3\nf 1 2 9\n", 5, "vertex 9"},
       {"negative.obj", kTriangle + "f -4 -2 -1\n", 4, "only 3 vertices"},
-      {"zero.obj", kTriangle + "\nf 0 1 2\n", 5, "line"},
+      {"zero.obj", kTriangle + "\nf 0 1 2\n", 5, "start at 1"},
       {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", 2, "NaN"},
       {"inf.obj", "v 0 0 0\nv 1 0 0\nv 0 -inf 0\nf 1 2 3\n", 3, "infinite"},
       {"overflow.obj", "v 0 0 1e999\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", 1, "infinite"},

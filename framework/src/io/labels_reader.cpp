@@ -6,6 +6,7 @@ namespace cohandle {
 
 std::vector<std::string> read_labels(const std::string& path, std::size_t face_count) {
   const std::string bytes = io_internal::read_file_bytes(path);
+  io_internal::check_text(bytes, path, "labels");
   std::vector<std::string> labels;
   labels.reserve(face_count);
   for (const std::string_view raw : io_internal::split_lines(bytes)) {
@@ -17,7 +18,8 @@ std::vector<std::string> read_labels(const std::string& path, std::size_t face_c
   if (labels.size() != face_count) {
     throw InputError("the labels file has " + std::to_string(labels.size()) + " labels but the mesh has " +
                          std::to_string(face_count) +
-                         " faces (after triangulation); write one label per triangle, in face order",
+                         " faces (after triangulation); write one label per triangle, in face order (blank lines and "
+                         "# comments are not labels)",
                      {path});
   }
   return labels;

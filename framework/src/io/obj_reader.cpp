@@ -3,7 +3,9 @@
 // number, so the scan supplies the line of every `v` and `f` record for exact messages. The
 // scan's positions are used too: tinyobjloader's number parser is not correctly rounded (0.3
 // reads as 0.30000000000000004), which would break exact write/read round trips.
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -69,6 +71,25 @@ LineScan scan_lines(std::string_view text, const std::string& path) {
                              " vertices; a face needs at least 3 (remove the degenerate face)",
                          {path, line});
       }
+      for (std::size_t k = 1; k < tokens.size(); ++k) {
+        // "v", "v/vt", "v//vn", "v/vt/vn": the vertex number is the part before the first '/'.
+        const std::string_view corner = tokens[k].substr(0, tokens[k].find('/'));
+        long long index = 0;
+        const char* end = corner.data() + corner.size();
+        const auto [ptr, ec] = std::from_chars(corner.data() + (corner.size() > 0 && corner[0] == '+' ? 1 : 0), end, index);
+        if (ec == std::errc() && ptr == end && index == 0) {
+          throw InputError("face corner '" + std::string(tokens[k]) +
+                               "': OBJ vertex numbers start at 1 (or count back from -1); 0 names no vertex",
+                           {path, line});
+        }
+        if (ec != std::errc() || ptr != end || index > std::numeric_limits<int>::max() ||
+            index < -static_cast<long long>(std::numeric_limits<int>::max())) {
+          throw InputError("face corner '" + std::string(tokens[k]) +
+                               "' does not start with a vertex number (1-based, or negative to count back; at most " +
+                               std::to_string(std::numeric_limits<int>::max()) + ")",
+                           {path, line});
+        }
+      }
       scan.face_lines.push_back(line);
     }
   }
@@ -79,6 +100,7 @@ LineScan scan_lines(std::string_view text, const std::string& path) {
 
 Mesh read_obj(const std::string& path) {
   const std::string bytes = read_file_bytes(path);
+  check_text(bytes, path, "OBJ");
   LineScan scan = scan_lines(bytes, path);
 
   tinyobj::attrib_t attrib;

@@ -39,6 +39,7 @@ long long count_field(const Record& record, std::size_t at, const char* what, co
 
 Mesh read_off(const std::string& path) {
   const std::string bytes = read_file_bytes(path);
+  check_text(bytes, path, "OFF");
   const std::vector<std::string_view> lines = split_lines(bytes);
   std::vector<Record> records;
   records.reserve(lines.size());

@@ -117,5 +117,18 @@ bool parse_long(std::string_view token, long long* value) {
   return true;
 }
 
+void check_text(std::string_view bytes, const std::string& path, const std::string& format) {
+  const std::size_t nul = bytes.find('\0');
+  if (nul == std::string_view::npos) return;
+  const bool utf16 = bytes.size() >= 2 && ((static_cast<unsigned char>(bytes[0]) == 0xFF &&
+                                            static_cast<unsigned char>(bytes[1]) == 0xFE) ||
+                                           (static_cast<unsigned char>(bytes[0]) == 0xFE &&
+                                            static_cast<unsigned char>(bytes[1]) == 0xFF));
+  throw InputError(utf16 ? "the file is UTF-16 text; " + format + " files are read as ASCII/UTF-8, so save it again as such"
+                         : "byte " + std::to_string(nul) + " is a NUL: this is binary data, not " + format +
+                               " text (another format under this extension?)",
+                   {path});
+}
+
 }  // namespace io_internal
 }  // namespace cohandle

@@ -44,6 +44,11 @@ std::vector<std::string_view> split_tokens(std::string_view line, bool strip_com
 /// Parses a whole token as a double (strtod syntax, so "nan" and "inf" parse and must be checked
 /// by the caller). Returns false when the token is not a number.
 bool parse_double(std::string_view token, double* value);
+
+/// Throws InputError naming `path` when `bytes`, the content of a `format` text file, hold NUL
+/// bytes (binary data, or UTF-16/32 text), the one fault text parsers would otherwise report as
+/// an empty mesh.
+void check_text(std::string_view bytes, const std::string& path, const std::string& format);
 /// Parses a whole token as a decimal integer (optionally signed). False when it is not one.
 bool parse_long(std::string_view token, long long* value);
 

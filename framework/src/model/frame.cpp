@@ -13,7 +13,11 @@ Frame normalize(Mesh& mesh) {
   const double diagonal = (hi - lo).norm();
   // A diagonal this small relative to the coordinates would only amplify rounding noise.
   const double magnitude = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
-  if (!std::isfinite(diagonal) || diagonal <= 1e-12 * std::max(1.0, magnitude)) {
+  if (!std::isfinite(diagonal)) {
+    throw InputError("cannot normalise the mesh: its bounding-box diagonal overflows (coordinates near the largest "
+                     "double); scale the model down in the modelling tool");
+  }
+  if (diagonal <= 1e-12 * std::max(1.0, magnitude)) {
     throw InputError("cannot normalise a mesh with no extent (all vertices coincide)");
   }
   Frame frame;

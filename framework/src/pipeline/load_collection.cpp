@@ -58,7 +58,11 @@ Collection load_folder(const CollectionSpec& spec, int threads, bool quiet) {
     } else if (spec.labels == "none") {
       shape.mesh.labels.clear();
     }
-    shape.frame = normalize(shape.mesh);
+    try {
+      shape.frame = normalize(shape.mesh);
+    } catch (const InputError& e) {
+      throw InputError(e.message(), {file.string()});
+    }
     progress.advance();
   });
   progress.finish();

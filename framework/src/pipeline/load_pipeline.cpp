@@ -51,6 +51,12 @@ class Validator {
     p.file = file_;
     const nlohmann::json& root = tree_.root();
     if (!root.is_object()) return p;
+    if (root.contains("pipeline") && (root.contains("grid") || root.contains("points"))) {
+      // One clear message instead of a list of unknown and missing keys.
+      tree_.error("", "this is a sweep file (it has 'pipeline:' and 'grid:' or 'points:'), not a pipeline; run it with "
+                      "'cohandle sweep FILE', or give the pipeline file its 'pipeline:' key names");
+      return p;
+    }
     check_keys(root, "", kTopKeys);
 
     if (!root.contains("version")) {
@@ -484,11 +490,8 @@ ParamSchema seed_options_schema() {
 }
 
 Pipeline load_pipeline(const std::string& file, const std::vector<std::string>& overrides, const PluginHost& host) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError("cannot read the pipeline file (does it exist?)", {file});
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  detail::YamlTree tree(file, buffer.str());
+  const std::string text = detail::read_yaml_file(file, "pipeline");
+  detail::YamlTree tree(file, text);
   if (!tree.diagnostics().empty()) throw PipelineError(tree.diagnostics());
   for (const std::string& o : overrides) tree.apply_override(o);
   Validator validator(tree, host, file);

@@ -185,6 +185,7 @@ struct RunState {
   nlohmann::json& stage_results;
   fs::path work_dir;
   std::vector<std::string> products;
+  std::vector<std::string> notes;  ///< fallbacks and warnings, also in results.json
 };
 
 StageContext make_context(const RunState& state, Progress& progress) {
@@ -544,6 +545,11 @@ void run_stages(RunState& state) {
   LearnOptions learn_options = learn_options_from_json(p.learn);
   LearnResult learned = learn_handle_model(collection, segmentation, abstractions, clustering, learn_options, state.threads);
   state.stage_results.push_back({{"stage", "learn"}, {"plugin", "core"}, {"seconds", seconds_since(start)}});
+  // The fallbacks the learn step took (one model, degenerate surfaces, ...) are the user's to know.
+  for (const std::string& note : learned.notes) {
+    if (!state.quiet) std::fprintf(stderr, "note: learn: %s\n", note.c_str());
+    state.notes.push_back("learn: " + note);
+  }
   state.metrics["learn.handles"] = learned.model.handles.size();
   state.metrics["learn.conditionals"] = learned.model.conditionals.size();
   state.metrics["learn.significant"] = learned.model.significant.size();
@@ -614,6 +620,7 @@ RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOpt
                               {"stages", stage_results},
                               {"seconds", seconds_since(run_start)},
                               {"metrics", metrics},
+                              {"notes", state.notes},
                               {"products", products}};
     write_text(work_dir / "resolved.yaml", to_yaml(pipeline));
     write_text(work_dir / "results.json", results.dump(2) + "\n");

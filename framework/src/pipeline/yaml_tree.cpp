@@ -1,10 +1,16 @@
 #include "yaml_tree.h"
 
+#include <cstdio>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <regex>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
+
+#include "cohandle/error.h"
 
 namespace cohandle::detail {
 
@@ -44,14 +50,50 @@ nlohmann::json scalar_to_json(const YAML::Node& node) {
   return text;
 }
 
+// Bounds on what a document may expand to. Aliases let a few lines name millions of values
+// (each `*a` repeats the whole anchored value) or a value that contains itself; a pipeline or
+// sweep file is a few hundred values.
+constexpr std::size_t kMaxValues = 100000;
+constexpr int kMaxDepth = 64;
+
+// Thrown out of the conversion; becomes one diagnostic at the offending value.
+struct ExpansionError {
+  std::string message;
+  YAML::Mark mark;
+};
+
 struct Converter {
   const std::string& file;
   std::map<std::string, SourceLocation>& value_at;
   std::map<std::string, SourceLocation>& key_at;
   std::vector<std::pair<std::string, SourceLocation>>& duplicates;
+  std::vector<YAML::Node> ancestors = {};
+  std::size_t values = 0;
 
   nlohmann::json convert(const YAML::Node& node, const std::string& path) {
+    for (const YAML::Node& a : ancestors) {
+      if (a.is(node)) {
+        throw ExpansionError{"this value contains itself through an alias (*name inside the &name it refers to); "
+                             "write the value out instead",
+                             node.Mark()};
+      }
+    }
+    if (static_cast<int>(ancestors.size()) >= kMaxDepth) {
+      throw ExpansionError{"values nested more than " + std::to_string(kMaxDepth) + " levels deep", node.Mark()};
+    }
+    if (++values > kMaxValues) {
+      throw ExpansionError{"the document expands to more than " + std::to_string(kMaxValues) +
+                               " values (aliases repeating anchored values?); a pipeline is far smaller",
+                           node.Mark()};
+    }
     value_at[path] = location_of(file, node.Mark());
+    if (node.IsSequence() || node.IsMap()) ancestors.push_back(node);
+    nlohmann::json out = convert_value(node, path);
+    if (node.IsSequence() || node.IsMap()) ancestors.pop_back();
+    return out;
+  }
+
+  nlohmann::json convert_value(const YAML::Node& node, const std::string& path) {
     switch (node.Type()) {
       case YAML::NodeType::Null:
       case YAML::NodeType::Undefined:
@@ -112,6 +154,45 @@ bool split_key_path(const std::string& path, std::vector<std::string>* steps) {
   return !steps->empty();
 }
 
+// The place of the first byte that keeps `text` from being UTF-8 text, or line 0 when there is
+// none; `why` says what is wrong. YAML files here are UTF-8 (a UTF-8 byte-order mark is fine).
+SourceLocation first_encoding_problem(const std::string& file, const std::string& text, std::string* why) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  if (text.size() >= 2 && ((byte(0) == 0xFF && byte(1) == 0xFE) || (byte(0) == 0xFE && byte(1) == 0xFF))) {
+    *why = "the file is UTF-16 (or UTF-32) text; save it as UTF-8";
+    return {file, 1, 1};
+  }
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = byte(i);
+    std::size_t length = 1;
+    if (c == 0) {
+      *why = "the file holds a NUL byte: it is binary (or UTF-16/32) data, not UTF-8 text";
+      return {file, line, column};
+    }
+    if (c >= 0x80) {
+      length = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 && c < 0xE0 ? 2 : 0;
+      bool ok = length != 0 && i + length <= text.size();
+      for (std::size_t k = 1; ok && k < length; ++k) ok = (byte(i + k) & 0xC0) == 0x80;
+      if (!ok) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02X", c);
+        *why = std::string("byte ") + hex + " is not UTF-8 text (a file saved as Latin-1 or another code page?); "
+               "save the file as UTF-8";
+        return {file, line, column};
+      }
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += length;
+  }
+  return {file, 0, 0};
+}
+
 }  // namespace
 
 void YamlTree::add_plain(SourceLocation where, std::string key_path, std::string message) {
@@ -126,6 +207,12 @@ YamlTree::YamlTree(const std::string& file, const std::string& text) : file_(fil
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) lines_.push_back(line);
   root_ = nlohmann::json::object();
+  std::string why;
+  const SourceLocation bad = first_encoding_problem(file_, text, &why);
+  if (bad.line > 0) {
+    add_plain(bad, "", why);
+    return;
+  }
   YAML::Node doc;
   try {
     doc = YAML::Load(text);
@@ -150,7 +237,20 @@ YamlTree::YamlTree(const std::string& file, const std::string& text) : file_(fil
   }
   std::vector<std::pair<std::string, SourceLocation>> duplicates;
   Converter converter{file_, value_at_, key_at_, duplicates};
-  root_ = converter.convert(doc, "");
+  try {
+    root_ = converter.convert(doc, "");
+  } catch (const ExpansionError& e) {
+    root_ = nlohmann::json::object();
+    value_at_.clear();
+    key_at_.clear();
+    SourceLocation where = location_of(file_, e.mark);
+    Diagnostic d;
+    d.where = where;
+    d.message = e.message;
+    if (where.line > 0 && where.line <= static_cast<int>(lines_.size())) d.source_line = lines_[where.line - 1];
+    diagnostics_.push_back(d);
+    return;
+  }
   for (const auto& [path, where] : duplicates) {
     Diagnostic d;
     d.where = where;
@@ -180,6 +280,9 @@ void YamlTree::apply_override(const std::string& assignment) {
     value = converter.convert(node, "");
   } catch (const YAML::Exception& e) {
     add_plain(SourceLocation{"--set " + assignment, 0, 0}, key_path, "value is not valid YAML: " + e.msg);
+    return;
+  } catch (const ExpansionError& e) {
+    add_plain(SourceLocation{"--set " + assignment, 0, 0}, key_path, e.message);
     return;
   }
   nlohmann::json* target = &root_;
@@ -243,6 +346,25 @@ void YamlTree::error(const std::string& key_path, const std::string& message, bo
     d.source_line = lines_[where.line - 1];
   }
   diagnostics_.push_back(d);
+}
+
+std::string read_yaml_file(const std::string& file, const std::string& what) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (!fs::exists(status)) throw InputError("no such " + what + " file", {file});
+  if (fs::is_directory(status)) throw InputError("is a folder, not a " + what + " file", {file});
+  const auto size = fs::file_size(file, ec);
+  if (!ec && size > kMaxYamlFileBytes) {
+    throw InputError("is " + std::to_string(size / (1024 * 1024)) + " MiB, too large for a " + what +
+                         " file (at most " + std::to_string(kMaxYamlFileBytes / (1024 * 1024)) + " MiB)",
+                     {file});
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError("cannot read the " + what + " file (permissions?)", {file});
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
 }
 
 }  // namespace cohandle::detail

@@ -3,6 +3,7 @@
 //
 // Internal to the pipeline module: validation runs over the JSON value and reports problems at
 // the locations kept here, so that errors point at file:line:col and show the line.
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -51,6 +52,14 @@ class YamlTree {
   std::map<std::string, std::string> overrides_;  ///< key path -> the --set argument
   std::vector<Diagnostic> diagnostics_;
 };
+
+/// Largest YAML file read_yaml_file accepts; pipelines and sweeps are a few kilobytes.
+constexpr std::uintmax_t kMaxYamlFileBytes = 16u * 1024 * 1024;
+
+/// The bytes of the YAML file `file`, a `what` ("pipeline", "sweep") file. Throws InputError
+/// naming the file when it does not exist, is a folder, is larger than kMaxYamlFileBytes or
+/// cannot be read.
+std::string read_yaml_file(const std::string& file, const std::string& what);
 
 /// "a.b" + "c" -> "a.b.c"; "" + "c" -> "c".
 std::string join_key(const std::string& parent, const std::string& key);

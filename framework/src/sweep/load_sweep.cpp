@@ -107,7 +107,9 @@ class SweepLoader {
       if (p.is_relative()) p = fs::absolute(file_).parent_path() / p;
       p = p.lexically_normal();
       std::error_code ec;
-      if (!fs::is_regular_file(p, ec)) {
+      if (fs::equivalent(p, fs::absolute(file_), ec)) {
+        tree_.error("pipeline", "names this sweep file itself; name the pipeline file whose values the sweep varies");
+      } else if (!fs::is_regular_file(p, ec)) {
         tree_.error("pipeline", "no pipeline file " + p.string() + " (a relative path is read from the sweep file's "
                                 "folder)");
       } else {
@@ -492,11 +494,7 @@ nlohmann::json to_json(const Sweep& sweep) {
 }
 
 Sweep load_sweep(const std::string& file, const PluginHost& host) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError("cannot read the sweep file (does it exist?)", {file});
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = detail::read_yaml_file(file, "sweep");
   // An empty file gets a sweep's advice, not a pipeline's.
   bool blank = true;
   std::istringstream lines(text);
