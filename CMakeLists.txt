@@ -10,6 +10,7 @@ endif()
 option(COHANDLE_BUILD_TESTS "Build the GoogleTest suites" ${COHANDLE_TOP_LEVEL})
 option(COHANDLE_BUILD_BENCHMARKS "Build the benchmarks in bench/" ${COHANDLE_TOP_LEVEL})
 option(COHANDLE_BUILD_EXAMPLES "Build the examples" ${COHANDLE_TOP_LEVEL})
+option(COHANDLE_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -42,6 +43,14 @@ file(RELATIVE_PATH COHANDLE_RELATIVE_PLUGIN_DIR /prefix/${CMAKE_INSTALL_BINDIR} 
 
 add_compile_options(-Wall -Wextra)
 
+# A sanitizer build (scripts/test --sanitize): every target, plugins and tests included, is
+# compiled and linked with these -fsanitize= checks, e.g. "address,undefined".
+set(COHANDLE_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize= list, empty for none)")
+if(COHANDLE_SANITIZE)
+  add_compile_options(-fsanitize=${COHANDLE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${COHANDLE_SANITIZE})
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -69,4 +78,7 @@ if(COHANDLE_BUILD_BENCHMARKS)
 endif()
 if(COHANDLE_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(COHANDLE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

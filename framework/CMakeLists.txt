@@ -7,6 +7,12 @@ set_target_properties(cohandle_core PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR})
 
+# A sanitizer build's library needs the sanitizer runtime in whatever links it, an installed
+# tree's users (the SDK check's plugin template) included.
+if(COHANDLE_SANITIZE)
+  target_link_options(cohandle_core INTERFACE -fsanitize=${COHANDLE_SANITIZE})
+endif()
+
 include(GenerateExportHeader)
 generate_export_header(cohandle_core
   BASE_NAME cohandle

@@ -1,0 +1,9 @@
+version: 1
+name: p
+collection: { generate: cars, count: 4 }
+stages:
+  segment: { plugin: given-labels }
+  abstract: { plugin: primitive-fit }
+  cluster: { plugin: constrained-mean-shift }
+  deform: { plugin: fem }
+output: { segments: false }

@@ -1,0 +1,9 @@
+version: 1
+name: p
+seed: -4
+collection: { generate: cars, count: 4 }
+stages:
+  segment: { plugin: given-labels }
+  abstract: { plugin: primitive-fit }
+  cluster: { plugin: constrained-mean-shift }
+output: { segments: false }

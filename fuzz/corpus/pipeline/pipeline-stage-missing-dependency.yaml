@@ -1,0 +1,7 @@
+version: 1
+name: p
+collection: { generate: cars, count: 4 }
+stages:
+  segment: { plugin: given-labels }
+  cluster: { plugin: constrained-mean-shift }
+output: { segments: false }

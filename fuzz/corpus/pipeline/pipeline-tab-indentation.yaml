@@ -1,0 +1,5 @@
+version: 1
+name: p
+collection: { generate: cars, count: 4 }
+stages:
+	segment: { plugin: given-labels }

@@ -1,0 +1,21 @@
+# YK14 §4.4 on 19 generated cars: the analysis of yk14-cars.yaml, then an edit of the front-left
+# wheel's radius (+20 %) propagated by SQP (YK14 Eq. 4) and a style transfer of another car
+# toward the collection (Eq. 6). Each task writes edits/<task>-<shape>/edit_plan.json, and the fem
+# deformer applies it to the model: deformed.obj and deform.json beside the plan.
+version: 1
+name: yk14-cars-edit
+seed: 1
+collection: { generate: cars, count: 19, seed: 1 }
+stages:
+  segment:     { plugin: given-labels }
+  abstract:    { plugin: primitive-fit, params: { coverage: 0.9 } }
+  seeds:       { distance_factor: 0.1 }
+  cluster:     { plugin: constrained-mean-shift }
+  learn:       { translation_std: 0.05, rotation_std_deg: 10, scale_std: 0.05, family_threshold: 0.9 }
+  propagate:   { plugin: sqp }
+  propagation: { constraints: on, soft_sigmas: 3, lambda: 1 }
+  deform:      { plugin: fem }
+tasks:
+  - edit: { shape: car-03, handle: "wheel-front-left:radial", set: { r: "+20%" } }
+  - alter: { shape: car-05 }
+output: { segments: false }

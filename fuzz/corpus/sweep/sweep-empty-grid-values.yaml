@@ -1,0 +1,5 @@
+version: 1
+name: s
+pipeline: pipeline.yaml
+grid:
+  collection.count: []

@@ -1,0 +1,75 @@
+// Replays the fuzz targets' seed corpora and minimised reproducers (fuzz/corpus/<target>/,
+// fuzz/crashes/<target>/) through the same target bodies the fuzzers run (fuzz/fuzz_targets.h),
+// each input in a child process: a crash, an abort (a finding) or a hang fails the test with the
+// file's name. This keeps every fixed finding fixed in the ordinary build.
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "../../fuzz/fuzz_targets.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kFuzz = fs::path(COHANDLE_SOURCE_DIR) / "fuzz";
+
+std::vector<fs::path> inputs_of(const std::string& target) {
+  std::vector<fs::path> files;
+  for (const char* folder : {"corpus", "crashes"}) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(kFuzz / folder / target, ec)) {
+      if (entry.is_regular_file()) files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+class FuzzRegression : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FuzzRegression, replays_every_input_without_a_finding) {
+  const std::string target = GetParam();
+  const std::vector<fs::path> files = inputs_of(target);
+  ASSERT_FALSE(files.empty()) << "no seed corpus in fuzz/corpus/" << target;
+  if (target == "pipeline" || target == "sweep") cohandle::fuzz::host(COHANDLE_BUILD_PLUGIN_DIR);  // scan before forking
+  for (const fs::path& file : files) {
+    const std::string bytes = cohandle::test::read_file(file.string());
+    const pid_t pid = fork();
+    if (pid == 0) {
+      cohandle::fuzz::run_target(target, COHANDLE_BUILD_PLUGIN_DIR, reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                 bytes.size());
+      _exit(0);
+    }
+    int status = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    bool hung = false;
+    while (waitpid(pid, &status, WNOHANG) != pid) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        hung = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    EXPECT_FALSE(hung) << file << " hung";
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        << file << ": " << (WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status)) : "exit code " + std::to_string(WEXITSTATUS(status)));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegression, ::testing::ValuesIn(cohandle::fuzz::target_names()),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+}  // namespace
