@@ -2,6 +2,8 @@
 //
 // Exit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error.
 #include <algorithm>
+#include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +11,9 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <sys/prctl.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -290,6 +295,15 @@ int schema(const Settings& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A run started by a sweep dies with the sweep (SIGKILL included), and does not start when the
+  // sweep is already gone.
+  if (const char* parent = std::getenv("COHANDLE_PARENT_PID")) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (std::to_string(::getppid()) != parent) {
+      std::fprintf(stderr, "error: the sweep that started this run (pid %s) has ended; not starting\n", parent);
+      return kExitInternal;
+    }
+  }
   CLI::App app{"cohandle: learn co-constrained deformation handles from a collection of 3D models, and deform "
                "models through them.\nExit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error."};
   app.require_subcommand(0, 1);

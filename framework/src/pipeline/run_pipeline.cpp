@@ -608,7 +608,7 @@ RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOpt
                              {"seconds", seconds_since(t0)}});
 
     check_task_shapes(pipeline, collection);
-    RunState state{pipeline, host, collection, threads, options.quiet, metrics, stage_results, work_dir, {}};
+    RunState state{pipeline, host, collection, threads, options.quiet, metrics, stage_results, work_dir, {}, {}};
     run_stages(state);
     std::vector<std::string>& products = state.products;
 

@@ -257,7 +257,17 @@ class SweepRunner {
     st.start = Clock::now();
     st.started = utc_now();
     pid_t pid = -1;
-    int rc = posix_spawn(&pid, options_.executable.c_str(), &actions, nullptr, argv.data(), environ);
+    // The run ends with the sweep: killed or crashed, the sweep takes its runs along
+    // (COHANDLE_PARENT_PID, see framework/cli/main.cpp), so a --resume never races an orphan.
+    std::vector<std::string> environment;
+    for (char** e = environ; *e != nullptr; ++e) {
+      if (std::strncmp(*e, "COHANDLE_PARENT_PID=", 20) != 0) environment.emplace_back(*e);
+    }
+    environment.push_back("COHANDLE_PARENT_PID=" + std::to_string(getpid()));
+    std::vector<char*> envp;
+    for (std::string& e : environment) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    int rc = posix_spawn(&pid, options_.executable.c_str(), &actions, nullptr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) {
       st.pid = -1;
