@@ -88,7 +88,10 @@ cohandle::solvers::BlockReport solve_block_glpk(const cohandle::solvers::L1Block
   parameters.meth = options.dual ? GLP_DUALP : GLP_PRIMAL;
   parameters.it_lim = options.max_iterations;
   parameters.presolve = GLP_OFF;  // keep the basis information for the status below
+  // glp_scale_prob prints its scaling report whatever msg_lev says; a run's output is not the place.
+  const int terminal = glp_term_out(GLP_OFF);
   glp_scale_prob(lp, GLP_SF_AUTO);
+  glp_term_out(terminal);
   const int code = glp_simplex(lp, &parameters);
   report.iterations = glp_get_it_cnt(lp);
   const int status = glp_get_status(lp);
