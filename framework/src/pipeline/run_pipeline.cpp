@@ -30,6 +30,7 @@
 #include "cohandle/stages/propagator.h"
 #include "cohandle/stages/segmenter.h"
 #include "cohandle/deform/deform_request.h"
+#include "cohandle/deform/moved_abstraction.h"
 #include "cohandle/propagate/handle_configuration.h"
 #include "cohandle/propagate/handle_motions.h"
 #include "cohandle/stages/deformer.h"
@@ -385,6 +386,14 @@ void run_tasks(RunState& state, const HandleModel& model, const Segmentation& se
       Mesh deformed = model_shape.mesh;
       deformed.V = to_original(result.V, model_shape.frame);
       write_mesh((state.work_dir / folder / ("deformed." + p.output.format)).string(), deformed);
+      // Beside the answer, what it answers: the model before the edit and the handles (the
+      // co-constrained volumes) where the edit puts them; co-constrained/ has them before it.
+      Mesh original = model_shape.mesh;
+      original.V = to_original(model_shape.mesh.V, model_shape.frame);
+      write_mesh((state.work_dir / folder / ("original." + p.output.format)).string(), original);
+      write_mesh((state.work_dir / folder / ("handles." + p.output.format)).string(),
+                 abstraction_mesh(moved_abstraction(co_constrained[static_cast<std::size_t>(shape)], request),
+                                  model_shape));
       nlohmann::json figures = result;
       figures.erase("V");
       write_text(state.work_dir / folder / "deform.json", figures.dump(1) + "\n");
