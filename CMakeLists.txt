@@ -57,6 +57,7 @@ _cohandle_read_plugin_abi(${PROJECT_SOURCE_DIR}/framework/include/cohandle/versi
 
 add_subdirectory(framework)
 add_subdirectory(plugins)
+add_subdirectory(web)
 
 if(COHANDLE_BUILD_TESTS)
   enable_testing()

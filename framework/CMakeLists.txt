@@ -19,7 +19,8 @@ target_include_directories(cohandle_core PUBLIC
 target_compile_definitions(cohandle_core PRIVATE
   COHANDLE_VERSION_STRING="${PROJECT_VERSION}"
   COHANDLE_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${COHANDLE_PLUGIN_SUBDIR}"
-  COHANDLE_RELATIVE_PLUGIN_DIR="${COHANDLE_RELATIVE_PLUGIN_DIR}")
+  COHANDLE_RELATIVE_PLUGIN_DIR="${COHANDLE_RELATIVE_PLUGIN_DIR}"
+  COHANDLE_INSTALL_WEB_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cohandle/web")
 # Consumers of the installed package compile as C++17 too: the SDK headers need it.
 target_compile_features(cohandle_core PUBLIC cxx_std_17)
 target_link_libraries(cohandle_core

@@ -1,4 +1,4 @@
-// The cohandle command: plugins, validate, run, sweep, results, generate, schema.
+// The cohandle command: plugins, validate, run, sweep, results, report, generate, schema.
 //
 // Exit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error.
 #include <algorithm>
@@ -21,6 +21,7 @@
 #include "cohandle/params/resolve_params.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/plugin/plugin_report.h"
+#include "cohandle/report/report.h"
 #include "cohandle/sweep/run_sweep.h"
 #include "cohandle/sweep/sweep.h"
 #include "cohandle/sweep/sweep_results.h"
@@ -56,6 +57,9 @@ struct Settings {
   bool per_run = false;
   std::vector<std::string> columns;
   int task = -1;
+  int views = 8;
+  int report_top = 8;
+  std::size_t max_faces = 60000;
 };
 
 std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
@@ -200,6 +204,21 @@ int results(const Settings& s) {
   cohandle::SweepResults r = cohandle::read_sweep_results(s.name);
   cohandle::select_figures(&r, s.columns);
   std::cout << cohandle::format_sweep_results(r, format, s.per_run);
+  return kExitOk;
+}
+
+int report(const Settings& s, const std::string& executable) {
+  cohandle::ReportOptions options;
+  options.out_file = s.out;
+  options.bundle_dir = cohandle::find_report_bundle(executable);
+  options.top_conditionals = s.report_top;
+  options.max_views = s.views;
+  options.max_faces = s.max_faces;
+  cohandle::ReportSummary summary = cohandle::write_report(s.name, options);
+  for (const std::string& note : summary.notes) std::cerr << "note: " << note << "\n";
+  std::cout << "wrote " << summary.file << " (" << summary.kind << ", " << summary.runs << " run"
+            << (summary.runs == 1 ? "" : "s") << ", " << summary.edits << " edits, " << summary.views << " 3D views, "
+            << (summary.bytes + 512) / 1024 << " KiB)\n";
   return kExitOk;
 }
 
@@ -352,6 +371,20 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   results_cmd->add_flag("--per-run", s.per_run, "one row per run even when points were repeated over seeds");
 
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "write a self-contained HTML report of a run or a sweep: results table, plots, 3D views of each "
+                "edit (docs/report.md)");
+  report_cmd->add_option("DIR", s.name, "a run's folder (with results.json) or a sweep's folder (with sweep.json)")
+      ->required();
+  report_cmd->add_option("--out", s.out, "the HTML file to write (default: DIR/report.html)");
+  report_cmd->add_option("--top", s.report_top, "conditionals to draw, the strongest first")->default_val(8)->check(CLI::Range(0, 1000));
+  report_cmd->add_option("--views", s.views, "edits to show in 3D (the first ones, in run and task order)")
+      ->default_val(8)
+      ->check(CLI::Range(0, 1000));
+  report_cmd->add_option("--max-faces", s.max_faces, "faces per mesh in the page; larger meshes are decimated")
+      ->default_val(60000)
+      ->check(CLI::Range(100, 10000000));
+
   CLI::App* generate_cmd = app.add_subcommand("generate", "make a collection of a built-in family, with ground truth");
   generate_cmd->add_option("FAMILY", s.generate.family, "family: " + [] {
     std::string names;
@@ -404,6 +437,7 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return run(s);
     if (sweep_cmd->parsed()) return sweep(s, own_executable(argv[0]));
     if (results_cmd->parsed()) return results(s);
+    if (report_cmd->parsed()) return report(s, own_executable(argv[0]));
     if (generate_cmd->parsed()) return generate(s);
     if (schema_cmd->parsed()) return schema(s);
     if (inspect_handles_cmd->parsed()) return inspect_handles(s);

@@ -1,0 +1,15 @@
+# The browser test of the report: needs node (the bundle and playwright-core come from
+# web/package-lock.json, installed by web/CMakeLists.txt) and Debian's Chromium.
+if(COHANDLE_WEB_AVAILABLE)
+  add_dependencies(test_report cohandle_web)
+  find_program(COHANDLE_CHROMIUM chromium)
+  if(COHANDLE_CHROMIUM)
+    add_test(NAME report.browser
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:cohandle_cli> ${COHANDLE_NODE}
+                     ${COHANDLE_NODE_MODULES} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/browser)
+    # Chromium and two cohandle processes: alone, so that they do not starve other tests.
+    set_tests_properties(report.browser PROPERTIES LABELS report RUN_SERIAL TRUE TIMEOUT 300)
+  else()
+    message(STATUS "chromium not found: the report's browser test is not registered (apt-get install chromium)")
+  endif()
+endif()
