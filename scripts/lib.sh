@@ -5,14 +5,20 @@ set -euo pipefail
 COHANDLE_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 COHANDLE_BUILD="${COHANDLE_BUILD:-$COHANDLE_ROOT/build}"
 
-# The Debian 12 packages the build needs (jq: scripts/sdk-check reads JSON output with it).
+# The Debian 12 packages the build needs (jq: scripts/sdk-check reads JSON output with it;
+# nodejs, npm and chromium: the report bundle and its browser test, docs/report.md).
 COHANDLE_PACKAGES=(
   cmake ninja-build g++ pkg-config ccache
   libeigen3-dev libcgal-dev libceres-dev libtet1.5-dev libsuitesparse-dev libyaml-cpp-dev
   libboost-dev libboost-filesystem-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev
   libnlopt-dev libsuitesparse-dev libglpk-dev jq
+  nodejs chromium
 )
+# The report's browser code (web/) is bundled with npm packages, and its test drives Chromium.
+# Some nodejs builds bring npm with them (and conflict with Debian's npm): add npm only when the
+# machine has no npm command.
+command -v npm >/dev/null 2>&1 || COHANDLE_PACKAGES+=(npm)
 
 cohandle_install_packages() {
   local missing=()

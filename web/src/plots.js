@@ -93,14 +93,18 @@ export function stripChart(parent, { title, yLabel, groups, log = true }) {
       parsing: false,
       plugins: {
         title: { display: true, text: title },
-        legend: { position: 'bottom', labels: { filter: (item) => !item.text.endsWith(' median') } },
+        legend: { display: false },  // the x axis names the groups
       },
       scales: {
         x: {
           type: 'linear',
           min: -0.6,
           max: groups.length - 0.4,
-          ticks: { stepSize: 1, callback: (v) => (Number.isInteger(v) && groups[v] ? groups[v].name : '') },
+          ticks: {
+            stepSize: 1,
+            callback: (v) => (Number.isInteger(v) && groups[v] ? `${groups[v].name} (${groups[v].values.length})` : ''),
+          },
+          title: { display: true, text: 'edits per group in brackets; the bar is the median' },
         },
         y: { type: log ? 'logarithmic' : 'linear', title: { display: true, text: yLabel } },
       },

@@ -30,7 +30,14 @@ function fmt(v) {
     const a = Math.abs(v);
     return a !== 0 && (a < 1e-3 || a >= 1e6) ? v.toExponential(3) : String(Number(v.toPrecision(6)));
   }
-  if (typeof v === 'object') return JSON.stringify(v);
+  if (typeof v === 'object') {
+    // A stage given whole ({ plugin, params }), as a sweep may vary it: "fem (material=homogeneous)".
+    if (!Array.isArray(v) && typeof v.plugin === 'string') {
+      const params = Object.entries(v.params || {}).map(([k, x]) => `${k}=${fmt(x)}`);
+      return params.length ? `${v.plugin} (${params.join(', ')})` : v.plugin;
+    }
+    return JSON.stringify(v);
+  }
   return String(v);
 }
 

@@ -72,6 +72,14 @@ function geometryOf(mesh, colorBy, colorOf) {
   return geometry;
 }
 
+let shared = null;
+
+// The one WebGL renderer of the page, drawing off screen for every viewer in turn.
+function sharedRenderer() {
+  if (!shared) shared = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  return shared;
+}
+
 /** True when this browser can give a WebGL context. */
 export function webglAvailable() {
   try {
@@ -89,16 +97,25 @@ export function webglAvailable() {
  * an overlay is drawn over everything else, seen through the model);
  * setVisible(name, visible); frame(box?, toward?) points the camera at the added meshes (or a
  * THREE.Box3), from the side of the point `toward` when given; link(other) turns two viewers together; render(); bounds(); dispose().
- * `canvas` is the WebGL canvas (its drawing buffer is kept, so it can be read back).
+ * `canvas` is the viewer's own 2D canvas: every viewer of a page renders through one shared WebGL
+ * renderer and copies the picture there, so a page can hold more views than the browser keeps
+ * WebGL contexts.
  */
 export function createViewer(container, options = {}) {
   const height = options.height || 360;
   const width = Math.max(container.clientWidth || options.width || 480, 160);
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-  renderer.setSize(width, height);
-  renderer.setClearColor(new THREE.Color(options.background ?? 0xf4f5f7), 1);
-  container.appendChild(renderer.domElement);
+  const ratio = Math.min(window.devicePixelRatio || 1, 2);
+  // What the reader sees and drags: a 2D canvas, which each render copies the shared WebGL
+  // canvas into (a browser keeps only some WebGL contexts alive; a page may have many views).
+  const canvas = document.createElement('canvas');
+  canvas.width = Math.round(width * ratio);
+  canvas.height = Math.round(height * ratio);
+  canvas.style.width = `${width}px`;
+  canvas.style.height = `${height}px`;
+  canvas.style.touchAction = 'none';
+  const context2d = canvas.getContext('2d');
+  container.appendChild(canvas);
+  const background = new THREE.Color(options.background ?? 0xf4f5f7);
 
   const scene = new THREE.Scene();
   scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8f99, 1.6));
@@ -108,7 +125,7 @@ export function createViewer(container, options = {}) {
   const camera = new THREE.PerspectiveCamera(35, width / height, 0.001, 1000);
   camera.add(new THREE.DirectionalLight(0xffffff, 0.5));
   scene.add(camera);
-  const controls = new OrbitControls(camera, renderer.domElement);
+  const controls = new OrbitControls(camera, canvas);
   controls.enableDamping = false;
 
   const named = new Map();
@@ -116,7 +133,12 @@ export function createViewer(container, options = {}) {
   let syncing = false;
 
   function render() {
+    const renderer = sharedRenderer();
+    renderer.setPixelRatio(ratio);
+    renderer.setSize(width, height, false);
+    renderer.setClearColor(background, 1);
     renderer.render(scene, camera);
+    context2d.drawImage(renderer.domElement, 0, 0, canvas.width, canvas.height);
   }
 
   function follow(source) {
@@ -128,7 +150,7 @@ export function createViewer(container, options = {}) {
   }
 
   const viewer = {
-    canvas: renderer.domElement,
+    canvas,
     camera,
     controls,
     scene,
@@ -196,8 +218,13 @@ export function createViewer(container, options = {}) {
     render,
     dispose() {
       controls.dispose();
-      renderer.dispose();
-      renderer.domElement.remove();
+      scene.traverse((o) => {
+        if (o.isMesh) {
+          o.geometry.dispose();
+          o.material.dispose();
+        }
+      });
+      canvas.remove();
     },
   };
   controls.addEventListener('change', () => {

@@ -106,6 +106,8 @@ try {
       const label = await page.locator('.plot canvas').nth(i).getAttribute('aria-label');
       check(p.drawn > 200, `${name}: plot "${label}" drew ${p.drawn} of ${p.total} pixels`);
     }
+    // The sticky navigation bar would cover the element screenshots below.
+    await page.addStyleTag({ content: 'nav { position: static !important; }' });
     const views = await page.locator('.view canvas').count();
     check(views >= minViews, `${name}: ${views} 3D views (at least ${minViews})`);
     for (let i = 0; i < views; i++) {
@@ -134,6 +136,9 @@ try {
       if (views > 1) check(moved(before[1], after[1]), `${name}: the view linked to it turned with it`);
     }
     check(errors.length === 0, `${name}: no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
+    const plotShot = shot.replace(/\.png$/, '') + '-plots.png';
+    await page.locator('#plots').screenshot({ path: plotShot });
+    console.log(`screenshot: ${path.resolve(plotShot)}`);
     await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: shot, fullPage: true });
     console.log(`screenshot: ${path.resolve(shot)}`);
