@@ -210,7 +210,7 @@ int results(const Settings& s) {
 int report(const Settings& s, const std::string& executable) {
   cohandle::ReportOptions options;
   options.out_file = s.out;
-  options.bundle_dir = cohandle::find_report_bundle(executable);
+  options.executable = executable;
   options.top_conditionals = s.report_top;
   options.max_views = s.views;
   options.max_faces = s.max_faces;

@@ -1,3 +1,10 @@
+# The C++ tests write reports through the command, which needs the bundle (built when CMake found
+# node and npm); without it they skip and say why.
+if(COHANDLE_WEB_AVAILABLE)
+  target_compile_definitions(test_report PRIVATE COHANDLE_HAVE_REPORT_BUNDLE=1)
+else()
+  target_compile_definitions(test_report PRIVATE COHANDLE_HAVE_REPORT_BUNDLE=0)
+endif()
 # The browser test of the report: needs node (the bundle and playwright-core come from
 # web/package-lock.json, installed by web/CMakeLists.txt) and Debian's Chromium.
 if(COHANDLE_WEB_AVAILABLE)

@@ -78,6 +78,7 @@ void expect_mesh_decodes(const nlohmann::json& mesh) {
 }
 
 TEST_F(ReportTest, RunReportEmbedsResultsEditsConditionalsAndViews) {
+  if (!COHANDLE_HAVE_REPORT_BUNDLE) GTEST_SKIP() << "the report bundle is not built (no node/npm at configure time)";
   auto r = run_cohandle("report '" + run_dir() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("2 edits, 2 3D views"), std::string::npos) << r.out;
@@ -125,6 +126,7 @@ TEST_F(ReportTest, RunReportEmbedsResultsEditsConditionalsAndViews) {
 }
 
 TEST_F(ReportTest, OptionsChooseTheFileTheViewsAndTheConditionals) {
+  if (!COHANDLE_HAVE_REPORT_BUNDLE) GTEST_SKIP() << "the report bundle is not built (no node/npm at configure time)";
   TempDir out;
   auto r = run_cohandle("report '" + run_dir() + "' --out '" + (out / "r.html") + "' --views 1 --top 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -152,6 +154,7 @@ TEST_F(ReportTest, LargeMeshesAreDecimatedWithANote) {
 
 // A sweep's folder as cohandle sweep writes it, two runs, one of them a copy of the real run.
 TEST_F(ReportTest, SweepReportHoldsTheResultsTableAndEveryRunsEdits) {
+  if (!COHANDLE_HAVE_REPORT_BUNDLE) GTEST_SKIP() << "the report bundle is not built (no node/npm at configure time)";
   TempDir sweep;
   fs::copy(run_dir(), sweep / "000-aaaaaaaa", fs::copy_options::recursive);
   fs::remove(sweep / "000-aaaaaaaa/report.html");
@@ -209,6 +212,7 @@ TEST(Report, ABrokenEditPlanNamesTheFileAndLeavesNoReport) {
 
 TEST(Report, AMissingBundleIsNamedWithTheFix) {
   TempDir dir, empty;
+  EXPECT_THROW(write_report((empty / "missing"), ReportOptions{}), InputError);  // the folder is checked first
   write_file(dir / "results.json", R"({"metrics": {}, "stages": [], "seconds": 1})");
   ReportOptions options;
   options.bundle_dir = empty.path().string();

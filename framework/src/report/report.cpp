@@ -370,7 +370,9 @@ nlohmann::json report_data_from_html(const std::string& html) {
 }
 
 ReportSummary write_report(const std::string& dir, const ReportOptions& options) {
-  const fs::path bundle = options.bundle_dir;
+  // The folder first: a wrong folder is the likelier mistake, and its message the more useful.
+  const nlohmann::json data = report_data(dir, options);
+  const fs::path bundle = options.bundle_dir.empty() ? fs::path(find_report_bundle(options.executable)) : fs::path(options.bundle_dir);
   std::error_code ec;
   for (const char* name : {kScript, kStyle}) {
     if (!fs::is_regular_file(bundle / name, ec)) {
@@ -380,7 +382,6 @@ ReportSummary write_report(const std::string& dir, const ReportOptions& options)
     }
   }
   const std::string script = read_text(bundle / kScript), style = read_text(bundle / kStyle);
-  const nlohmann::json data = report_data(dir, options);
   const std::string html = report_html(data, script, style);
   const fs::path out = options.out_file.empty() ? fs::path(dir) / "report.html" : fs::path(options.out_file);
   const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();

@@ -18,7 +18,8 @@ namespace cohandle {
 
 struct ReportOptions {
   std::string out_file;          ///< empty: <dir>/report.html
-  std::string bundle_dir;        ///< folder with cohandle-report.js and cohandle-report.css (find_report_bundle)
+  std::string bundle_dir;        ///< folder with cohandle-report.js and cohandle-report.css; empty: find_report_bundle(executable)
+  std::string executable;        ///< the cohandle command, whose folder find_report_bundle looks beside
   int top_conditionals = 8;      ///< conditionals drawn, the strongest first (HandleModel::significant)
   int max_views = 8;             ///< edits shown in 3D, in run then task order
   std::size_t max_faces = 60000;  ///< faces per mesh in the page; larger meshes are decimated (a note says so)
@@ -51,10 +52,10 @@ COHANDLE_EXPORT std::string report_html(const nlohmann::json& data, const std::s
 /// data block or it is not JSON.
 COHANDLE_EXPORT nlohmann::json report_data_from_html(const std::string& html);
 
-/// Reads `dir`, writes the report to options.out_file (default <dir>/report.html) under a
-/// temporary name renamed at the end, so no partial report is left. Throws InputError as
-/// report_data does, when the bundle is missing from options.bundle_dir, or the file cannot be
-/// written.
+/// Reads `dir`, then the bundle, and writes the report to options.out_file (default
+/// <dir>/report.html) under a temporary name renamed at the end, so no partial report is left.
+/// Throws InputError as report_data does, when the bundle is missing (from options.bundle_dir, or
+/// wherever find_report_bundle looks), or the file cannot be written.
 COHANDLE_EXPORT ReportSummary write_report(const std::string& dir, const ReportOptions& options);
 
 /// The folder holding the report bundle: the first of `COHANDLE_WEB_DIR`, <exe dir>/../share/cohandle/web
