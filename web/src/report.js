@@ -4,7 +4,7 @@
 import './report.css';
 
 import { conditionalChart, lineChart, stripChart } from './plots.js';
-import { THREE, colorForName, createViewer, segmentOfLabel, webglAvailable } from './viewer.js';
+import { color, colorForName, createViewer, segmentOfLabel, webglAvailable } from './viewer.js';
 
 // Handle roles in an edit plan (docs/propagation.md) and their colours in the 3D views.
 const ROLE_COLORS = { 'user-edited': 0xd62728, 'system-set': 0xff8c1a, anchored: 0x1f5fd6 };
@@ -314,13 +314,13 @@ function views(data) {
         viewer.addMesh(part.handles, { opacity: 0.14, name: 'handles',
                                        colorOf: (l) => (role(l) ? null : colorForName(segmentOfLabel(l))) });
         viewer.addMesh(part.handles, { opacity: 0.4, overlay: true, name: 'handles',
-                                       colorOf: (l) => (ROLE_COLORS[role(l)] ? new THREE.Color(ROLE_COLORS[role(l)]) : null) });
+                                       colorOf: (l) => (ROLE_COLORS[role(l)] ? color(ROLE_COLORS[role(l)]) : null) });
         const edited = viewer.addMesh(part.handles, { opacity: 0.4, overlay: true, name: 'edited',
-                                                      colorOf: (l) => (role(l) === 'user-edited' ? new THREE.Color(0) : null) });
+                                                      colorOf: (l) => (role(l) === 'user-edited' ? color(0) : null) });
         edited.visible = false;  // only to find where the edited handle is
         if (edited.geometry.getAttribute('position').count > 0) {
           edited.geometry.computeBoundingBox();
-          toward = edited.geometry.boundingBox.getCenter(new THREE.Vector3());
+          toward = edited.geometry.boundingBox.getCenter(edited.position.clone());
         }
       }
       made.push(viewer);

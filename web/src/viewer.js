@@ -8,11 +8,14 @@
 //   viewer.frame();                                                // camera on what was added
 //   viewer.link(otherViewer);                                      // turn both together
 import * as THREE from 'three';
-
-export { THREE };
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
 import { decodeMesh } from './mesh_data.js';
+
+/** A THREE.Color from a hex number (0xd62728), for colorOf callbacks. */
+export function color(hex) {
+  return new THREE.Color(hex);
+}
 
 /** A stable, well spread colour for a name (golden-angle hues). */
 export function colorForName(name) {
