@@ -203,21 +203,21 @@ function fig6(parent, data) {
 }
 
 function latency(parent, data) {
-  parent.appendChild(el('h3', { text: 'Per-edit latency' }));
+  parent.appendChild(el('h3', { text: 'Per edit: latency and objective' }));
   const edits = data.edits;
   if (!edits.length) {
     notApplicable(parent, 'latency distributions', 'no run has tasks (edit plans under edits/)');
     return;
   }
   const groupName = (e) => (data.kind === 'sweep' ? describeValues(e.values) || e.plugin : e.plugin);
-  const groups = (get) => {
+  const groups = (get, scale = 1000) => {
     const m = new Map();
     for (const e of edits) {
       const v = get(e);
       if (typeof v !== 'number' || !(v > 0)) continue;
       const name = groupName(e);
       if (!m.has(name)) m.set(name, []);
-      m.get(name).push(v * 1000);
+      m.get(name).push(v * scale);
     }
     return [...m.entries()].map(([name, values]) => ({ name, values }));
   };
@@ -236,6 +236,14 @@ function latency(parent, data) {
                                          groups: deform }));
   } else {
     notApplicable(grid, 'deformation latency', 'the pipeline has no deform stage');
+  }
+  // What the solvers reached, beside how long they took: the L1 objective after each solve.
+  const objective = groups((e) => e.objective, 1);
+  if (objective.length) {
+    const outcome = el('div', { class: 'plots two' });
+    parent.appendChild(outcome);
+    state.charts.push(stripChart(outcome, { title: 'objective after the solve, per edit (edit_plan.json objective)',
+                                            yLabel: 'objective', groups: objective }));
   }
 }
 
