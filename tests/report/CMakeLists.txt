@@ -9,6 +9,9 @@ endif()
 # web/package-lock.json, installed by web/CMakeLists.txt) and Debian's Chromium.
 if(COHANDLE_WEB_AVAILABLE)
   add_dependencies(test_report cohandle_web)
+  # The page's mesh decoding, in node alone.
+  add_test(NAME report.mesh_data COMMAND ${COHANDLE_NODE} --test ${PROJECT_SOURCE_DIR}/web/test/mesh_data_test.mjs)
+  set_tests_properties(report.mesh_data PROPERTIES LABELS report)
   find_program(COHANDLE_CHROMIUM chromium)
   if(COHANDLE_CHROMIUM)
     add_test(NAME report.browser
