@@ -378,7 +378,7 @@ int main(int argc, char** argv) {
       ->required();
   report_cmd->add_option("--out", s.out, "the HTML file to write (default: DIR/report.html)");
   report_cmd->add_option("--top", s.report_top, "conditionals to draw, the strongest first")->default_val(8)->check(CLI::Range(0, 1000));
-  report_cmd->add_option("--views", s.views, "edits to show in 3D (the first ones, in run and task order)")
+  report_cmd->add_option("--views", s.views, "deformed edits to show in 3D (in task order, each run's within a task)")
       ->default_val(8)
       ->check(CLI::Range(0, 1000));
   report_cmd->add_option("--max-faces", s.max_faces, "faces per mesh in the page; larger meshes are decimated")

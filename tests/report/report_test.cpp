@@ -156,15 +156,18 @@ TEST_F(ReportTest, LargeMeshesAreDecimatedWithANote) {
 TEST_F(ReportTest, SweepReportHoldsTheResultsTableAndEveryRunsEdits) {
   if (!COHANDLE_HAVE_REPORT_BUNDLE) GTEST_SKIP() << "the report bundle is not built (no node/npm at configure time)";
   TempDir sweep;
-  fs::copy(run_dir(), sweep / "000-aaaaaaaa", fs::copy_options::recursive);
-  fs::remove(sweep / "000-aaaaaaaa/report.html");
+  for (const char* folder : {"000-aaaaaaaa", "003-dddddddd"}) {
+    fs::copy(run_dir(), sweep / folder, fs::copy_options::recursive);
+    fs::remove(sweep / (std::string(folder) + "/report.html"));
+  }
   write_file(sweep / "001-bbbbbbbb/results.json",
              R"({"metrics": {"cluster.accuracy": 0.5, "collection.shapes": 7}, "stages": [{"stage": "cluster", "seconds": 0.25}], "seconds": 1.5})");
   const nlohmann::json runs = {
       {{"folder", "000-aaaaaaaa"}, {"point", 0}, {"values", {{"collection.count", 5}}}, {"status", "ok"}},
       {{"folder", "001-bbbbbbbb"}, {"point", 1}, {"values", {{"collection.count", 7}}}, {"status", "ok"}},
       {{"folder", "002-cccccccc"}, {"point", 2}, {"values", {{"collection.count", 9}}}, {"status", "failed"},
-       {"error", "on purpose"}}};
+       {"error", "on purpose"}},
+      {{"folder", "003-dddddddd"}, {"point", 3}, {"values", {{"collection.count", 8}}}, {"status", "ok"}}};
   write_file(sweep / "sweep.json", nlohmann::json({{"name", "sizes"}, {"keys", {"collection.count"}}, {"runs", runs}}).dump());
   auto r = run_cohandle("report '" + sweep.path().string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -176,14 +179,22 @@ TEST_F(ReportTest, SweepReportHoldsTheResultsTableAndEveryRunsEdits) {
   ASSERT_EQ(results.exit_code, 0) << results.err;
   nlohmann::json expected = nlohmann::json::parse(results.out);
   EXPECT_EQ(data["results"]["runs"], expected["runs"]);
-  ASSERT_EQ(data["results"]["runs"].size(), 3u);
+  ASSERT_EQ(data["results"]["runs"].size(), 4u);
   EXPECT_EQ(data["results"]["runs"][2]["status"], "failed");
-  ASSERT_EQ(data["edits"].size(), 2u);
+  ASSERT_EQ(data["edits"].size(), 4u);
   EXPECT_EQ(data["edits"][0]["run"], "000-aaaaaaaa");
   EXPECT_EQ(data["edits"][0]["folder"], "000-aaaaaaaa/edits/0-car-01");
   EXPECT_EQ(data["edits"][0]["values"]["collection.count"], 5);
+  EXPECT_EQ(data["edits"][2]["run"], "003-dddddddd");
   EXPECT_EQ(data["conditionals"]["run"], "000-aaaaaaaa");
-  EXPECT_EQ(data["views"].size(), 2u);
+  // Every run's first edit before any run's second.
+  ASSERT_EQ(data["views"].size(), 4u);
+  const std::vector<std::pair<std::string, int>> order = {
+      {"000-aaaaaaaa", 0}, {"003-dddddddd", 0}, {"000-aaaaaaaa", 1}, {"003-dddddddd", 1}};
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    EXPECT_EQ(data["views"][i]["run"], order[i].first) << i;
+    EXPECT_EQ(data["views"][i]["task"], order[i].second) << i;
+  }
 }
 
 TEST(Report, AFolderThatIsNeitherARunNorASweepFailsAndWritesNothing) {

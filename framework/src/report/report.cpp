@@ -296,6 +296,13 @@ nlohmann::json report_data(const std::string& dir_text, const ReportOptions& opt
                          {"notes", nlohmann::json::array()}};
   std::vector<std::string> notes;
   int views = 0;
+  struct ViewCandidate {
+    int task;
+    fs::path run_folder;
+    EditFolder edit;
+    nlohmann::json entry;
+  };
+  std::vector<ViewCandidate> candidates;
   for (const RunResult& r : results.runs) {
     if (r.status != "ok") continue;
     const fs::path folder = sweep ? dir / r.run : dir;
@@ -309,21 +316,27 @@ nlohmann::json report_data(const std::string& dir_text, const ReportOptions& opt
     for (const EditFolder& e : edit_folders(folder)) {
       nlohmann::json entry = edit_entry(run, r.values, plugins, sweep ? dir : folder, e);
       if (!sweep) entry["folder"] = fs::relative(e.path, folder).generic_string();
-      if (views < options.max_views) {
-        nlohmann::json view = view_of(folder, entry, e, options.max_faces, &notes);
-        if (!view.is_null()) {
-          data["views"].push_back(view);
-          ++views;
-        }
-      }
+      if (!entry["deform"].is_null()) candidates.push_back({e.task, folder, e, entry});
       data["edits"].push_back(entry);
+    }
+  }
+  // Views in task order, runs in order within a task: a sweep shows the first edit of every run
+  // (say, of every deformer) before the second edit of any.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const ViewCandidate& a, const ViewCandidate& b) { return a.task < b.task; });
+  for (const ViewCandidate& c : candidates) {
+    if (views >= options.max_views) break;
+    nlohmann::json view = view_of(c.run_folder, c.entry, c.edit, options.max_faces, &notes);
+    if (!view.is_null()) {
+      data["views"].push_back(view);
+      ++views;
     }
   }
   int with_deformed = 0;
   for (const auto& e : data["edits"]) with_deformed += e["deform"].is_null() ? 0 : 1;
   if (with_deformed > views) {
     notes.push_back("3D views of the first " + std::to_string(views) + " of " + std::to_string(with_deformed) +
-                    " deformed edits (cohandle report --views N shows more)");
+                    " deformed edits, in task then run order (cohandle report --views N shows more)");
   }
   if (sweep && !data["conditionals"].is_null()) {
     notes.push_back("the conditionals are those of run " + data["conditionals"]["run"].get<std::string>() +

@@ -21,7 +21,7 @@ struct ReportOptions {
   std::string bundle_dir;        ///< folder with cohandle-report.js and cohandle-report.css; empty: find_report_bundle(executable)
   std::string executable;        ///< the cohandle command, whose folder find_report_bundle looks beside
   int top_conditionals = 8;      ///< conditionals drawn, the strongest first (HandleModel::significant)
-  int max_views = 8;             ///< edits shown in 3D, in run then task order
+  int max_views = 8;             ///< deformed edits shown in 3D, in task order, runs in order within a task
   std::size_t max_faces = 60000;  ///< faces per mesh in the page; larger meshes are decimated (a note says so)
 };
 
