@@ -51,6 +51,8 @@ find_package(tinyobjloader REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
+# SHA-256 for the stage cache's keys and payload checks (docs/cache.md).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 include(cmake/cohandle_plugin.cmake)
 _cohandle_read_plugin_abi(${PROJECT_SOURCE_DIR}/framework/include/cohandle/version.h)

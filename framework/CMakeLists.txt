@@ -24,7 +24,7 @@ target_compile_definitions(cohandle_core PRIVATE
 target_compile_features(cohandle_core PUBLIC cxx_std_17)
 target_link_libraries(cohandle_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads
+  PRIVATE yaml-cpp Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads OpenSSL::Crypto
           tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF)
 
 add_executable(cohandle_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)

@@ -5,13 +5,14 @@ set -euo pipefail
 COHANDLE_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 COHANDLE_BUILD="${COHANDLE_BUILD:-$COHANDLE_ROOT/build}"
 
-# The Debian 12 packages the build needs (jq: scripts/sdk-check reads JSON output with it).
+# The Debian 12 packages the build needs (jq: scripts/sdk-check reads JSON output with it;
+# libssl-dev: SHA-256 for the stage cache).
 COHANDLE_PACKAGES=(
   cmake ninja-build g++ pkg-config ccache
   libeigen3-dev libcgal-dev libceres-dev libtet1.5-dev libsuitesparse-dev libyaml-cpp-dev
   libboost-dev libboost-filesystem-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev
-  libnlopt-dev libsuitesparse-dev libglpk-dev jq
+  libnlopt-dev libsuitesparse-dev libglpk-dev libssl-dev jq
 )
 
 cohandle_install_packages() {
