@@ -53,8 +53,10 @@ struct CommandResult {
 /// Runs `command` (a shell command line) from `cwd`, capturing its output and exit code.
 inline CommandResult run_command(const std::string& command, const std::string& cwd = ".") {
   TempDir capture;
-  std::string line = "cd '" + cwd + "' && " + command + " >'" + (capture / "out") + "' 2>'" + (capture / "err") +
-                     "' </dev/null";
+  // Commands run with no stage cache unless the test names one (--cache DIR, or the variable
+  // set around the call): a test never writes into the user's ~/.cache.
+  std::string line = "cd '" + cwd + "' && export COHANDLE_CACHE_DIR=\"${COHANDLE_CACHE_DIR:-off}\" && " + command +
+                     " >'" + (capture / "out") + "' 2>'" + (capture / "err") + "' </dev/null";
   int status = std::system(line.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -7,7 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <functional>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <set>
 
 #include <cerrno>
@@ -16,6 +19,9 @@
 
 #include <Eigen/Geometry>
 
+#include "cohandle/cache/sha256.h"
+#include "cohandle/cache/stage_cache.h"
+#include "cohandle/cache/stage_key.h"
 #include "cohandle/core/parallel.h"
 #include "cohandle/core/progress.h"
 #include "cohandle/io/mesh_io.h"
@@ -185,6 +191,10 @@ struct RunState {
   nlohmann::json& stage_results;
   fs::path work_dir;
   std::vector<std::string> products;
+  StageCache* cache = nullptr;                  ///< nullptr: every stage computes
+  nlohmann::json keys = nlohmann::json::array();  ///< keys.json: every item's key and its components
+  std::vector<std::string> shape_keys;            ///< per shape, shape_sha256
+  std::map<std::string, std::string> library_hashes;  ///< library path -> SHA-256, hashed once per run
 };
 
 StageContext make_context(const RunState& state, Progress& progress) {
@@ -204,8 +214,149 @@ std::shared_ptr<Interface> create_stage(RunState& state, const StageSpec& spec, 
   return stage;
 }
 
-void record_stage(RunState& state, const StageSpec& spec, Clock::time_point start) {
-  state.stage_results.push_back({{"stage", to_string(spec.kind)}, {"plugin", spec.plugin}, {"seconds", seconds_since(start)}});
+// ---- keys (docs/cache.md) ----
+
+std::string library_sha256(RunState& state, const std::string& path) {
+  auto it = state.library_hashes.find(path);
+  if (it != state.library_hashes.end()) return it->second;
+  std::string hash;
+  try {
+    hash = sha256_file(path);
+  } catch (const std::exception&) {
+    // Without the library's hash its results cannot be told apart from another build's: this
+    // value never equals a real hash, and differs per run, so nothing is reused.
+    hash = "unreadable:" + path + ":" + std::to_string(getpid());
+  }
+  state.library_hashes.emplace(path, hash);
+  return hash;
+}
+
+// What identifies a plugin stage's code and settings.
+nlohmann::json plugin_components(RunState& state, const StageSpec& spec) {
+  nlohmann::json c = {{"stage", to_string(spec.kind)}, {"plugin", spec.plugin}, {"params", spec.params}};
+  if (const PluginInfo* plugin = state.host.find_plugin(spec.kind, spec.plugin)) {
+    c["plugin_name"] = plugin->name;
+    c["plugin_version"] = plugin->version;
+    c["library_sha256"] = library_sha256(state, plugin->library_path);
+  }
+  return c;
+}
+
+// What identifies the framework code a stage runs (seed features, learning, task planning).
+nlohmann::json core_components(RunState& state) {
+  return {{"cohandle_version", version()}, {"library_sha256", library_sha256(state, core_library_path())}};
+}
+
+std::string shape_item(const std::string& id) { return "shape[" + id + "]"; }
+
+StageKey record_key(RunState& state, const std::string& item, nlohmann::json components) {
+  StageKey key = make_stage_key(std::move(components));
+  state.keys.push_back({{"item", item}, {"key", key.key}, {"components", key.components}});
+  return key;
+}
+
+// ---- get or compute: the one place where stage results meet the cache ----
+
+using Payloads = std::map<std::string, std::string>;
+
+// How a stage's result becomes payload files and back.
+template <class T>
+struct Codec {
+  std::function<Payloads(const T&)> encode;
+  std::function<T(const Payloads&)> decode;
+};
+
+std::string to_cbor_bytes(const nlohmann::json& j) {
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(j);
+  return std::string(bytes.begin(), bytes.end());
+}
+
+// A value type with exact JSON round trips, stored as CBOR (binary, doubles exact, compact).
+template <class T>
+Codec<T> cbor_codec() {
+  return {[](const T& value) { return Payloads{{"result.cbor", to_cbor_bytes(nlohmann::json(value))}}; },
+          [](const Payloads& p) { return nlohmann::json::from_cbor(p.at("result.cbor")).get<T>(); }};
+}
+
+template <class T>
+struct StepOutcome {
+  T value{};
+  nlohmann::json info = nlohmann::json::object();  ///< figures stored beside the result
+  bool cached = false;
+  double computed_seconds = 0.0;  ///< of the computation that made the result (now or then)
+};
+
+// Loads the result of `key` from the cache, or runs `compute(info)` and stores its result.
+// `compute` may add figures to `info` that the run needs besides the result (they come back on
+// a hit). An entry whose payload does not decode is removed and recomputed.
+template <class T, class Compute>
+StepOutcome<T> get_or_compute(RunState& state, const std::string& stage, const StageKey& key, Compute&& compute,
+                              const Codec<T>& codec = cbor_codec<T>()) {
+  StepOutcome<T> out;
+  if (state.cache) {
+    if (std::optional<CacheEntry> entry = state.cache->get(stage, key.key)) {
+      try {
+        out.value = codec.decode(entry->payloads);
+        out.info = entry->info;
+        out.cached = true;
+        out.computed_seconds = entry->seconds;
+        return out;
+      } catch (const std::exception& e) {
+        state.cache->reject(stage, key.key, std::string("its payload does not decode (") + e.what() + ")");
+      }
+    }
+  }
+  const auto start = Clock::now();
+  out.value = compute(out.info);
+  out.computed_seconds = seconds_since(start);
+  if (state.cache) {
+    CacheEntry entry;
+    entry.stage = stage;
+    entry.key = key;
+    entry.payloads = codec.encode(out.value);
+    entry.info = out.info;
+    entry.seconds = out.computed_seconds;
+    state.cache->put(std::move(entry));
+  }
+  return out;
+}
+
+// One stage's entry of results.json `stages`. Stages keyed per shape or per task pass their
+// items' keys and how many were loaded; `computed_seconds` (original computation time, summed
+// over the items loaded) is given when anything came from the cache.
+struct StageRecord {
+  StageRecord(std::string stage_name, std::string plugin_name)
+      : stage(std::move(stage_name)), plugin(std::move(plugin_name)), start(Clock::now()) {}
+  std::string stage, plugin;
+  Clock::time_point start;
+  double seconds = -1.0;  ///< time spent this run; < 0: since `start`
+  std::size_t items = 0, loaded = 0;
+  double loaded_seconds = 0.0;  ///< original seconds of the loaded items
+  nlohmann::json keys = nlohmann::json::object();  ///< item -> key, for stages keyed per item
+  std::string key;  ///< for a collection-wide stage
+};
+
+void record_stage(RunState& state, const StageRecord& r) {
+  nlohmann::json j = {{"stage", r.stage}, {"plugin", r.plugin}, {"seconds", r.seconds < 0 ? seconds_since(r.start) : r.seconds}};
+  j["cached"] = r.items > 0 && r.loaded == r.items;
+  if (!r.key.empty()) {
+    j["key"] = r.key;
+  } else {
+    j["keys"] = r.keys;
+    j["items"] = r.items;
+    j["cached_items"] = r.loaded;
+  }
+  if (r.loaded > 0) j["computed_seconds"] = r.loaded_seconds;
+  state.stage_results.push_back(std::move(j));
+}
+
+template <class T>
+void record_step(RunState& state, StageRecord r, const StageKey& key, const StepOutcome<T>& outcome) {
+  r.items = 1;
+  r.loaded = outcome.cached ? 1 : 0;
+  r.loaded_seconds = outcome.computed_seconds;
+  r.key = key.key;
+  record_stage(state, r);
 }
 
 // An abstraction from a plugin is checked before the core reads it.
@@ -299,141 +450,36 @@ double median(std::vector<double> v) {
   return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-// propagate: every task against the learned model, one edit plan each (docs/propagation.md).
-void run_tasks(RunState& state, const HandleModel& model, const Segmentation& segmentation,
-               const std::vector<Abstraction>& co_constrained) {
-  const Pipeline& p = state.pipeline;
-  const StageSpec* spec = p.stage(StageKind::Propagate);
-  if (spec == nullptr || p.tasks.empty()) return;
-  // deform: each plan applied to its model's original mesh (docs/deformation.md).
-  const StageSpec* deform_spec = p.stage(StageKind::Deform);
-  std::shared_ptr<Deformer> deformer;
-  std::string deform_plugin;
-  if (deform_spec != nullptr) deformer = create_stage<Deformer>(state, *deform_spec, &deform_plugin);
-  std::map<int, std::unique_ptr<DeformSession>> sessions;  // one per edited model, prepared once
-  std::vector<double> deform_seconds;
-  double precompute_seconds = 0.0, worst_residual = 0.0, worst_volume_change = 0.0, distortion_sum = 0.0;
-  long long inverted = 0;
-  const auto start = Clock::now();
-  const PropagationOptions options = propagation_options_from_json(p.propagation);
-  const unsigned long long seed = options.seed < 0 ? p.seed : static_cast<unsigned long long>(options.seed);
-  std::string plugin_name;
-  auto propagator = create_stage<Propagator>(state, *spec, &plugin_name);
-  std::vector<std::string> ids;
-  for (const Shape& s : state.collection.shapes) ids.push_back(s.id);
-  std::vector<double> seconds;
-  std::size_t before = 0, after = 0, after_constrained = 0, converged = 0;
-  Progress progress("propagate", p.tasks.size(), state.quiet, "tasks");
-  StageContext context = make_context(state, progress);
-  context.progress = nullptr;  // a task is one solve; the host counts tasks
-  for (const TaskSpec& task : p.tasks) {
-    EditPlan plan;
-    try {
-      plan = plan_task(
-          model, ids, task.task, options, seed,
-          [&](const PropagationProblem& problem) {
-            return call_stage(plugin_name, spec->plugin, [&] { return propagator->solve(problem, context); });
-          },
-          spec->plugin);
-    } catch (const PipelineError&) {
-      throw;
-    } catch (const InputError& e) {
-      rethrow_at(e, task);
-    }
-    // The user is told when an edit was overridden or went beyond the collection's range (YK14 §4.4).
-    if (!state.quiet) {
-      for (const std::string& note : plan.notes) {
-        if (note.find("overridden") != std::string::npos || note.find("beyond its range") != std::string::npos) {
-          std::fprintf(stderr, "note: tasks[%d]: %s\n", task.task.index, note.c_str());
-        }
-      }
-    }
-    seconds.push_back(plan.seconds);
-    before += plan.violations_before.size();
-    after += plan.violations_after.size();
-    for (const SoftConstraintViolation& v : plan.violations_after) after_constrained += v.untouched ? 0 : 1;
-    converged += plan.converged ? 1 : 0;
-    const std::string folder = "edits/" + std::to_string(task.task.index) + "-" + task.task.shape_id;
-    fs::create_directories(state.work_dir / folder);
-    write_text(state.work_dir / folder / "edit_plan.json", nlohmann::json(plan).dump(1) + "\n");
-    if (deformer) {
-      const int shape = shape_index(ids, task.task.shape_id);
-      const Shape& model_shape = state.collection.shapes[static_cast<std::size_t>(shape)];
-      StageContext deform_context = make_context(state, progress);
-      deform_context.progress = nullptr;
-      auto& session = sessions[shape];
-      if (!session) {
-        const auto t = Clock::now();
-        session = call_stage(deform_plugin, deform_spec->plugin, [&] {
-          return deformer->prepare(model_shape, segmentation.shapes[static_cast<std::size_t>(shape)],
-                                   segmentation.segment_names, co_constrained[static_cast<std::size_t>(shape)],
-                                   deform_context);
-        });
-        if (!session) throw PluginError(deform_plugin, deform_spec->plugin, "prepare returned no session");
-        precompute_seconds += seconds_since(t);
-      }
-      const DeformRequest request =
-          deform_request(model, shape, co_constrained[static_cast<std::size_t>(shape)], handle_motions(plan));
-      DeformResult result =
-          call_stage(deform_plugin, deform_spec->plugin, [&] { return session->deform(request, deform_context); });
-      if (result.V.rows() != model_shape.mesh.V.rows() || !result.V.allFinite()) {
-        throw PluginError(deform_plugin, deform_spec->plugin,
-                          "returned " + std::to_string(result.V.rows()) + " vertices (finite: " +
-                              (result.V.allFinite() ? "yes" : "no") + ") for a mesh of " +
-                              std::to_string(model_shape.mesh.V.rows()));
-      }
-      Mesh deformed = model_shape.mesh;
-      deformed.V = to_original(result.V, model_shape.frame);
-      write_mesh((state.work_dir / folder / ("deformed." + p.output.format)).string(), deformed);
-      nlohmann::json figures = result;
-      figures.erase("V");
-      write_text(state.work_dir / folder / "deform.json", figures.dump(1) + "\n");
-      deform_seconds.push_back(result.solve_seconds);
-      worst_residual = std::max(worst_residual, result.handle_residual);
-      worst_volume_change = std::max(worst_volume_change, result.volume_change);
-      distortion_sum += result.salient_distortion;
-      inverted += result.inverted_tets;
-    }
-    progress.advance();
-  }
-  progress.finish();
-  record_stage(state, *spec, start);
-  if (deformer) {
-    state.metrics["deform.edits"] = deform_seconds.size();
-    state.metrics["deform.seconds_median"] = median(deform_seconds);
-    state.metrics["deform.precompute_seconds"] = precompute_seconds;
-    state.metrics["deform.handle_residual"] = worst_residual;
-    state.metrics["deform.volume_change"] = worst_volume_change;
-    state.metrics["deform.salient_distortion"] = deform_seconds.empty() ? 0.0 : distortion_sum / deform_seconds.size();
-    state.metrics["deform.inverted_tets"] = inverted;
-  }
-  state.products.push_back("edits/");
-  state.metrics["propagate.tasks"] = p.tasks.size();
-  state.metrics["propagate.converged"] = converged;
-  state.metrics["propagate.seconds_median"] = median(seconds);
-  state.metrics["propagate.violations_before"] = before;
-  state.metrics["propagate.violations_after"] = after;
-  state.metrics["propagate.violations_after_constrained"] = after_constrained;
-}
+// ---- the stages ----
 
-void run_stages(RunState& state) {
+Segmentation run_segment(RunState& state, StageKey* key_out) {
   const Pipeline& p = state.pipeline;
-  Collection& collection = state.collection;
-  const std::size_t n = collection.shapes.size();
+  const Collection& collection = state.collection;
+  const StageSpec& spec = *p.stage(StageKind::Segment);
+  nlohmann::json c = plugin_components(state, spec);
+  c["seed"] = p.seed;
+  c["category"] = collection.category;
+  if (collection.truth) c["truth_sha256"] = sha256_hex(canonical_json(nlohmann::json(*collection.truth)));
+  nlohmann::json shapes = nlohmann::json::array();
+  for (std::size_t i = 0; i < collection.shapes.size(); ++i) {
+    shapes.push_back(input_ref(shape_item(collection.shapes[i].id), state.shape_keys[i]));
+  }
+  c["inputs"] = {{"shapes", shapes}};
+  const StageKey key = record_key(state, "segment", std::move(c));
+  *key_out = key;
 
-  // segment
-  const StageSpec* seg_spec = p.stage(StageKind::Segment);
-  std::string plugin_name;
-  auto start = Clock::now();
-  auto segmenter = create_stage<Segmenter>(state, *seg_spec, &plugin_name);
-  Segmentation segmentation;
-  {
-    Progress progress("segment", n, state.quiet);
+  StageRecord record("segment", spec.plugin);
+  auto outcome = get_or_compute<Segmentation>(state, "segment", key, [&](nlohmann::json&) {
+    std::string plugin_name;
+    auto segmenter = create_stage<Segmenter>(state, spec, &plugin_name);
+    Progress progress("segment", collection.shapes.size(), state.quiet);
     StageContext context = make_context(state, progress);
-    segmentation = call_stage(plugin_name, seg_spec->plugin, [&] { return segmenter->segment(collection, context); });
-  }
-  check_segmentation(segmentation, collection, plugin_name);
-  record_stage(state, *seg_spec, start);
+    Segmentation s = call_stage(plugin_name, spec.plugin, [&] { return segmenter->segment(collection, context); });
+    check_segmentation(s, collection, plugin_name);
+    return s;
+  });
+  record_step(state, record, key, outcome);
+  const Segmentation& segmentation = outcome.value;
   segmentation_metrics(collection, segmentation, state.metrics);
   write_text(state.work_dir / "segmentation.json", nlohmann::json(segmentation).dump(1) + "\n");
   state.products.push_back("segmentation.json");
@@ -441,27 +487,70 @@ void run_stages(RunState& state) {
     write_segments(collection, segmentation, state.work_dir / "segments", p.output.format, state.threads, state.quiet);
     state.products.push_back("segments/");
   }
+  return outcome.value;
+}
 
-  // abstract: one shape at a time, in parallel
-  const StageSpec* abs_spec = p.stage(StageKind::Abstract);
-  if (abs_spec == nullptr) return;
-  start = Clock::now();
-  auto abstractor = create_stage<Abstractor>(state, *abs_spec, &plugin_name);
+// What an abstractor reads of the segmentation for one shape: its per-face segments and the names.
+std::string shape_segmentation_sha256(const Segmentation& s, std::size_t shape) {
+  Sha256 h;
+  const std::vector<int>& faces = s.shapes[shape].face_segment;
+  h.add(static_cast<std::uint64_t>(faces.size()));
+  h.add(faces.data(), faces.size() * sizeof(int));
+  h.add(static_cast<std::uint64_t>(s.segment_names.size()));
+  for (const std::string& name : s.segment_names) h.add(name);
+  return h.hex();
+}
+
+// abstract: one shape at a time, in parallel; each shape is its own cache entry.
+std::vector<Abstraction> run_abstract(RunState& state, const Segmentation& segmentation, std::vector<std::string>* keys) {
+  const Pipeline& p = state.pipeline;
+  const Collection& collection = state.collection;
+  const StageSpec& spec = *p.stage(StageKind::Abstract);
+  const std::size_t n = collection.shapes.size();
+  const nlohmann::json identity = plugin_components(state, spec);
+  std::vector<StageKey> shape_keys;
+  StageRecord record("abstract", spec.plugin);
+  for (std::size_t i = 0; i < n; ++i) {
+    nlohmann::json c = identity;
+    c["seed"] = p.seed;
+    c["shape"] = collection.shapes[i].id;
+    c["inputs"] = {{"shape", input_ref(shape_item(collection.shapes[i].id), state.shape_keys[i])},
+                   {"segmentation", input_ref("segment", shape_segmentation_sha256(segmentation, i))}};
+    const std::string item = "abstract[" + collection.shapes[i].id + "]";
+    shape_keys.push_back(record_key(state, item, std::move(c)));
+    record.keys[collection.shapes[i].id] = shape_keys.back().key;
+    keys->push_back(shape_keys.back().key);
+  }
+  // The plugin is loaded only when a shape is not in the cache.
+  std::once_flag created;
+  std::shared_ptr<Abstractor> abstractor;
+  std::string plugin_name = spec.plugin;
   std::vector<Abstraction> abstractions(n);
+  std::vector<StepOutcome<Abstraction>> outcomes(n);
   {
     Progress progress("abstract", n, state.quiet);
     StageContext context;
     context.threads = 1;  // the host already runs shapes in parallel
     context.seed = p.seed;
     parallel_for(n, state.threads, [&](std::size_t i) {
-      abstractions[i] = call_stage(plugin_name, abs_spec->plugin, [&] {
-        return abstractor->abstract(collection.shapes[i], segmentation.shapes[i], segmentation.segment_names, context);
+      outcomes[i] = get_or_compute<Abstraction>(state, "abstract", shape_keys[i], [&](nlohmann::json&) {
+        std::call_once(created, [&] { abstractor = create_stage<Abstractor>(state, spec, &plugin_name); });
+        Abstraction a = call_stage(plugin_name, spec.plugin, [&] {
+          return abstractor->abstract(collection.shapes[i], segmentation.shapes[i], segmentation.segment_names, context);
+        });
+        check_abstraction(a, collection.shapes[i], segmentation.segment_names.size(), plugin_name);
+        return a;
       });
-      check_abstraction(abstractions[i], collection.shapes[i], segmentation.segment_names.size(), plugin_name);
+      abstractions[i] = std::move(outcomes[i].value);
       progress.advance();
     });
   }
-  record_stage(state, *abs_spec, start);
+  record.items = n;
+  for (const auto& o : outcomes) {
+    record.loaded += o.cached ? 1 : 0;
+    record.loaded_seconds += o.cached ? o.computed_seconds : 0.0;
+  }
+  record_stage(state, record);
   std::size_t segments = 0, surfaces = 0;
   double coverage = 0, min_coverage = 1;
   for (const Abstraction& a : abstractions) {
@@ -478,44 +567,68 @@ void run_stages(RunState& state) {
   state.metrics["abstract.coverage.min"] = segments == 0 ? 0.0 : min_coverage;
   write_abstractions(state, abstractions, "abstractions");
   state.products.push_back("abstractions/");
+  return abstractions;
+}
 
-  // cluster: seeds and features (core), then the plugin
-  const StageSpec* clu_spec = p.stage(StageKind::Cluster);
-  if (clu_spec == nullptr) return;
-  start = Clock::now();
-  SeedOptions seed_options;
-  seed_options.distance_factor = p.seeds.at("distance_factor").get<double>();
-  seed_options.samples_per_surface = p.seeds.at("samples_per_surface").get<int>();
-  seed_options.curvature_bins = p.seeds.at("curvature_bins").get<int>();
-  ClusteringInput input = prepare_clustering(collection, segmentation, abstractions, seed_options, state.threads);
-  auto clusterer = create_stage<Clusterer>(state, *clu_spec, &plugin_name);
-  Clustering clustering;
-  {
-    // Clusterers report their own steps (iterations, components), not shapes.
-    Progress progress("cluster", input.surfaces.size(), state.quiet, "steps");
-    StageContext context = make_context(state, progress);
-    clustering = call_stage(plugin_name, clu_spec->plugin, [&] { return clusterer->cluster(input, context); });
+// cluster: seeds and features (core), then the plugin; one entry for both.
+Clustering run_cluster(RunState& state, const Segmentation& segmentation, const std::string& segment_key,
+                       const std::vector<Abstraction>& abstractions, const std::vector<std::string>& abstract_keys,
+                       StageKey* key_out) {
+  const Pipeline& p = state.pipeline;
+  const Collection& collection = state.collection;
+  const StageSpec& spec = *p.stage(StageKind::Cluster);
+  nlohmann::json c = plugin_components(state, spec);
+  c["core"] = core_components(state);
+  c["seed"] = p.seed;
+  c["seeds"] = p.seeds;
+  nlohmann::json inputs = nlohmann::json::array();
+  for (std::size_t i = 0; i < collection.shapes.size(); ++i) {
+    inputs.push_back(input_ref("abstract[" + collection.shapes[i].id + "]", abstract_keys[i]));
   }
-  if (clustering.cluster.size() != input.surfaces.size()) {
-    throw PluginError(plugin_name, clu_spec->plugin, "returned " + std::to_string(clustering.cluster.size()) +
-                                                         " cluster ids for " + std::to_string(input.surfaces.size()) + " surfaces");
-  }
-  for (int c : clustering.cluster) {
-    if (c < 0 || c >= clustering.cluster_count) {
-      throw PluginError(plugin_name, clu_spec->plugin, "returned cluster id " + std::to_string(c) + " outside [0, " +
-                                                           std::to_string(clustering.cluster_count) + ")");
+  c["inputs"] = {{"segment", input_ref("segment", segment_key)}, {"abstract", inputs}};
+  const StageKey key = record_key(state, "cluster", std::move(c));
+  *key_out = key;
+
+  StageRecord record("cluster", spec.plugin);
+  auto outcome = get_or_compute<Clustering>(state, "cluster", key, [&](nlohmann::json& info) {
+    SeedOptions seed_options;
+    seed_options.distance_factor = p.seeds.at("distance_factor").get<double>();
+    seed_options.samples_per_surface = p.seeds.at("samples_per_surface").get<int>();
+    seed_options.curvature_bins = p.seeds.at("curvature_bins").get<int>();
+    ClusteringInput input = prepare_clustering(collection, segmentation, abstractions, seed_options, state.threads);
+    std::string plugin_name;
+    auto clusterer = create_stage<Clusterer>(state, spec, &plugin_name);
+    Clustering clustering;
+    {
+      // Clusterers report their own steps (iterations, components), not shapes.
+      Progress progress("cluster", input.surfaces.size(), state.quiet, "steps");
+      StageContext context = make_context(state, progress);
+      clustering = call_stage(plugin_name, spec.plugin, [&] { return clusterer->cluster(input, context); });
     }
-  }
-  clustering.surfaces = input.surfaces;
-  const double cluster_seconds = seconds_since(start);
-  record_stage(state, *clu_spec, start);
-  state.metrics["cluster.seeds"] = input.seed_count;
+    if (clustering.cluster.size() != input.surfaces.size()) {
+      throw PluginError(plugin_name, spec.plugin, "returned " + std::to_string(clustering.cluster.size()) +
+                                                      " cluster ids for " + std::to_string(input.surfaces.size()) + " surfaces");
+    }
+    for (int id : clustering.cluster) {
+      if (id < 0 || id >= clustering.cluster_count) {
+        throw PluginError(plugin_name, spec.plugin, "returned cluster id " + std::to_string(id) + " outside [0, " +
+                                                        std::to_string(clustering.cluster_count) + ")");
+      }
+    }
+    clustering.surfaces = input.surfaces;
+    info["seed_count"] = input.seed_count;
+    return clustering;
+  });
+  record_step(state, record, key, outcome);
+  const Clustering& clustering = outcome.value;
+  state.metrics["cluster.seeds"] = outcome.info.at("seed_count");
   state.metrics["cluster.clusters"] = clustering.cluster_count;
-  state.metrics["cluster.surfaces"] = input.surfaces.size();
-  state.metrics["cluster.seconds"] = cluster_seconds;
+  state.metrics["cluster.surfaces"] = clustering.surfaces.size();
+  // The time of the computation, also when loaded, so that ablations compare clusterers' times.
+  state.metrics["cluster.seconds"] = outcome.computed_seconds;
   if (collection.truth) {
     // The plain figure against the generator's surface ids is kept next to the fair one.
-    const std::vector<int> ids = surface_truth_ids(collection, abstractions, input.surfaces);
+    const std::vector<int> ids = surface_truth_ids(collection, abstractions, clustering.surfaces);
     std::vector<int> plain_predicted, plain_truth;
     for (std::size_t k = 0; k < ids.size(); ++k) {
       if (ids[k] < 0) continue;
@@ -524,7 +637,7 @@ void run_stages(RunState& state) {
     }
     state.metrics["cluster.accuracy_surface_ids"] = clustering_accuracy(plain_predicted, plain_truth);
     state.metrics["cluster.ari_surface_ids"] = adjusted_rand_index(plain_predicted, plain_truth);
-    const std::vector<int> truth = surface_truth_classes(collection, abstractions, input.surfaces);
+    const std::vector<int> truth = surface_truth_classes(collection, abstractions, clustering.surfaces);
     std::vector<int> predicted_known, truth_known;
     for (std::size_t k = 0; k < truth.size(); ++k) {
       if (truth[k] < 0) continue;
@@ -538,12 +651,46 @@ void run_stages(RunState& state) {
   }
   write_text(state.work_dir / "clustering.json", nlohmann::json(clustering).dump(1) + "\n");
   state.products.push_back("clustering.json");
+  return outcome.value;
+}
 
-  // learn (core)
-  start = Clock::now();
-  LearnOptions learn_options = learn_options_from_json(p.learn);
-  LearnResult learned = learn_handle_model(collection, segmentation, abstractions, clustering, learn_options, state.threads);
-  state.stage_results.push_back({{"stage", "learn"}, {"plugin", "core"}, {"seconds", seconds_since(start)}});
+Codec<LearnResult> learn_codec() {
+  return {[](const LearnResult& r) {
+            nlohmann::json j = {{"model", r.model}, {"co_constrained", r.co_constrained}, {"notes", r.notes}};
+            return Payloads{{"result.cbor", to_cbor_bytes(j)}};
+          },
+          [](const Payloads& p) {
+            const nlohmann::json j = nlohmann::json::from_cbor(p.at("result.cbor"));
+            LearnResult r;
+            r.model = j.at("model").get<HandleModel>();
+            r.co_constrained = j.at("co_constrained").get<std::vector<Abstraction>>();
+            r.notes = j.at("notes").get<std::vector<std::string>>();
+            return r;
+          }};
+}
+
+// learn (core): the handle model and the co-constrained abstractions.
+LearnResult run_learn(RunState& state, const Segmentation& segmentation, const std::vector<Abstraction>& abstractions,
+                      const Clustering& clustering, const StageKey& cluster_key, StageKey* key_out) {
+  const Pipeline& p = state.pipeline;
+  const Collection& collection = state.collection;
+  nlohmann::json c = {{"stage", "learn"},
+                      {"plugin", "core"},
+                      {"core", core_components(state)},
+                      {"options", p.learn},
+                      {"inputs", {{"cluster", input_ref("cluster", cluster_key.key)}}}};
+  const StageKey key = record_key(state, "learn", std::move(c));
+  *key_out = key;
+  StageRecord record("learn", "core");
+  auto outcome = get_or_compute<LearnResult>(
+      state, "learn", key,
+      [&](nlohmann::json&) {
+        const LearnOptions learn_options = learn_options_from_json(p.learn);
+        return learn_handle_model(collection, segmentation, abstractions, clustering, learn_options, state.threads);
+      },
+      learn_codec());
+  record_step(state, record, key, outcome);
+  const LearnResult& learned = outcome.value;
   state.metrics["learn.handles"] = learned.model.handles.size();
   state.metrics["learn.conditionals"] = learned.model.conditionals.size();
   state.metrics["learn.significant"] = learned.model.significant.size();
@@ -557,20 +704,237 @@ void run_stages(RunState& state) {
     state.metrics["learn.coupling_top"] = recall.top;
     // Where each documented coupling landed in the ranking (-1: not among the statistics).
     for (std::size_t i = 0; i < recall.rank.size(); ++i) {
-      const Coupling& c = collection.truth->couplings[i];
-      state.metrics["learn.coupling_rank." + c.dependent + "<-" + c.source] = recall.rank[i];
+      const Coupling& coupling = collection.truth->couplings[i];
+      state.metrics["learn.coupling_rank." + coupling.dependent + "<-" + coupling.source] = recall.rank[i];
     }
   }
   write_text(state.work_dir / "handles.json", nlohmann::json(learned.model).dump(1) + "\n");
   state.products.push_back("handles.json");
   write_abstractions(state, learned.co_constrained, "co-constrained");
   state.products.push_back("co-constrained/");
+  return outcome.value;
+}
 
-  run_tasks(state, learned.model, segmentation, learned.co_constrained);
+// deform: each plan applied to its model's original mesh (docs/deformation.md). Each edit is a
+// cache entry keyed by its plan's key and the model's shape key; the deformer is prepared once
+// per edited model, when the first of its edits that is not in the cache needs it.
+class DeformStep {
+ public:
+  DeformStep(RunState& state, const StageSpec& spec, const HandleModel& model, const Segmentation& segmentation,
+             const std::vector<Abstraction>& co_constrained, const StageKey& learn_key)
+      : state_(state),
+        spec_(spec),
+        model_(model),
+        segmentation_(segmentation),
+        co_constrained_(co_constrained),
+        learn_key_(learn_key),
+        identity_(plugin_components(state, spec)),
+        record_("deform", spec.plugin) {
+    record_.seconds = 0.0;  // the time of apply() calls, which interleave with the propagation
+    identity_["core"] = core_components(state);
+    identity_["seed"] = state.pipeline.seed;
+    plugin_name_ = spec.plugin;
+  }
+
+  // Deforms the task's model by `plan` and writes deformed.<format> and deform.json into `folder`.
+  void apply(const TaskSpec& task, int shape, const EditPlan& plan, const StageKey& plan_key, const std::string& folder) {
+    const auto start = Clock::now();
+    const Shape& model_shape = state_.collection.shapes[static_cast<std::size_t>(shape)];
+    const std::string name = std::to_string(task.task.index) + "-" + task.task.shape_id;
+    nlohmann::json c = identity_;
+    c["inputs"] = {{"plan", input_ref("propagate[" + name + "]", plan_key.key)},
+                   {"shape", input_ref(shape_item(model_shape.id), state_.shape_keys[static_cast<std::size_t>(shape)])},
+                   {"learn", input_ref("learn", learn_key_.key)}};
+    const StageKey key = record_key(state_, "deform[" + name + "]", std::move(c));
+    record_.keys[name] = key.key;
+    auto outcome = get_or_compute<DeformResult>(state_, "deform", key, [&](nlohmann::json& info) {
+      return deform(shape, model_shape, plan, info);
+    });
+    const DeformResult& result = outcome.value;
+    ++record_.items;
+    if (outcome.cached) {
+      ++record_.loaded;
+      record_.loaded_seconds += outcome.computed_seconds;
+    }
+    // The preparation is counted where it was done, also when its edit is loaded.
+    precompute_seconds_ += outcome.info.value("prepare_seconds", 0.0);
+    Mesh deformed = model_shape.mesh;
+    deformed.V = to_original(result.V, model_shape.frame);
+    write_mesh((state_.work_dir / folder / ("deformed." + state_.pipeline.output.format)).string(), deformed);
+    nlohmann::json figures = result;
+    figures.erase("V");
+    write_text(state_.work_dir / folder / "deform.json", figures.dump(1) + "\n");
+    deform_seconds_.push_back(result.solve_seconds);
+    worst_residual_ = std::max(worst_residual_, result.handle_residual);
+    worst_volume_change_ = std::max(worst_volume_change_, result.volume_change);
+    distortion_sum_ += result.salient_distortion;
+    inverted_ += result.inverted_tets;
+    record_.seconds += seconds_since(start);
+  }
+
+  /// Seconds spent in apply() so far.
+  double seconds() const { return record_.seconds; }
+
+  void finish() {
+    record_stage(state_, record_);
+    nlohmann::json& m = state_.metrics;
+    m["deform.edits"] = deform_seconds_.size();
+    m["deform.seconds_median"] = median(deform_seconds_);
+    m["deform.precompute_seconds"] = precompute_seconds_;
+    m["deform.handle_residual"] = worst_residual_;
+    m["deform.volume_change"] = worst_volume_change_;
+    m["deform.salient_distortion"] = deform_seconds_.empty() ? 0.0 : distortion_sum_ / deform_seconds_.size();
+    m["deform.inverted_tets"] = inverted_;
+  }
+
+ private:
+  DeformResult deform(int shape, const Shape& model_shape, const EditPlan& plan, nlohmann::json& info) {
+    if (!deformer_) deformer_ = create_stage<Deformer>(state_, spec_, &plugin_name_);
+    StageContext context;
+    context.threads = state_.threads;
+    context.seed = state_.pipeline.seed;
+    const auto index = static_cast<std::size_t>(shape);
+    auto& session = sessions_[shape];
+    double prepare_seconds = 0.0;
+    if (!session) {
+      const auto t = Clock::now();
+      session = call_stage(plugin_name_, spec_.plugin, [&] {
+        return deformer_->prepare(model_shape, segmentation_.shapes[index], segmentation_.segment_names,
+                                  co_constrained_[index], context);
+      });
+      if (!session) throw PluginError(plugin_name_, spec_.plugin, "prepare returned no session");
+      prepare_seconds = seconds_since(t);
+    }
+    info["prepare_seconds"] = prepare_seconds;
+    const DeformRequest request = deform_request(model_, shape, co_constrained_[index], handle_motions(plan));
+    DeformResult result = call_stage(plugin_name_, spec_.plugin, [&] { return session->deform(request, context); });
+    if (result.V.rows() != model_shape.mesh.V.rows() || !result.V.allFinite()) {
+      throw PluginError(plugin_name_, spec_.plugin,
+                        "returned " + std::to_string(result.V.rows()) + " vertices (finite: " +
+                            (result.V.allFinite() ? "yes" : "no") + ") for a mesh of " +
+                            std::to_string(model_shape.mesh.V.rows()));
+    }
+    return result;
+  }
+
+  RunState& state_;
+  const StageSpec& spec_;
+  const HandleModel& model_;
+  const Segmentation& segmentation_;
+  const std::vector<Abstraction>& co_constrained_;
+  const StageKey& learn_key_;
+  nlohmann::json identity_;
+  StageRecord record_;
+  std::string plugin_name_;
+  std::shared_ptr<Deformer> deformer_;
+  std::map<int, std::unique_ptr<DeformSession>> sessions_;  // one per edited model, prepared once
+  std::vector<double> deform_seconds_;
+  double precompute_seconds_ = 0.0, worst_residual_ = 0.0, worst_volume_change_ = 0.0, distortion_sum_ = 0.0;
+  long long inverted_ = 0;
+};
+
+// propagate: every task against the learned model, one edit plan each (docs/propagation.md);
+// then, with a deform stage, each plan applied to its model.
+void run_tasks(RunState& state, const LearnResult& learned, const StageKey& learn_key, const Segmentation& segmentation) {
+  const Pipeline& p = state.pipeline;
+  const StageSpec* spec = p.stage(StageKind::Propagate);
+  if (spec == nullptr || p.tasks.empty()) return;
+  const HandleModel& model = learned.model;
+  std::unique_ptr<DeformStep> deform_step;
+  if (const StageSpec* deform_spec = p.stage(StageKind::Deform)) {
+    deform_step = std::make_unique<DeformStep>(state, *deform_spec, model, segmentation, learned.co_constrained, learn_key);
+  }
+  StageRecord record("propagate", spec->plugin);
+  const PropagationOptions options = propagation_options_from_json(p.propagation);
+  const unsigned long long seed = options.seed < 0 ? p.seed : static_cast<unsigned long long>(options.seed);
+  nlohmann::json identity = plugin_components(state, *spec);
+  identity["core"] = core_components(state);
+  identity["propagation"] = p.propagation;
+  identity["seed"] = seed;
+  std::string plugin_name = spec->plugin;
+  std::shared_ptr<Propagator> propagator;  // loaded when a plan is not in the cache
+  std::vector<std::string> ids;
+  for (const Shape& s : state.collection.shapes) ids.push_back(s.id);
+  std::vector<double> seconds;
+  std::size_t before = 0, after = 0, after_constrained = 0, converged = 0;
+  Progress progress("propagate", p.tasks.size(), state.quiet, "tasks");
+  StageContext context = make_context(state, progress);
+  context.progress = nullptr;  // a task is one solve; the host counts tasks
+  for (const TaskSpec& task : p.tasks) {
+    const std::string name = std::to_string(task.task.index) + "-" + task.task.shape_id;
+    nlohmann::json c = identity;
+    c["task"] = task.source;
+    c["task_index"] = task.task.index;
+    c["inputs"] = {{"learn", input_ref("learn", learn_key.key)}};
+    const StageKey key = record_key(state, "propagate[" + name + "]", std::move(c));
+    record.keys[name] = key.key;
+    auto outcome = get_or_compute<EditPlan>(state, "propagate", key, [&](nlohmann::json&) {
+      if (!propagator) propagator = create_stage<Propagator>(state, *spec, &plugin_name);
+      try {
+        return plan_task(
+            model, ids, task.task, options, seed,
+            [&](const PropagationProblem& problem) {
+              return call_stage(plugin_name, spec->plugin, [&] { return propagator->solve(problem, context); });
+            },
+            spec->plugin);
+      } catch (const PipelineError&) {
+        throw;
+      } catch (const InputError& e) {
+        rethrow_at(e, task);
+      }
+    });
+    ++record.items;
+    if (outcome.cached) {
+      ++record.loaded;
+      record.loaded_seconds += outcome.computed_seconds;
+    }
+    const EditPlan& plan = outcome.value;
+    // The user is told when an edit was overridden or went beyond the collection's range (YK14 §4.4).
+    if (!state.quiet) {
+      for (const std::string& note : plan.notes) {
+        if (note.find("overridden") != std::string::npos || note.find("beyond its range") != std::string::npos) {
+          std::fprintf(stderr, "note: tasks[%d]: %s\n", task.task.index, note.c_str());
+        }
+      }
+    }
+    seconds.push_back(plan.seconds);
+    before += plan.violations_before.size();
+    after += plan.violations_after.size();
+    for (const SoftConstraintViolation& v : plan.violations_after) after_constrained += v.untouched ? 0 : 1;
+    converged += plan.converged ? 1 : 0;
+    const std::string folder = "edits/" + name;
+    fs::create_directories(state.work_dir / folder);
+    write_text(state.work_dir / folder / "edit_plan.json", nlohmann::json(plan).dump(1) + "\n");
+    if (deform_step) deform_step->apply(task, shape_index(ids, task.task.shape_id), plan, key, folder);
+    progress.advance();
+  }
+  progress.finish();
+  if (deform_step) record.seconds = seconds_since(record.start) - deform_step->seconds();
+  record_stage(state, record);
+  if (deform_step) deform_step->finish();
+  state.products.push_back("edits/");
+  state.metrics["propagate.tasks"] = p.tasks.size();
+  state.metrics["propagate.converged"] = converged;
+  state.metrics["propagate.seconds_median"] = median(seconds);
+  state.metrics["propagate.violations_before"] = before;
+  state.metrics["propagate.violations_after"] = after;
+  state.metrics["propagate.violations_after_constrained"] = after_constrained;
+}
+
+void run_stages(RunState& state) {
+  const Pipeline& p = state.pipeline;
+  StageKey segment_key, cluster_key, learn_key;
+  const Segmentation segmentation = run_segment(state, &segment_key);
+  if (p.stage(StageKind::Abstract) == nullptr) return;
+  std::vector<std::string> abstract_keys;
+  const std::vector<Abstraction> abstractions = run_abstract(state, segmentation, &abstract_keys);
+  if (p.stage(StageKind::Cluster) == nullptr) return;
+  const Clustering clustering = run_cluster(state, segmentation, segment_key.key, abstractions, abstract_keys, &cluster_key);
+  const LearnResult learned = run_learn(state, segmentation, abstractions, clustering, cluster_key, &learn_key);
+  run_tasks(state, learned, learn_key, segmentation);
 }
 
 }  // namespace
-
 RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOptions& options) {
   const int threads = resolve_threads(options.threads);
   const fs::path final_dir = fs::absolute(options.out_dir.empty() ? pipeline.output.dir : options.out_dir).lexically_normal();
@@ -602,7 +966,21 @@ RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOpt
                              {"seconds", seconds_since(t0)}});
 
     check_task_shapes(pipeline, collection);
-    RunState state{pipeline, host, collection, threads, options.quiet, metrics, stage_results, work_dir, {}};
+    std::unique_ptr<StageCache> cache;
+    if (!options.cache_dir.empty()) cache = std::make_unique<StageCache>(fs::absolute(options.cache_dir).lexically_normal().string());
+    RunState state{pipeline, host,    collection, threads, options.quiet, metrics, stage_results,
+                   work_dir, {},      nullptr,    nlohmann::json::array(),     {},      {}};
+    state.cache = cache.get();
+    state.shape_keys.resize(collection.shapes.size());
+    parallel_for(collection.shapes.size(), threads,
+                 [&](std::size_t i) { state.shape_keys[i] = shape_sha256(collection.shapes[i]); });
+    for (std::size_t i = 0; i < collection.shapes.size(); ++i) {
+      const Shape& s = collection.shapes[i];
+      state.keys.push_back({{"item", shape_item(s.id)},
+                            {"key", state.shape_keys[i]},
+                            {"components", {{"stage", "collection"}, {"shape", s.id}, {"content_sha256", state.shape_keys[i]}}},
+                            {"source", s.source}});
+    }
     run_stages(state);
     std::vector<std::string>& products = state.products;
 
@@ -615,6 +993,18 @@ RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOpt
                               {"seconds", seconds_since(run_start)},
                               {"metrics", metrics},
                               {"products", products}};
+    if (cache) {
+      const CacheStats stats = cache->stats();
+      results["cache"] = {{"dir", cache->folder()},
+                          {"hits", stats.hits},
+                          {"misses", stats.misses},
+                          {"stored", stats.stored},
+                          {"rejected", stats.rejected}};
+    } else {
+      results["cache"] = nullptr;
+    }
+    write_text(work_dir / "keys.json",
+               nlohmann::json({{"format", "cohandle-keys"}, {"format_version", 1}, {"items", state.keys}}).dump(1) + "\n");
     write_text(work_dir / "resolved.yaml", to_yaml(pipeline));
     write_text(work_dir / "results.json", results.dump(2) + "\n");
 

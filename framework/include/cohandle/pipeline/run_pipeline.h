@@ -17,6 +17,9 @@ struct RunOptions {
   std::string out_dir;  ///< overrides Pipeline::output.dir when not empty
   int threads = 0;      ///< <= 0: all cores
   bool quiet = false;   ///< no progress output
+  /// The stage cache's folder (docs/cache.md); empty: no cache, every stage computes.
+  /// `cohandle run` resolves it with resolve_cache_folder (cohandle/cache/stage_cache.h).
+  std::string cache_dir;
 };
 
 struct RunSummary {
@@ -24,6 +27,8 @@ struct RunSummary {
   nlohmann::json results;  ///< the content of results.json
 };
 
+/// Runs every stage (loading each result from the cache when `options.cache_dir` holds it) and
+/// writes the products, resolved.yaml, keys.json and results.json into the output folder.
 /// Throws InputError (bad collection, output folder not usable), PluginError (a stage failed).
 COHANDLE_EXPORT RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOptions& options);
 
