@@ -1,8 +1,9 @@
-// The cohandle command: plugins, validate, run, sweep, results, generate, schema.
+// The cohandle command: plugins, validate, run, sweep, results, explain, cache, generate, schema.
 //
 // Exit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +13,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cohandle/cache/cache_maintenance.h"
+#include "cohandle/cache/explain_runs.h"
+#include "cohandle/cache/stage_cache.h"
 #include "cohandle/error.h"
 #include "cohandle/generate/generator.h"
 #include "cohandle/learn/handle_report.h"
@@ -56,6 +60,10 @@ struct Settings {
   bool per_run = false;
   std::vector<std::string> columns;
   int task = -1;
+  std::string cache;        ///< --cache DIR
+  bool no_cache = false;    ///< --no-cache
+  std::string other;        ///< explain: the second run
+  std::string max_size;     ///< cache prune --max-size
 };
 
 std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
@@ -151,6 +159,7 @@ int run(const Settings& s) {
   options.out_dir = s.out;
   options.threads = s.threads;
   options.quiet = s.quiet;
+  options.cache_dir = cohandle::resolve_cache_folder(s.cache, s.no_cache);
   cohandle::RunSummary summary = cohandle::run_pipeline(pipeline, *host, options);
   std::cout << "results in " << summary.out_dir << "\n";
   return kExitOk;
@@ -190,6 +199,17 @@ int sweep(const Settings& s, const std::string& executable) {
   options.resume = s.resume;
   options.fail_fast = s.fail_fast;
   options.quiet = s.quiet;
+  // The runs share one cache: --cache, else COHANDLE_CACHE_DIR, else <out>/cache.
+  if (s.no_cache) {
+    options.no_cache = true;
+  } else if (!s.cache.empty() && s.cache != "off") {
+    options.cache_dir = s.cache;
+  } else if (s.cache == "off") {
+    options.no_cache = true;
+  } else if (const char* env = std::getenv("COHANDLE_CACHE_DIR"); env != nullptr && *env != '\0') {
+    options.no_cache = std::string(env) == "off";
+    if (!options.no_cache) options.cache_dir = env;
+  }
   cohandle::SweepSummary summary = cohandle::run_sweep(sw, options);
   std::cout << cohandle::format_sweep_summary(summary);
   return summary.failed > 0 ? kExitSweepFailures : kExitOk;
@@ -200,6 +220,56 @@ int results(const Settings& s) {
   cohandle::SweepResults r = cohandle::read_sweep_results(s.name);
   cohandle::select_figures(&r, s.columns);
   std::cout << cohandle::format_sweep_results(r, format, s.per_run);
+  return kExitOk;
+}
+
+int explain(const Settings& s) {
+  const cohandle::RunComparison c = cohandle::compare_runs(s.name, s.other);
+  if (s.json) {
+    nlohmann::json j = {{"origins", c.origins}, {"lines", c.lines}, {"same", c.same},
+                        {"changed", c.changed}, {"added", c.added}, {"removed", c.removed}};
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << cohandle::format_run_comparison(c);
+  }
+  return kExitOk;
+}
+
+// The folder `cohandle cache` works on: DIR, else the one `cohandle run` would use.
+std::string cache_folder(const Settings& s) {
+  const std::string folder = s.name.empty() ? cohandle::resolve_cache_folder("", false) : s.name;
+  if (folder.empty() || folder == "off") {
+    throw cohandle::InputError("no cache folder: give DIR, or set COHANDLE_CACHE_DIR, XDG_CACHE_HOME or HOME");
+  }
+  return folder;
+}
+
+int cache_info(const Settings& s) {
+  const cohandle::CacheUsage usage = cohandle::cache_usage(cache_folder(s));
+  if (s.json) {
+    nlohmann::json stages = nlohmann::json::object();
+    for (const auto& st : usage.stages) stages[st.stage] = {{"entries", st.entries}, {"bytes", st.bytes}};
+    std::cout << nlohmann::json({{"folder", usage.folder}, {"entries", usage.entries}, {"bytes", usage.bytes},
+                                 {"stages", stages}}).dump(2)
+              << "\n";
+  } else {
+    std::cout << cohandle::format_cache_usage(usage);
+  }
+  return kExitOk;
+}
+
+int cache_clear(const Settings& s) {
+  const std::string folder = cache_folder(s);
+  const int removed = cohandle::clear_cache(folder);
+  std::cout << "removed " << removed << (removed == 1 ? " entry" : " entries") << " from " << folder << "\n";
+  return kExitOk;
+}
+
+int cache_prune(const Settings& s) {
+  const std::string folder = cache_folder(s);
+  const cohandle::PruneSummary p = cohandle::prune_cache(folder, cohandle::parse_size(s.max_size));
+  std::cout << "removed " << p.removed << (p.removed == 1 ? " entry" : " entries") << " (" << p.removed_bytes
+            << " bytes, least recently used first); " << p.remaining_bytes << " bytes remain in " << folder << "\n";
   return kExitOk;
 }
 
@@ -323,6 +393,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--threads", s.threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));
   run_cmd->add_flag("--quiet", s.quiet, "no progress output");
+  auto add_cache_options = [&s](CLI::App* cmd, const std::string& default_text) {
+    CLI::Option* cache = cmd->add_option("--cache", s.cache, "stage cache folder (docs/cache.md; default: " + default_text + ")");
+    cmd->add_flag("--no-cache", s.no_cache, "compute every stage; read and write no cache")->excludes(cache);
+  };
+  add_cache_options(run_cmd, "COHANDLE_CACHE_DIR, else $XDG_CACHE_HOME/cohandle, else ~/.cache/cohandle; off: none");
 
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "run every point of a sweep file (a grid over a pipeline's keys), each in <out>/<index>-<hash>/ "
@@ -341,6 +416,7 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--dry-run", s.dry_run, "validate the sweep and list its runs without running them");
   sweep_cmd->add_flag("--json", s.json, "with --dry-run: print the expanded sweep as JSON");
   sweep_cmd->add_flag("--quiet", s.quiet, "no progress output");
+  add_cache_options(sweep_cmd, "shared by the runs: COHANDLE_CACHE_DIR, else <out>/cache");
 
   CLI::App* results_cmd = app.add_subcommand(
       "results", "tabulate a sweep's runs (or one run): swept values, status, metrics, stage timings");
@@ -382,6 +458,25 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100000));
   inspect_edit_cmd->add_flag("--json", s.json, "print the plans' JSON (a list)");
 
+  CLI::App* explain_cmd = app.add_subcommand(
+      "explain", "say which stages' cache keys differ between two runs and why (their keys.json; docs/cache.md)");
+  explain_cmd->add_option("RUN_A", s.name, "output folder of a run")->required();
+  explain_cmd->add_option("RUN_B", s.other, "output folder of another run")->required();
+  explain_cmd->add_flag("--json", s.json, "print JSON");
+
+  CLI::App* cache_cmd = app.add_subcommand("cache", "inspect, clear or prune a stage cache (docs/cache.md)");
+  cache_cmd->require_subcommand(1);
+  const std::string cache_dir_help = "the cache folder (default: the one cohandle run uses)";
+  CLI::App* cache_info_cmd = cache_cmd->add_subcommand("info", "entries and bytes per stage");
+  cache_info_cmd->add_option("DIR", s.name, cache_dir_help);
+  cache_info_cmd->add_flag("--json", s.json, "print JSON");
+  CLI::App* cache_clear_cmd = cache_cmd->add_subcommand("clear", "remove every entry");
+  cache_clear_cmd->add_option("DIR", s.name, cache_dir_help);
+  CLI::App* cache_prune_cmd =
+      cache_cmd->add_subcommand("prune", "remove the least recently used entries until the cache fits a size");
+  cache_prune_cmd->add_option("DIR", s.name, cache_dir_help);
+  cache_prune_cmd->add_option("--max-size", s.max_size, "largest size to keep, e.g. 500M, 2G (powers of 1024)")->required();
+
   CLI::App* schema_cmd = app.add_subcommand("schema", "print the JSON Schema of pipeline files, with every plugin's parameters");
 
   try {
@@ -404,6 +499,10 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return run(s);
     if (sweep_cmd->parsed()) return sweep(s, own_executable(argv[0]));
     if (results_cmd->parsed()) return results(s);
+    if (explain_cmd->parsed()) return explain(s);
+    if (cache_info_cmd->parsed()) return cache_info(s);
+    if (cache_clear_cmd->parsed()) return cache_clear(s);
+    if (cache_prune_cmd->parsed()) return cache_prune(s);
     if (generate_cmd->parsed()) return generate(s);
     if (schema_cmd->parsed()) return schema(s);
     if (inspect_handles_cmd->parsed()) return inspect_handles(s);

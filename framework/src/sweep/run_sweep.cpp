@@ -244,6 +244,13 @@ class SweepRunner {
       args.push_back(a);
     }
     args.insert(args.end(), {"--out", folder.string(), "--threads", std::to_string(threads_), "--quiet"});
+    if (options_.no_cache) {
+      args.push_back("--no-cache");
+    } else {
+      // One cache for all runs: a point recomputes only the stages its values change.
+      const fs::path cache = options_.cache_dir.empty() ? out_ / "cache" : fs::absolute(options_.cache_dir);
+      args.insert(args.end(), {"--cache", cache.lexically_normal().string()});
+    }
     st.command = args;
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());

@@ -25,6 +25,9 @@ struct SweepOptions {
   bool resume = false;     ///< skip runs whose folder holds a complete result of the same pipeline
   bool fail_fast = false;  ///< after the first failed run start no more (running ones finish)
   bool quiet = false;      ///< no progress output
+  /// The stage cache the runs share (docs/cache.md): `cache_dir`, or <out>/cache when empty.
+  std::string cache_dir;
+  bool no_cache = false;   ///< the runs use no cache (each passed --no-cache)
 };
 
 struct SweepSummary {
