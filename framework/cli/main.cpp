@@ -159,7 +159,7 @@ int run(const Settings& s) {
   options.out_dir = s.out;
   options.threads = s.threads;
   options.quiet = s.quiet;
-  options.cache_dir = cohandle::resolve_cache_folder(s.cache, s.no_cache);
+  options.cache_dir = cohandle::resolve_cache_folder(s.cache.empty() ? pipeline.output.cache : s.cache, s.no_cache);
   cohandle::RunSummary summary = cohandle::run_pipeline(pipeline, *host, options);
   std::cout << "results in " << summary.out_dir << "\n";
   return kExitOk;
@@ -397,7 +397,8 @@ int main(int argc, char** argv) {
     CLI::Option* cache = cmd->add_option("--cache", s.cache, "stage cache folder (docs/cache.md; default: " + default_text + ")");
     cmd->add_flag("--no-cache", s.no_cache, "compute every stage; read and write no cache")->excludes(cache);
   };
-  add_cache_options(run_cmd, "COHANDLE_CACHE_DIR, else $XDG_CACHE_HOME/cohandle, else ~/.cache/cohandle; off: none");
+  add_cache_options(run_cmd, "output.cache of the pipeline, else COHANDLE_CACHE_DIR, else $XDG_CACHE_HOME/cohandle, "
+                             "else ~/.cache/cohandle; off: none");
 
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "run every point of a sweep file (a grid over a pipeline's keys), each in <out>/<index>-<hash>/ "

@@ -148,3 +148,29 @@ TEST(RunCache, no_cache_computes_everything_and_writes_no_cache) {
   const CommandResult both = run_cohandle("run p.yaml --quiet --out b --no-cache --cache x", dir.path().string());
   EXPECT_EQ(both.exit_code, 2);
 }
+
+TEST(RunCache, output_cache_in_the_pipeline_names_the_folder_and_options_override_it) {
+  TempDir dir;
+  std::string text = cache_pipeline({});
+  text.replace(text.find("output: { segments: true }"), std::string("output: { segments: true }").size(),
+               "output: { segments: false, cache: from-pipeline }");
+  write_file(dir / "p.yaml", text);
+  // The tests' environment says COHANDLE_CACHE_DIR=off; the pipeline's key wins over it.
+  CommandResult r = run_cohandle("run p.yaml --quiet --out a", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "from-pipeline" / "segment"));
+  EXPECT_EQ(read_json(dir.path() / "a" / "results.json")["cache"]["dir"], (dir.path() / "from-pipeline").string());
+  EXPECT_NE(read_file(dir / "a/resolved.yaml").find("cache: \"" + (dir.path() / "from-pipeline").string() + "\""), std::string::npos);
+  r = run_cohandle("run p.yaml --quiet --out b --no-cache", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(read_json(dir.path() / "b" / "results.json")["cache"].is_null());
+  r = run_cohandle("run p.yaml --quiet --out c --cache other", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "other" / "segment"));
+  r = run_cohandle("run p.yaml --quiet --out d --set output.cache=off", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(read_json(dir.path() / "d" / "results.json")["cache"].is_null());
+  r = run_cohandle("validate p.yaml --set 'output.cache=[1]'", dir.path().string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("output.cache: expected a folder path or off"), std::string::npos) << r.err;
+}

@@ -26,7 +26,7 @@ const std::vector<std::string> kStageKeys = {"plugin", "params"};
 const std::vector<std::string> kTaskKinds = {"edit", "alter"};
 const std::vector<std::string> kTaskKeys = {"shape", "handle", "set", "edits"};
 const std::vector<std::string> kEditKeys = {"handle", "set"};
-const std::vector<std::string> kOutputKeys = {"dir", "segments", "format"};
+const std::vector<std::string> kOutputKeys = {"dir", "segments", "format", "cache"};
 const std::vector<std::string> kOutputFormats = {"obj", "ply", "glb"};
 
 std::string join(const std::vector<std::string>& items) {
@@ -434,7 +434,7 @@ class Validator {
   }
 
   void output(const nlohmann::json& o, OutputSpec* spec) {
-    if (!expect_object(o, "output", "{ dir: out/run, segments: true, format: obj }")) return;
+    if (!expect_object(o, "output", "{ dir: out/run, segments: true, format: obj, cache: off }")) return;
     check_keys(o, "output", kOutputKeys);
     if (o.contains("dir")) {
       const auto& v = o["dir"];
@@ -452,6 +452,15 @@ class Validator {
       }
     }
     if (o.contains("format")) choice(o["format"], "output.format", kOutputFormats, &spec->format);
+    if (o.contains("cache")) {
+      const auto& v = o["cache"];
+      if (!v.is_string() || v.get<std::string>().empty()) {
+        tree_.error("output.cache", "expected a folder path or off, got " + describe(v));
+      } else {
+        const std::string text = v.get<std::string>();
+        spec->cache = text == "off" ? text : fs::absolute(text).lexically_normal().string();
+      }
+    }
   }
 
   detail::YamlTree& tree_;
@@ -516,13 +525,15 @@ nlohmann::json to_json(const Pipeline& p) {
   if (p.stage(StageKind::Propagate) != nullptr) stages["propagation"] = p.propagation;
   nlohmann::json tasks = nlohmann::json::array();
   for (const TaskSpec& t : p.tasks) tasks.push_back(t.source);
+  nlohmann::json output = {{"dir", p.output.dir}, {"segments", p.output.segments}, {"format", p.output.format}};
+  if (!p.output.cache.empty()) output["cache"] = p.output.cache;
   return nlohmann::json{{"version", p.version},
                         {"name", p.name},
                         {"seed", p.seed},
                         {"collection", collection},
                         {"stages", stages},
                         {"tasks", tasks},
-                        {"output", {{"dir", p.output.dir}, {"segments", p.output.segments}, {"format", p.output.format}}}};
+                        {"output", output}};
 }
 
 }  // namespace cohandle

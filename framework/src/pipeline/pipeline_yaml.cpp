@@ -201,7 +201,8 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
           {"properties",
            {{"dir", {{"type", "string"}}},
             {"segments", {{"type", "boolean"}, {"default", true}}},
-            {"format", {{"type", "string"}, {"enum", {"obj", "ply", "glb"}}, {"default", "obj"}}}}},
+            {"format", {{"type", "string"}, {"enum", {"obj", "ply", "glb"}}, {"default", "obj"}}},
+            {"cache", {{"type", "string"}, {"description", "stage cache folder, or off (docs/cache.md)"}}}}},
           {"additionalProperties", false}}}}},
       {"required", {"version", "collection", "stages"}},
       {"additionalProperties", false}};

@@ -47,6 +47,9 @@ struct OutputSpec {
   std::string dir;              ///< absolute; default "out/<name>" under the working directory
   bool segments = true;         ///< write one mesh per segment of each shape
   std::string format = "obj";   ///< obj | ply | glb, for written meshes
+  /// The stage cache folder (absolute) or "off"; empty: not set, `cohandle run` then uses
+  /// COHANDLE_CACHE_DIR or the default (docs/cache.md). --cache / --no-cache override it.
+  std::string cache;
 };
 
 struct Pipeline {
