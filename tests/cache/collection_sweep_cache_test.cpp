@@ -128,9 +128,19 @@ TEST(CacheCommand, info_lists_entries_per_stage_and_clear_empties_it) {
   EXPECT_EQ(j["stages"]["segment"]["entries"], 1);
   EXPECT_EQ(j["stages"]["deform"]["entries"], 1);
   EXPECT_GT(j["bytes"].get<long long>(), 0);
+  // One byte less than everything: the least recently used entry goes, the others stay.
+  const CommandResult prune = run_cohandle("cache prune cache --max-size " + std::to_string(j["bytes"].get<long long>() - 1),
+                                           dir.path().string());
+  ASSERT_EQ(prune.exit_code, 0) << prune.err;
+  EXPECT_NE(prune.out.find("least recently used first"), std::string::npos) << prune.out;
+  const nlohmann::json pruned = nlohmann::json::parse(run_cohandle("cache info cache --json", dir.path().string()).out);
+  EXPECT_LT(pruned["bytes"].get<long long>(), j["bytes"].get<long long>());
+  EXPECT_GT(pruned["entries"].get<int>(), 0);
+  EXPECT_EQ(run_cohandle("cache prune cache --max-size lots", dir.path().string()).exit_code, 2);
   const CommandResult clear = run_cohandle("cache clear cache", dir.path().string());
   ASSERT_EQ(clear.exit_code, 0) << clear.err;
-  EXPECT_NE(clear.out.find("removed " + std::to_string(j["entries"].get<int>()) + " entries"), std::string::npos) << clear.out;
+  EXPECT_NE(clear.out.find("removed " + std::to_string(pruned["entries"].get<int>()) + " entries"), std::string::npos)
+      << clear.out;
   const nlohmann::json after = nlohmann::json::parse(run_cohandle("cache info cache --json", dir.path().string()).out);
   EXPECT_EQ(after["entries"], 0);
 }
