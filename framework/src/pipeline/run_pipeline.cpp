@@ -472,17 +472,27 @@ Clustering run_cluster(RunState& state, const Segmentation& segmentation, const 
   return outcome.value;
 }
 
-Codec<LearnResult> learn_codec() {
-  return {[](const LearnResult& r) {
-            nlohmann::json j = {{"model", r.model}, {"co_constrained", r.co_constrained}, {"notes", r.notes}};
-            return Payloads{{"result.cbor", to_cbor_bytes(j)}};
+// The handle model in one payload and each shape's co-constrained abstraction in one of its
+// own, so that loading decodes the shapes in parallel (decoding, not reading, is what takes time).
+Codec<LearnResult> learn_codec(int threads) {
+  auto shape_payload = [](std::size_t i) { return "co_constrained-" + std::to_string(i) + ".cbor"; };
+  return {[=](const LearnResult& r) {
+            Payloads p{{"model.cbor", to_cbor_bytes({{"model", r.model}, {"notes", r.notes},
+                                                     {"shapes", r.co_constrained.size()}})}};
+            for (std::size_t i = 0; i < r.co_constrained.size(); ++i) {
+              p.emplace(shape_payload(i), to_cbor_bytes(nlohmann::json(r.co_constrained[i])));
+            }
+            return p;
           },
-          [](const Payloads& p) {
-            const nlohmann::json j = from_cbor_bytes(p.at("result.cbor"));
+          [=](const Payloads& p) {
+            const nlohmann::json j = from_cbor_bytes(p.at("model.cbor"));
             LearnResult r;
             r.model = j.at("model").get<HandleModel>();
-            r.co_constrained = j.at("co_constrained").get<std::vector<Abstraction>>();
             r.notes = j.at("notes").get<std::vector<std::string>>();
+            r.co_constrained.resize(j.at("shapes").get<std::size_t>());
+            parallel_for(r.co_constrained.size(), threads, [&](std::size_t i) {
+              r.co_constrained[i] = from_cbor_bytes(p.at(shape_payload(i))).get<Abstraction>();
+            });
             return r;
           }};
 }
@@ -506,7 +516,7 @@ LearnResult run_learn(RunState& state, const Segmentation& segmentation, const s
         const LearnOptions learn_options = learn_options_from_json(p.learn);
         return learn_handle_model(collection, segmentation, abstractions, clustering, learn_options, state.threads);
       },
-      learn_codec());
+      learn_codec(state.threads));
   record_step(state, record, key, outcome);
   const LearnResult& learned = outcome.value;
   state.metrics["learn.handles"] = learned.model.handles.size();
