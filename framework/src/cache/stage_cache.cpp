@@ -163,7 +163,10 @@ void StageCache::put(CacheEntry entry) {
                                             std::to_string(counter.fetch_add(1)));
   std::error_code ec;
   try {
-    fs::create_directories(tmp);
+    // Another process may be creating the same parent folders right now: that is no error.
+    fs::create_directories(dir.parent_path(), ec);
+    if (!fs::is_directory(dir.parent_path())) throw std::runtime_error("cannot create " + dir.parent_path().string());
+    if (!fs::create_directory(tmp, ec) || ec) throw std::runtime_error("cannot create " + tmp.string());
     nlohmann::json payloads = nlohmann::json::array();
     for (const auto& [name, bytes] : entry.payloads) {
       if (!plain_file_name(name)) throw std::runtime_error("payload name '" + name + "' is not a plain file name");
