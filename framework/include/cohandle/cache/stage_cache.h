@@ -54,6 +54,7 @@ class COHANDLE_EXPORT StageCache {
   /// prefixed with "warning: ").
   explicit StageCache(std::string folder, std::function<void(const std::string&)> warn = {});
 
+  /// The cache's folder, as given.
   const std::string& folder() const { return folder_; }
 
   /// The verified entry of `key` in `stage`, or nothing (absent, or rejected and removed). The
@@ -72,6 +73,7 @@ class COHANDLE_EXPORT StageCache {
   /// The folder of the entry of `key` in `stage` (whether or not it exists).
   std::string entry_folder(const std::string& stage, const std::string& key) const;
 
+  /// What this object did so far: hits, misses, entries stored and rejected, write failures.
   CacheStats stats() const;
 
  private:
