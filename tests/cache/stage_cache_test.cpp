@@ -246,3 +246,16 @@ TEST(CacheFolder, follows_option_then_environment_then_xdg_then_home) {
   unsetenv("XDG_CACHE_HOME");
   if (saved_env) setenv("COHANDLE_CACHE_DIR", saved.c_str(), 1);
 }
+
+TEST(StageCache, a_folder_that_cannot_be_written_is_one_warning_and_no_exception) {
+  TempDir dir;
+  cohandle::test::write_file(dir / "file", "a file where the cache folder should be");
+  Warnings w;
+  StageCache cache(dir / "file/cache", w.sink());
+  for (int i = 0; i < 3; ++i) EXPECT_NO_THROW(cache.put(make_entry("segment", i)));
+  EXPECT_EQ(cache.stats().write_failures, 3);
+  EXPECT_EQ(cache.stats().stored, 0);
+  ASSERT_EQ(w.lines.size(), 1u);
+  EXPECT_NE(w.lines[0].find("cannot be written"), std::string::npos) << w.lines[0];
+  EXPECT_FALSE(cache.get("segment", make_entry("segment", 0).key.key));
+}

@@ -193,11 +193,16 @@ void StageCache::put(CacheEntry entry) {
     ++stats_.stored;
   } catch (const std::exception& e) {
     fs::remove_all(tmp, ec);
+    bool first = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      ++stats_.write_failures;
+      first = stats_.write_failures++ == 0;
     }
-    warn_once(dir.string(), std::string("cannot be written (") + e.what() + "); the run goes on without it");
+    // One warning is enough: a folder that refuses one entry usually refuses them all.
+    if (first) {
+      warn_once(dir.string(), std::string("cannot be written (") + e.what() +
+                                  "); the run goes on, storing nothing that fails to write");
+    }
   }
 }
 
