@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <mutex>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
@@ -122,6 +123,12 @@ TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options,
   std::vector<char> switch_buffer(switches.begin(), switches.end());
   switch_buffer.push_back('\0');
   try {
+    // TetGen is not safe to call from two threads at once (its exact predicates keep their
+    // error bounds in globals that each call sets up again): with segments prepared in
+    // parallel it sometimes failed an assertion (interiorangle: lenlen != 0) and aborted the
+    // process at --threads 2. One call at a time; the rest of the preparation stays parallel.
+    static std::mutex tetgen_mutex;
+    std::lock_guard<std::mutex> lock(tetgen_mutex);
     tetrahedralize(switch_buffer.data(), in, out);
   } catch (int code) {
     throw InputError(where + ": TetGen refused the abstraction volume (error " + std::to_string(code) +
