@@ -72,11 +72,9 @@ TEST(SweepCache, a_sweep_over_deformers_segments_abstracts_and_clusters_once) {
   write_file(dir / "p.yaml", cache_pipeline({}));
   write_file(dir / "s.yaml",
              "version: 1\nname: deformers\npipeline: p.yaml\ngrid:\n  stages.deform.plugin: [arap, influence, fem]\n");
-  // No cache named anywhere: the sweep's runs share <out>/cache. One thread per run: the fem
-  // deformer prepares segments in parallel, and TetGen called from two threads at once sometimes
-  // fails an assertion (interiorangle: lenlen != 0), with or without a cache.
+  // No cache named anywhere: the sweep's runs share <out>/cache.
   const CommandResult r = run_command("env -u COHANDLE_CACHE_DIR '" + std::string(COHANDLE_EXE) +
-                                          "' sweep s.yaml --out runs --jobs 1 --threads 1 --quiet",
+                                          "' sweep s.yaml --out runs --jobs 1 --threads 2 --quiet",
                                       dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_TRUE(fs::exists(dir.path() / "runs" / "cache" / "segment"));
