@@ -38,7 +38,7 @@ class HeSun : public cohandle::Propagator {
     }
     double before = 0.0, after = 0.0;
     cohandle::PropagationSolution s = cohandle::solvers::solve_l1(
-        problem, weights, polish_,
+        problem, weights, 1.0 / (cohandle::solvers::kEqualitySigma * cohandle::solvers::kEqualitySigma), polish_,
         [this](const cohandle::solvers::L1Block& block, std::vector<double>& x) {
           return use_ceres_ ? cohandle::solvers::solve_block_smoothed_ceres(block, x, smoothed_)
                             : cohandle::solvers::solve_block_slsqp(block, x, slsqp_);

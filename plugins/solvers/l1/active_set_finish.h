@@ -12,7 +12,12 @@
 //   3. otherwise the least-squares multipliers are checked; all within their ranges certify
 //      optimality; else the most violated one is released (the direction keeps the rest of the
 //      working set and moves the released row or variable the way its multiplier asks);
-//   4. an exact line search along the piecewise-linear objective stops at the breakpoint (a row
+//   4. at a degenerate vertex (a dependent working set: more zero rows and bounds than the
+//      variables they determine, so that no member can be released alone and the least-squares
+//      multipliers are only one choice among many), or when that direction does not descend, a
+//      small LP over the working set (GLPK) gives the steepest descent over the box |d| <= 1, or,
+//      when no direction descends, the multipliers that certify the point;
+//   5. an exact line search along the piecewise-linear objective stops at the breakpoint (a row
 //      crossing zero, a variable reaching a bound) where the slope turns non-negative.
 // Every step lowers the objective. It is meant to start near the optimum (after sqp's SLSQP or
 // ceres' continuation, and polish_l1), where it needs few steps.
@@ -25,7 +30,11 @@ namespace cohandle::solvers {
 struct FinishReport {
   bool certified = false;  ///< the multipliers certify the returned point as optimal
   int steps = 0;           ///< line searches taken
+  int local_lps = 0;       ///< of which along a direction from the local LP (degenerate vertices)
   double objective_before = 0.0, objective_after = 0.0;
+  /// With a certificate: the multipliers it found (l1_problem.h, L1Multipliers), for
+  /// verify_l1_certificate and for the driver to map back through a reduction; else empty.
+  L1Multipliers multipliers;
 };
 
 /// Runs the active-set finish on `block` from the feasible point `x`, at most `max_steps` line

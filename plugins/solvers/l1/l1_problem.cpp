@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -11,6 +12,7 @@
 
 #include "cohandle/error.h"
 #include "l1/active_set_finish.h"
+#include "l1/equality_reduction.h"
 
 namespace cohandle::solvers {
 namespace {
@@ -209,50 +211,175 @@ int polish_l1(const L1Block& block, std::vector<double>& x) {
   return accepted;
 }
 
-PropagationSolution solve_l1(const PropagationProblem& problem, const std::vector<double>& weights, bool polish,
-                             const BlockSolver& solver, double* own_before, double* own_after) {
+bool row_at_zero(const L1Row& row, const std::vector<double>& x) {
+  double scale = 1.0 + std::abs(row.target);
+  for (const auto& [v, c] : row.coefficients) scale += std::abs(c * x[static_cast<std::size_t>(v)]);
+  return std::abs(row_residual(row, x)) <= 1e-11 * scale;
+}
+
+bool verify_l1_certificate(const L1Block& block, const std::vector<double>& x, const L1Multipliers& multipliers) {
+  const std::size_t n = block.variables.size(), m = block.rows.size();
+  if (multipliers.rows.size() != m || multipliers.bounds.size() != n) return false;
+  std::vector<double> sum(n, 0.0), magnitude(n, 0.0);
+  double largest_weight = 0.0;
+  for (const L1Row& row : block.rows) largest_weight = std::max(largest_weight, row.weight);
+  // The absolute part of the stationarity tolerance, as the finish's: 1e-10 of the largest weight.
+  const double floor = 1e-10 * largest_weight;
+  for (std::size_t i = 0; i < m; ++i) {
+    const L1Row& row = block.rows[i];
+    const double mu = multipliers.rows[i];
+    if (!std::isfinite(mu)) return false;
+    if (row_at_zero(row, x)) {
+      if (std::abs(mu) > row.weight * (1.0 + 1e-9)) return false;
+    } else if (std::abs(mu - row.weight * (row_residual(row, x) > 0 ? 1.0 : -1.0)) > 1e-9 * row.weight) {
+      return false;
+    }
+    for (const auto& [v, c] : row.coefficients) {
+      sum[static_cast<std::size_t>(v)] += mu * c;
+      magnitude[static_cast<std::size_t>(v)] += std::abs(mu * c);
+    }
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    const double nu = multipliers.bounds[j];
+    const double lo = block.lower[j], hi = block.upper[j];
+    const bool at_lower = std::isfinite(lo) && x[j] - lo <= 1e-11 * (1.0 + std::abs(lo));
+    const bool at_upper = std::isfinite(hi) && hi - x[j] <= 1e-11 * (1.0 + std::abs(hi));
+    const double slack = 1e-9 * magnitude[j];
+    if (!std::isfinite(nu)) return false;
+    if (nu < -slack && !at_lower) return false;
+    if (nu > slack && !at_upper) return false;
+    if (std::abs(sum[j] + nu) > 1e-8 * (magnitude[j] + std::abs(nu)) + floor) return false;
+  }
+  return true;
+}
+
+namespace {
+
+// What became of one block of the full problem.
+struct BlockOutcome {
+  BlockReport::Status status = BlockReport::Status::Converged;
+  bool certified = false;
+  int iterations = 0, finish_steps = 0;
+  double method_objective = 0.0;  // the full block's objective at the method's own answer
+};
+
+void clamp_into(const L1Block& block, std::vector<double>& x, bool* finite) {
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    if (!std::isfinite(x[j])) *finite = false;
+    x[j] = clamp_to(x[j], block.lower[j], block.upper[j]);
+  }
+}
+
+// Solves one block of the full problem: its identities substituted (reduce_equalities), each
+// reduced block solved by the method, then certified — by the method's own multipliers when it
+// has them, else after the vertex snap and the active-set finish of every reduced block — and,
+// when the reduced certificate fails, by the finish on the full block.
+BlockOutcome solve_block(const L1Block& block, double hard_weight, bool polish, const BlockSolver& solver,
+                         std::vector<double>& x, std::string& messages) {
+  BlockOutcome out;
+  const EqualityReduction reduction = reduce_equalities(block, hard_weight);
+  const std::size_t parts = reduction.blocks.size();
+  std::vector<std::vector<double>> y(parts);
+  std::vector<L1Multipliers> method_multipliers(parts);
+  bool finite = true, method_has_multipliers = true;
+  for (std::size_t k = 0; k < parts; ++k) {
+    const L1Block& part = reduction.blocks[k];
+    y[k] = part.start;
+    BlockReport report = solver(part, y[k]);
+    out.iterations += report.iterations;
+    if (!report.message.empty() && messages.find(report.message) == std::string::npos) {
+      messages += (messages.empty() ? "" : "; ") + report.message;
+    }
+    if (static_cast<int>(report.status) > static_cast<int>(out.status)) out.status = report.status;
+    clamp_into(part, y[k], &finite);
+    method_has_multipliers = method_has_multipliers && !report.multipliers.rows.empty();
+    method_multipliers[k] = std::move(report.multipliers);
+  }
+  x = expand_reduced(reduction, y);
+  clamp_into(block, x, &finite);
+  out.method_objective = block_objective(block, x);
+  if (!finite || !polish) return out;
+
+  if (method_has_multipliers) {
+    out.certified = verify_l1_certificate(block, x, expand_multipliers(block, reduction, x, method_multipliers));
+  }
+  if (!out.certified) {
+    std::vector<L1Multipliers> finish_multipliers(parts);
+    bool all = true;
+    for (std::size_t k = 0; k < parts; ++k) {
+      const L1Block& part = reduction.blocks[k];
+      polish_l1(part, y[k]);
+      const FinishReport finish =
+          finish_l1(part, y[k], 20 * static_cast<int>(part.variables.size() + part.rows.size()) + 100);
+      out.finish_steps += finish.steps;
+      all = all && finish.certified;
+      finish_multipliers[k] = finish.multipliers;
+    }
+    if (all) {
+      // The finish's steps leave the zero rows at rounding-sized residuals, which the heavy
+      // weights magnify; snap onto the certified active set once more, keeping the snapped point
+      // only when the same multipliers still certify it.
+      const std::vector<std::vector<double>> finished = y;
+      for (std::size_t k = 0; k < parts; ++k) polish_l1(reduction.blocks[k], y[k]);
+      for (int attempt = 0; attempt < 2 && !out.certified; ++attempt) {
+        if (attempt == 1) y = finished;
+        x = expand_reduced(reduction, y);
+        clamp_into(block, x, &finite);
+        out.certified = verify_l1_certificate(block, x, expand_multipliers(block, reduction, x, finish_multipliers));
+      }
+    } else {
+      x = expand_reduced(reduction, y);
+      clamp_into(block, x, &finite);
+    }
+  }
+  if (!out.certified && reduction.substituted_rows > 0) {
+    // A substituted row whose multiplier exceeds its weight is not zero at the optimum: finish
+    // on the full block, from the reduced answer.
+    polish_l1(block, x);
+    const FinishReport finish =
+        finish_l1(block, x, 20 * static_cast<int>(block.variables.size() + block.rows.size()) + 100);
+    out.finish_steps += finish.steps;
+    out.certified = finish.certified && verify_l1_certificate(block, x, finish.multipliers);
+  }
+  if (out.certified) {
+    // The multipliers prove the point optimal, whatever the method reported on its way there.
+    out.status = BlockReport::Status::Converged;
+  } else if (out.status == BlockReport::Status::Converged) {
+    // The method stopped, but its point (even polished) is not provably optimal: the best
+    // feasible point found, not a converged one.
+    out.status = BlockReport::Status::MaxIterations;
+  }
+  return out;
+}
+
+}  // namespace
+
+PropagationSolution solve_l1(const PropagationProblem& problem, const std::vector<double>& weights, double hard_weight,
+                             bool polish, const BlockSolver& solver, double* own_before, double* own_after) {
   const auto t0 = std::chrono::steady_clock::now();
   PropagationSolution solution;
   solution.values = propagation_start(problem);
   const L1Problem l1 = make_l1_problem(problem, weights);
   solution.objective_before = propagation_objective(problem, solution.values);
 
-  double before = l1.constant, after = l1.constant;
+  double before = l1.constant, after = l1.constant, method_after = l1.constant;
   BlockReport::Status status = BlockReport::Status::Converged;
   std::string messages;
   int finish_steps = 0, certified = 0;
   for (const L1Block& block : l1.blocks) {
-    std::vector<double> x = block.start;
-    const double start_objective = block_objective(block, x);
+    std::vector<double> x;
+    const double start_objective = block_objective(block, block.start);
     before += start_objective;
-    BlockReport report = solver(block, x);
-    solution.iterations += report.iterations;
-    if (!report.message.empty() && messages.find(report.message) == std::string::npos) {
-      messages += (messages.empty() ? "" : "; ") + report.message;
-    }
-    bool finite = true;
-    for (std::size_t j = 0; j < x.size(); ++j) {
-      if (!std::isfinite(x[j])) finite = false;
-      x[j] = clamp_to(x[j], block.lower[j], block.upper[j]);
-    }
-    if (finite && polish) {
-      polish_l1(block, x);
-      const FinishReport finish =
-          finish_l1(block, x, 20 * static_cast<int>(block.variables.size() + block.rows.size()) + 100);
-      finish_steps += finish.steps;
-      if (finish.certified) {
-        ++certified;
-        // The multipliers prove the point optimal, whatever the method reported on its way there.
-        report.status = BlockReport::Status::Converged;
-      } else if (report.status == BlockReport::Status::Converged) {
-        // The method stopped, but its point (even polished) is not provably optimal: the best
-        // feasible point found, not a converged one.
-        report.status = BlockReport::Status::MaxIterations;
-      }
-    }
+    const BlockOutcome outcome = solve_block(block, hard_weight, polish, solver, x, messages);
+    solution.iterations += outcome.iterations;
+    finish_steps += outcome.finish_steps;
+    certified += outcome.certified ? 1 : 0;
+    method_after += outcome.method_objective;
     // The answer is never worse than where the block started (the start is feasible).
+    bool finite = true;
+    for (double v : x) finite = finite && std::isfinite(v);
     if (!finite || !(block_objective(block, x) <= start_objective)) x = block.start;
-    if (static_cast<int>(report.status) > static_cast<int>(status)) status = report.status;
+    if (static_cast<int>(outcome.status) > static_cast<int>(status)) status = outcome.status;
     after += block_objective(block, x);
     for (std::size_t j = 0; j < x.size(); ++j) solution.values[static_cast<std::size_t>(block.variables[j])] = x[j];
   }
@@ -264,8 +391,10 @@ PropagationSolution solve_l1(const PropagationProblem& problem, const std::vecto
   solution.iterations += finish_steps;
   solution.message = std::to_string(l1.blocks.size()) + (l1.blocks.size() == 1 ? " block" : " blocks");
   if (polish) {
-    solution.message += ", " + std::to_string(certified) + " certified optimal after " + std::to_string(finish_steps) +
-                        " active-set steps";
+    char work[160];
+    std::snprintf(work, sizeof work, "; the method alone reached %.10g (%.3g above the final %.10g), the finish took %d steps",
+                  method_after, method_after - after, after, finish_steps);
+    solution.message += ", " + std::to_string(certified) + " certified optimal" + work;
   }
   if (!messages.empty()) solution.message += "; " + messages;
   if (own_before) *own_before = before;
@@ -279,7 +408,7 @@ PropagationSolution solve_l1_yk14(const PropagationProblem& problem, bool polish
   std::vector<double> weights;
   weights.reserve(problem.terms.size());
   for (const PropagationTerm& term : problem.terms) weights.push_back(term.weight);  // YK14 Eq. 4: 1/sigma
-  PropagationSolution s = solve_l1(problem, weights, polish, solver);
+  PropagationSolution s = solve_l1(problem, weights, 1.0 / kEqualitySigma, polish, solver);
   s.message = method + " (YK14 weights), " + s.message;
   return s;
 }

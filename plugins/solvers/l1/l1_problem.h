@@ -55,27 +55,62 @@ double row_residual(const L1Row& row, const std::vector<double>& x);
 /// Returns the number of thresholds whose candidate was accepted.
 int polish_l1(const L1Block& block, std::vector<double>& x);
 
+/// Multipliers of an L1 block's optimality condition at a point x:
+///   sum_i rows_i a_i + bounds = 0, rows_i = w_i sign(r_i) when r_i != 0, |rows_i| <= w_i when r_i = 0,
+///   bounds_j <= 0 for a variable at its lower bound, >= 0 at its upper bound, 0 otherwise.
+struct L1Multipliers {
+  std::vector<double> rows;    ///< one per row of the block
+  std::vector<double> bounds;  ///< one per variable of the block
+};
+
+/// The rows whose residual counts as zero at x: |r_i| <= 1e-11 (1 + |b_i| + sum_k |a_ik x_k|).
+bool row_at_zero(const L1Row& row, const std::vector<double>& x);
+
+/// Checks the optimality condition above at `x` directly (no factorisation): each zero row's
+/// multiplier within its weight (relative 1e-9), each other row's equal to w sign(r), each bound
+/// multiplier of the right sign on a variable at that bound, and the sum zero to 1e-8 relative to
+/// the magnitudes summed plus 1e-10 of the block's largest weight. True proves `x` optimal (up to those tolerances).
+bool verify_l1_certificate(const L1Block& block, const std::vector<double>& x, const L1Multipliers& multipliers);
+
 /// What a block solver reports.
 struct BlockReport {
   enum class Status { Converged, MaxIterations, Failed } status = Status::Converged;
   int iterations = 0;
   std::string message;  ///< empty, or what went wrong
+  /// Optional: the method's own multipliers at its answer (GLPK's duals), which the driver
+  /// verifies (verify_l1_certificate) before it runs the finish; empty when the method has none.
+  L1Multipliers multipliers;
 };
 
 /// Solves one block in place: `x` arrives at the block's start point (feasible) and leaves at the
 /// solver's answer.
 using BlockSolver = std::function<BlockReport(const L1Block& block, std::vector<double>& x)>;
 
-/// The common driver of the solver plugins: builds the L1 problem with `weights`, runs `solver`
-/// on every block and, when `polish`, snaps the answer onto its active set (polish_l1) and runs the
-/// active-set finish (finish_l1), whose certificate of optimality makes a block `converged`. It
-/// keeps every variable within its bounds, never returns a block whose objective is above its
-/// start, and fills in the solution: the YK14 objective before and after, the worst block status,
-/// iterations (the method's plus the finish steps, summed over blocks), seconds, and a message
-/// naming the blocks, how many were certified and what the method reported.
+/// Statistics with a sigma at most this (in the units of their DOFs) are identities to the
+/// solvers: their rows are substituted as equalities before the method runs (reduce_equalities,
+/// l1/equality_reduction.h), and the certificate checks that this was right. The min_sigma floor
+/// of the learned statistics (1e-6 by default) is below it; the smallest sigma of a statistic that
+/// is not an identity on the generated collections is about 1e-4.
+constexpr double kEqualitySigma = 1e-5;
+
+/// The common driver of the solver plugins: builds the L1 problem with `weights` and, per block,
+/// substitutes the rows of weight >= `hard_weight` as equalities (reduce_equalities), runs
+/// `solver` on every reduced block and maps the answer back. When `polish`, the answer is
+/// certified: by the method's own multipliers when it returns them, else after snapping each
+/// reduced block onto its active set (polish_l1) and running the active-set finish (finish_l1);
+/// the reduced multipliers are mapped back to the full block, the substituted rows' recovered, and
+/// the whole checked by verify_l1_certificate. A block whose reduced certificate fails (a
+/// substituted row that is not zero at the optimum) is finished on the full block. A certified
+/// block is `converged`. The driver keeps every variable within its bounds, never returns a
+/// block whose objective is above its start, and fills in the solution: the YK14 objective
+/// before and after, the worst block status, iterations (the method's plus the finish steps,
+/// summed over blocks), seconds, and a message naming the blocks, how many were certified, the
+/// objective the method reached on its own (before the snap and the finish: how much of the work
+/// the finish did) and what the method reported.
 /// `own_before` / `own_after`, when non-null, receive the objective with `weights`.
-PropagationSolution solve_l1(const PropagationProblem& problem, const std::vector<double>& weights, bool polish,
-                             const BlockSolver& solver, double* own_before = nullptr, double* own_after = nullptr);
+PropagationSolution solve_l1(const PropagationProblem& problem, const std::vector<double>& weights, double hard_weight,
+                             bool polish, const BlockSolver& solver, double* own_before = nullptr,
+                             double* own_after = nullptr);
 
 /// solve_l1 with YK14's weights (each term's own weight, 1/σ for statistics), the message prefixed
 /// with "<method> (YK14 weights), ": the common body of the YK14 propagators.

@@ -80,6 +80,12 @@ BlockReport solve_block_smoothed_ceres(const L1Block& block, std::vector<double>
   ceres::Problem problem(problem_options);
   for (std::size_t j = 0; j < x.size(); ++j) {
     problem.AddParameterBlock(&x[j], 1);
+    if (block.lower[j] == block.upper[j]) {
+      // Ceres refuses equal bounds; such a variable is a constant at its (only feasible) value.
+      x[j] = block.lower[j];
+      problem.SetParameterBlockConstant(&x[j]);
+      continue;
+    }
     if (std::isfinite(block.lower[j])) problem.SetParameterLowerBound(&x[j], 0, block.lower[j]);
     if (std::isfinite(block.upper[j])) problem.SetParameterUpperBound(&x[j], 0, block.upper[j]);
   }
