@@ -17,16 +17,21 @@ struct LpOptions {
   bool dual = true;             ///< dual simplex (default) or the primal one
 };
 
-// GLPK holds its problem object for the duration of one block's solve.
+// GLPK holds its problem object for the duration of one block's solve, with its terminal output
+// off (glp_scale_prob prints whatever msg_lev says).
 class GlpkProblem {
  public:
-  GlpkProblem() : lp_(glp_create_prob()) {}
-  ~GlpkProblem() { glp_delete_prob(lp_); }
+  GlpkProblem() : terminal_(glp_term_out(GLP_OFF)), lp_(glp_create_prob()) {}
+  ~GlpkProblem() {
+    glp_delete_prob(lp_);
+    glp_term_out(terminal_);
+  }
   GlpkProblem(const GlpkProblem&) = delete;
   GlpkProblem& operator=(const GlpkProblem&) = delete;
   glp_prob* get() const { return lp_; }
 
  private:
+  int terminal_;
   glp_prob* lp_;
 };
 
@@ -104,6 +109,17 @@ cohandle::solvers::BlockReport solve_block_glpk(const cohandle::solvers::L1Block
   }
   if (status == GLP_OPT || status == GLP_FEAS) {
     for (int j = 0; j < n; ++j) x[static_cast<std::size_t>(j)] = glp_get_col_prim(lp, j + 1);
+  }
+  if (status == GLP_OPT) {
+    // GLPK's duals as the L1 multipliers (l1_problem.h): row i's dual pi_i has |pi_i| <= w_i (the
+    // reduced costs w_i -+ pi_i of p_i, n_i are >= 0), s_i = -pi_i; a variable at a bound has
+    // multiplier -(its reduced cost). The driver verifies them before it trusts them.
+    report.multipliers.rows.resize(static_cast<std::size_t>(m));
+    report.multipliers.bounds.assign(static_cast<std::size_t>(n), 0.0);
+    for (int i = 0; i < m; ++i) report.multipliers.rows[static_cast<std::size_t>(i)] = -glp_get_row_dual(lp, i + 1);
+    for (int j = 0; j < n; ++j) {
+      if (glp_get_col_stat(lp, j + 1) != GLP_BS) report.multipliers.bounds[static_cast<std::size_t>(j)] = -glp_get_col_dual(lp, j + 1);
+    }
   }
   return report;
 }

@@ -1,7 +1,11 @@
-// sqp and ceres on the propagation problems of a generated collection: the same edits, the same
-// learned model; where both converge, objective values within 1e-6 relative (issue 4's
-// requirement), and neither claims convergence at a point worse than the other's.
+// sqp, ceres and lp on the propagation problems of a generated collection: the same edits (two
+// Eq. 4 edits and an Eq. 6 style transfer), the same learned model. Issue 4 asks that sqp and
+// ceres reach objective values within 1e-6 relative of each other on such problems; all three end
+// on a certified optimum of the same LP, so all three must agree, on every task.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -48,50 +52,48 @@ nlohmann::json plan(const std::filesystem::path& run, const std::string& folder)
 
 }  // namespace
 
-TEST(SolverAgreement, sqp_and_ceres_reach_the_same_objective_on_a_generated_collection) {
-  TempDir dir;
-  run_with(dir, {"sqp", "ceres"});
-  if (HasFatalFailure()) return;
-  int both_converged = 0;
-  for (const std::string folder : {"0-car-02", "1-car-04", "2-car-06"}) {
-    const nlohmann::json a = plan(dir.path() / "out-sqp", folder);
-    const nlohmann::json b = plan(dir.path() / "out-ceres", folder);
-    const double before = a.at("objective_before").get<double>();
-    EXPECT_DOUBLE_EQ(before, b.at("objective_before").get<double>()) << folder;  // one problem
-    const double fa = a.at("objective").get<double>(), fb = b.at("objective").get<double>();
-    EXPECT_LE(fa, before + 1e-12) << folder;
-    EXPECT_LE(fb, before + 1e-12) << folder;
-    // "converged" means every block is certified optimal (or its method converged without the
-    // finish); two converged answers to one LP have one objective.
-    if (a.at("status") == "converged" && b.at("status") == "converged") {
-      ++both_converged;
-      EXPECT_NEAR(fa, fb, 1e-6 * std::max(1.0, std::abs(fa))) << folder << ": sqp " << fa << ", ceres " << fb;
-    }
-    // A status other than converged must come with the lower objective not being proven optimal:
-    // whichever is lower, the other solver did not claim convergence at a worse point.
-    if (fa > fb + 1e-6 * std::max(1.0, std::abs(fb))) {
-      EXPECT_NE(a.at("status"), "converged") << folder << ": sqp claims convergence at " << fa << " > " << fb;
-    }
-    if (fb > fa + 1e-6 * std::max(1.0, std::abs(fa))) {
-      EXPECT_NE(b.at("status"), "converged") << folder << ": ceres claims convergence at " << fb << " > " << fa;
-    }
-  }
-  EXPECT_GE(both_converged, 1);
+// "<k> blocks, <k> certified optimal": every block of the task carries an optimality certificate.
+bool every_block_certified(const std::string& message) {
+  const std::size_t comma = message.find(", ");
+  if (comma == std::string::npos) return false;
+  const int blocks = std::atoi(message.c_str() + comma + 2);
+  const std::string claim = std::to_string(blocks) + (blocks == 1 ? " block, " : " blocks, ") + std::to_string(blocks) +
+                            " certified optimal";
+  return blocks > 0 && message.find(claim) != std::string::npos;
 }
 
-// lp solves the same LP exactly (simplex, then the certificate of the shared finish): it converges on
-// every task, and no other solver ends below it by more than the certificate's tolerance.
-TEST(SolverAgreement, lp_certifies_every_task_and_bounds_the_others) {
+TEST(SolverAgreement, sqp_ceres_and_lp_reach_one_certified_optimum_on_a_generated_collection) {
+  const std::vector<std::string> solvers = {"sqp", "ceres", "lp"};
   TempDir dir;
-  run_with(dir, {"lp", "sqp", "ceres"});
+  run_with(dir, solvers);
   if (HasFatalFailure()) return;
+  double worst = 0.0;
   for (const std::string folder : {"0-car-02", "1-car-04", "2-car-06"}) {
-    const nlohmann::json lp = plan(dir.path() / "out-lp", folder);
-    EXPECT_EQ(lp.at("status"), "converged") << folder << ": " << lp.at("message");
-    const double best = lp.at("objective").get<double>();
-    for (const std::string other : {"sqp", "ceres"}) {
-      const double f = plan(dir.path() / ("out-" + other), folder).at("objective").get<double>();
-      EXPECT_GE(f, best - 1e-4 * std::max(1.0, best)) << folder << ": " << other << " " << f << " below lp " << best;
+    std::vector<double> objective;
+    for (const std::string& solver : solvers) {
+      const nlohmann::json p = plan(dir.path() / ("out-" + solver), folder);
+      SCOPED_TRACE(folder + " " + solver + ": " + p.at("message").get<std::string>());
+      // Each result carries status, objective before and after, iterations and seconds.
+      EXPECT_EQ(p.at("status"), "converged");
+      EXPECT_TRUE(every_block_certified(p.at("message").get<std::string>()));
+      EXPECT_GE(p.at("iterations").get<int>(), 1);
+      EXPECT_GT(p.at("seconds").get<double>(), 0.0);
+      const double before = p.at("objective_before").get<double>(), after = p.at("objective").get<double>();
+      EXPECT_DOUBLE_EQ(before, plan(dir.path() / "out-lp", folder).at("objective_before").get<double>());  // one problem
+      EXPECT_LT(after, before);
+      objective.push_back(after);
+    }
+    for (std::size_t a = 0; a < solvers.size(); ++a) {
+      for (std::size_t b = a + 1; b < solvers.size(); ++b) {
+        const double relative =
+            std::abs(objective[a] - objective[b]) / std::max(std::abs(objective[a]), std::abs(objective[b]));
+        EXPECT_LE(relative, 1e-6) << folder << ": " << solvers[a] << " " << objective[a] << ", " << solvers[b] << " "
+                                  << objective[b];
+        worst = std::max(worst, relative);
+      }
     }
   }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3e", worst);
+  RecordProperty("worst_relative_difference", text);
 }

@@ -162,6 +162,26 @@ PropagationProblem small_random_problem(std::uint64_t seed) {
   return p;
 }
 
+// small_random_problem with identities: statistics at the min_sigma floor (sigma 1e-6, weight
+// 1e6) that tie two free DOFs, or a free DOF to the user-edited one, with slopes of exactly 1 or
+// near it, in chains and cycles, so that bounds sometimes keep one of them from holding.
+PropagationProblem small_identity_problem(std::uint64_t seed) {
+  PropagationProblem p = small_random_problem(seed);
+  std::mt19937_64 rng(seed + 1000);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int n = static_cast<int>(p.variables.size());  // variable 0 is the user's
+  const int identities = 2 + static_cast<int>(seed % 3);
+  for (int k = 0; k < identities; ++k) {
+    const int dep = 1 + static_cast<int>(unit(rng) * (n - 1)) % (n - 1);
+    int src = static_cast<int>(unit(rng) * (n - 1)) % (n - 1);
+    if (src >= dep) ++src;
+    const double slope = unit(rng) < 0.5 ? 1.0 : 1.0 + 1e-4 * (unit(rng) - 0.5);
+    const double offset = unit(rng) < 0.5 ? 0.0 : 0.05 * (unit(rng) - 0.5);
+    p.terms.push_back(term(TermKind::Conditional, {{dep, 1.0}, {src, -slope}}, offset, 1e-6));
+  }
+  return p;
+}
+
 void expect_feasible(const PropagationProblem& p, const PropagationSolution& s) {
   ASSERT_EQ(s.values.size(), p.variables.size());
   for (std::size_t i = 0; i < p.variables.size(); ++i) {
@@ -271,6 +291,50 @@ TEST_P(Solvers, reach_the_optimum_found_by_vertex_enumeration) {
     if (GetParam() != "he-sun") {
       EXPECT_LE(s.objective_after, optimum * (1.0 + 1e-9) + 1e-12) << "optimum " << optimum;
     }
+  }
+}
+
+TEST_P(Solvers, reach_the_optimum_with_identities_found_by_vertex_enumeration) {
+  // The identities are substituted as equalities before the method runs; where a bound keeps one
+  // from holding, the certificate must refuse the substitution and the full block be finished.
+  int broken = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const PropagationProblem p = small_identity_problem(seed);
+    const double optimum = optimum_by_enumeration(p);
+    const PropagationSolution s = solve(GetParam(), p);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + s.message);
+    expect_feasible(p, s);
+    EXPECT_EQ(s.status, "converged");
+    if (GetParam() != "he-sun") {
+      EXPECT_NEAR(s.objective_after, optimum, 1e-6 * optimum + 1e-9);
+      broken += optimum > 1e3 ? 1 : 0;  // an identity violated by more than 1e-3 at the optimum
+    }
+  }
+  if (GetParam() != "he-sun") {
+    EXPECT_GE(broken, 1);  // the fallback was exercised
+  }
+}
+
+TEST_P(Solvers, substitute_identities_and_finish_where_a_bound_breaks_them) {
+  // The user sets u = 1.15; r1, r2, r3 are tied to it and to each other by identities (a cycle),
+  // and pulled toward 1 by marginals (sigma 0.1). r3 may not exceed 1.1, so not every identity
+  // can hold: r1 = r2 = r3 = 1.1 costs 1e6 (0.05 + 0.05) + 10 (3 x 0.1) = 100003, less than
+  // keeping r1 = r2 at 1.15 (100004).
+  PropagationProblem p;
+  p.variables = {fixed_variable(1.0, 1.15), free_variable(1.0), free_variable(1.0), free_variable(1.0)};
+  p.variables[3].upper = 1.1;
+  p.terms = {term(TermKind::Conditional, {{1, 1.0}, {0, -1.0}}, 0.0, 1e-6),
+             term(TermKind::Conditional, {{2, 1.0}, {1, -1.0}}, 0.0, 1e-6),
+             term(TermKind::Conditional, {{3, 1.0}, {2, -1.0}}, 0.0, 1e-6),
+             term(TermKind::Conditional, {{3, 1.0}, {0, -1.0}}, 0.0, 1e-6),
+             marginal(1, 1.0, 0.1), marginal(2, 1.0, 0.1), marginal(3, 1.0, 0.1)};
+  const PropagationSolution s = solve(GetParam(), p);
+  SCOPED_TRACE(s.message);
+  expect_feasible(p, s);
+  EXPECT_EQ(s.status, "converged");
+  if (GetParam() != "he-sun") {
+    EXPECT_NEAR(s.objective_after, 100003.0, 1e-6);
+    for (int v = 1; v <= 3; ++v) EXPECT_NEAR(s.values[static_cast<std::size_t>(v)], 1.1, 1e-12) << v;
   }
 }
 

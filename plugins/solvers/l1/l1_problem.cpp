@@ -300,9 +300,21 @@ BlockOutcome solve_block(const L1Block& block, double hard_weight, bool polish, 
   out.method_objective = block_objective(block, x);
   if (!finite || !polish) return out;
 
-  if (method_has_multipliers) {
-    out.certified = verify_l1_certificate(block, x, expand_multipliers(block, reduction, x, method_multipliers));
-  }
+  // Certified points are snapped onto their active set once more (the method's vertex and the
+  // finish's steps leave zero rows at rounding-sized residuals, which heavy weights magnify); the
+  // snapped point is kept only when the same multipliers still certify it.
+  auto certify = [&](const std::vector<L1Multipliers>& multipliers) {
+    const std::vector<std::vector<double>> unsnapped = y;
+    for (std::size_t k = 0; k < parts; ++k) polish_l1(reduction.blocks[k], y[k]);
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (attempt == 1) y = unsnapped;
+      x = expand_reduced(reduction, y);
+      clamp_into(block, x, &finite);
+      if (verify_l1_certificate(block, x, expand_multipliers(block, reduction, x, multipliers))) return true;
+    }
+    return false;
+  };
+  if (method_has_multipliers) out.certified = certify(method_multipliers);
   if (!out.certified) {
     std::vector<L1Multipliers> finish_multipliers(parts);
     bool all = true;
@@ -316,17 +328,7 @@ BlockOutcome solve_block(const L1Block& block, double hard_weight, bool polish, 
       finish_multipliers[k] = finish.multipliers;
     }
     if (all) {
-      // The finish's steps leave the zero rows at rounding-sized residuals, which the heavy
-      // weights magnify; snap onto the certified active set once more, keeping the snapped point
-      // only when the same multipliers still certify it.
-      const std::vector<std::vector<double>> finished = y;
-      for (std::size_t k = 0; k < parts; ++k) polish_l1(reduction.blocks[k], y[k]);
-      for (int attempt = 0; attempt < 2 && !out.certified; ++attempt) {
-        if (attempt == 1) y = finished;
-        x = expand_reduced(reduction, y);
-        clamp_into(block, x, &finite);
-        out.certified = verify_l1_certificate(block, x, expand_multipliers(block, reduction, x, finish_multipliers));
-      }
+      out.certified = certify(finish_multipliers);
     } else {
       x = expand_reduced(reduction, y);
       clamp_into(block, x, &finite);
@@ -339,7 +341,15 @@ BlockOutcome solve_block(const L1Block& block, double hard_weight, bool polish, 
     const FinishReport finish =
         finish_l1(block, x, 20 * static_cast<int>(block.variables.size() + block.rows.size()) + 100);
     out.finish_steps += finish.steps;
-    out.certified = finish.certified && verify_l1_certificate(block, x, finish.multipliers);
+    if (finish.certified) {
+      const std::vector<double> unsnapped = x;
+      polish_l1(block, x);
+      out.certified = verify_l1_certificate(block, x, finish.multipliers);
+      if (!out.certified) {
+        x = unsnapped;
+        out.certified = verify_l1_certificate(block, x, finish.multipliers);
+      }
+    }
   }
   if (out.certified) {
     // The multipliers prove the point optimal, whatever the method reported on its way there.
