@@ -260,6 +260,8 @@ struct BlockOutcome {
   BlockReport::Status status = BlockReport::Status::Converged;
   bool certified = false;
   int iterations = 0, finish_steps = 0;
+  int substituted = 0;  // identities substituted as equalities
+  int local_lps = 0;    // finish steps along a direction from the local LP (degenerate vertices)
   double method_objective = 0.0;  // the full block's objective at the method's own answer
 };
 
@@ -279,6 +281,7 @@ BlockOutcome solve_block(const L1Block& block, double hard_weight, bool polish, 
   BlockOutcome out;
   const EqualityReduction reduction = reduce_equalities(block, hard_weight);
   const std::size_t parts = reduction.blocks.size();
+  out.substituted = reduction.substituted_rows;
   std::vector<std::vector<double>> y(parts);
   std::vector<L1Multipliers> method_multipliers(parts);
   bool finite = true, method_has_multipliers = true;
@@ -324,6 +327,7 @@ BlockOutcome solve_block(const L1Block& block, double hard_weight, bool polish, 
       const FinishReport finish =
           finish_l1(part, y[k], 20 * static_cast<int>(part.variables.size() + part.rows.size()) + 100);
       out.finish_steps += finish.steps;
+      out.local_lps += finish.local_lps;
       all = all && finish.certified;
       finish_multipliers[k] = finish.multipliers;
     }
@@ -341,6 +345,7 @@ BlockOutcome solve_block(const L1Block& block, double hard_weight, bool polish, 
     const FinishReport finish =
         finish_l1(block, x, 20 * static_cast<int>(block.variables.size() + block.rows.size()) + 100);
     out.finish_steps += finish.steps;
+    out.local_lps += finish.local_lps;
     if (finish.certified) {
       const std::vector<double> unsnapped = x;
       polish_l1(block, x);
@@ -375,7 +380,7 @@ PropagationSolution solve_l1(const PropagationProblem& problem, const std::vecto
   double before = l1.constant, after = l1.constant, method_after = l1.constant;
   BlockReport::Status status = BlockReport::Status::Converged;
   std::string messages;
-  int finish_steps = 0, certified = 0;
+  int finish_steps = 0, certified = 0, substituted = 0, local_lps = 0;
   for (const L1Block& block : l1.blocks) {
     std::vector<double> x;
     const double start_objective = block_objective(block, block.start);
@@ -383,6 +388,8 @@ PropagationSolution solve_l1(const PropagationProblem& problem, const std::vecto
     const BlockOutcome outcome = solve_block(block, hard_weight, polish, solver, x, messages);
     solution.iterations += outcome.iterations;
     finish_steps += outcome.finish_steps;
+    substituted += outcome.substituted;
+    local_lps += outcome.local_lps;
     certified += outcome.certified ? 1 : 0;
     method_after += outcome.method_objective;
     // The answer is never worse than where the block started (the start is feasible).
@@ -400,11 +407,16 @@ PropagationSolution solve_l1(const PropagationProblem& problem, const std::vecto
   solution.objective_after = propagation_objective(problem, solution.values);
   solution.iterations += finish_steps;
   solution.message = std::to_string(l1.blocks.size()) + (l1.blocks.size() == 1 ? " block" : " blocks");
+  if (polish) solution.message += ", " + std::to_string(certified) + " certified optimal";
+  solution.message += ", " + std::to_string(substituted) + (substituted == 1 ? " identity" : " identities") +
+                      " substituted as equalities";
   if (polish) {
-    char work[160];
-    std::snprintf(work, sizeof work, "; the method alone reached %.10g (%.3g above the final %.10g), the finish took %d steps",
-                  method_after, method_after - after, after, finish_steps);
-    solution.message += ", " + std::to_string(certified) + " certified optimal" + work;
+    char work[200];
+    std::snprintf(work, sizeof work,
+                  "; the method alone reached %.10g (%.3g above the final %.10g), the finish took %d steps (%d from "
+                  "its local LP)",
+                  method_after, method_after - after, after, finish_steps, local_lps);
+    solution.message += work;
   }
   if (!messages.empty()) solution.message += "; " + messages;
   if (own_before) *own_before = before;

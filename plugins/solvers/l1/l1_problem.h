@@ -104,9 +104,10 @@ constexpr double kEqualitySigma = 1e-5;
 /// block is `converged`. The driver keeps every variable within its bounds, never returns a
 /// block whose objective is above its start, and fills in the solution: the YK14 objective
 /// before and after, the worst block status, iterations (the method's plus the finish steps,
-/// summed over blocks), seconds, and a message naming the blocks, how many were certified, the
-/// objective the method reached on its own (before the snap and the finish: how much of the work
-/// the finish did) and what the method reported.
+/// summed over blocks), seconds, and a message naming the blocks, how many were certified, how
+/// many identities were substituted, the objective the method reached on its own (before the snap
+/// and the finish: how much of the work the finish did), the finish steps and what the method
+/// reported.
 /// `own_before` / `own_after`, when non-null, receive the objective with `weights`.
 PropagationSolution solve_l1(const PropagationProblem& problem, const std::vector<double>& weights, double hard_weight,
                              bool polish, const BlockSolver& solver, double* own_before = nullptr,
