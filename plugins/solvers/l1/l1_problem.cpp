@@ -303,19 +303,35 @@ BlockOutcome solve_block(const L1Block& block, double hard_weight, bool polish, 
   out.method_objective = block_objective(block, x);
   if (!finite || !polish) return out;
 
-  // Certified points are snapped onto their active set once more (the method's vertex and the
-  // finish's steps leave zero rows at rounding-sized residuals, which heavy weights magnify); the
-  // snapped point is kept only when the same multipliers still certify it.
+  // A certified point is snapped onto its active set once more where its zero rows' residuals
+  // (rounding-sized after the method's vertex or the finish's steps, but magnified by weights of
+  // 1e4..1e6) weigh more than 1e-12 of the objective; the snapped point is kept only when the same
+  // multipliers still certify it.
   auto certify = [&](const std::vector<L1Multipliers>& multipliers) {
+    x = expand_reduced(reduction, y);
+    clamp_into(block, x, &finite);
+    if (!verify_l1_certificate(block, x, expand_multipliers(block, reduction, x, multipliers))) return false;
     const std::vector<std::vector<double>> unsnapped = y;
-    for (std::size_t k = 0; k < parts; ++k) polish_l1(reduction.blocks[k], y[k]);
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      if (attempt == 1) y = unsnapped;
-      x = expand_reduced(reduction, y);
-      clamp_into(block, x, &finite);
-      if (verify_l1_certificate(block, x, expand_multipliers(block, reduction, x, multipliers))) return true;
+    bool snapped = false;
+    for (std::size_t k = 0; k < parts; ++k) {
+      double at_zero = 0.0;
+      for (const L1Row& row : reduction.blocks[k].rows) {
+        if (row_at_zero(row, y[k])) at_zero += row.weight * std::abs(row_residual(row, y[k]));
+      }
+      if (at_zero > 1e-12 * (1.0 + block_objective(reduction.blocks[k], y[k]))) {
+        polish_l1(reduction.blocks[k], y[k]);
+        snapped = true;
+      }
     }
-    return false;
+    if (!snapped) return true;
+    const std::vector<double> unsnapped_x = x;
+    x = expand_reduced(reduction, y);
+    clamp_into(block, x, &finite);
+    if (!verify_l1_certificate(block, x, expand_multipliers(block, reduction, x, multipliers))) {
+      y = unsnapped;
+      x = unsnapped_x;
+    }
+    return true;
   };
   if (method_has_multipliers) out.certified = certify(method_multipliers);
   if (!out.certified) {
