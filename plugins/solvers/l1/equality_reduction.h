@@ -17,10 +17,10 @@
 // A hard row that cannot be substituted (its variables already share a group, the intersection
 // would be empty, more than two variables) stays a weighted row. The other rows are rewritten
 // over the groups and the groups split into independent blocks, which the methods solve; the
-// answer is mapped back exactly. Whether substitution was right is not assumed: the certificate
-// (certify_reduced) recovers the multipliers of the substituted rows from the reduced problem's
-// and accepts the point only when every one is within its weight, which is exactly the condition
-// for the equality-constrained optimum to be the L1 optimum.
+// answer is mapped back exactly. Whether substitution was right is not assumed: expand_multipliers
+// recovers the multipliers of the substituted rows from the reduced problem's, and
+// verify_l1_certificate (l1_problem.h) accepts the point only when every one is within its weight,
+// which is exactly the condition for the equality-constrained optimum to be the L1 optimum.
 #include <vector>
 
 #include "l1/l1_problem.h"
@@ -46,9 +46,10 @@ struct EqualityReduction {
   int substituted_rows = 0;
 };
 
-/// Reduces `block`: rows with weight >= `hard_weight` are the candidates for substitution
-/// (processed by decreasing weight, then index). With no candidate the result has one block equal
-/// to `block` with the identity mapping.
+/// Reduces `block`: rows with weight >= `hard_weight`
+/// with one or two variables are the candidates for substitution (processed by decreasing weight,
+/// then index). With none substituted the result is one block with `block`'s variables and rows
+/// and the identity mapping.
 EqualityReduction reduce_equalities(const L1Block& block, double hard_weight);
 
 /// The full block's point for the reduced blocks' points `y` (one vector per reduced block).

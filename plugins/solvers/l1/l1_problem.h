@@ -20,7 +20,7 @@ struct L1Row {
   double target = 0.0;
   double weight = 1.0;  ///< > 0
   double sigma = 1.0;   ///< the term's sigma: the natural scale of its residual
-  int term = -1;        ///< index into PropagationProblem::terms
+  int term = -1;        ///< index into PropagationProblem::terms (in a reduced block: the full block's row)
 };
 
 /// Free variables coupled through rows; local variable i is problem variable `variables[i]`.
