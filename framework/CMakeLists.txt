@@ -77,7 +77,8 @@ set(COHANDLE_SDK_HEADERS
   geometry/pca.h
   geometry/primitive_mesh.h
   geometry/sample_surface.h
-  geometry/arap.h)
+  geometry/arap.h
+  geometry/triangle_distance.h)
 set(COHANDLE_SDK_HEADERS ${COHANDLE_SDK_HEADERS} PARENT_SCOPE)
 foreach(header ${COHANDLE_SDK_HEADERS})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include/cohandle/${header})

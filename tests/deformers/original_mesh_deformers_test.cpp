@@ -286,7 +286,9 @@ TEST(ArapDeformer, repeated_requests_reuse_the_factorisation) {
   EXPECT_NE(next.message.find("factorisation computed (factorisations 2, solves 3)"), std::string::npos) << next.message;
 }
 
-TEST(ArapDeformer, vertex_targets_move_the_nearest_original_vertices) {
+// A matched vertex moves by the displacement interpolated on its nearest volume triangle of the
+// surface: a corner's target moves that corner, halfway along an edge from it half as far.
+TEST(ArapDeformer, vertex_targets_move_the_original_vertices_by_interpolation) {
   Prepared p = prepare("arap");
   const Mesh& volume = p.fx.abstraction.segments[0].volume;
   // The +x face's corner (0.3, 0.1, 0.15) of the coarse volume moves by +0.05 in y.
@@ -307,7 +309,13 @@ TEST(ArapDeformer, vertex_targets_move_the_nearest_original_vertices) {
   }
   ASSERT_GE(original_corner, 0);
   EXPECT_NEAR(out.V(original_corner, 1), 0.15, 1e-12);
-  // The face's centre is nearer another volume corner without a target: it stays (identity).
+  int edge_middle = -1;
+  for (Eigen::Index v = 0; v < p.fx.shape.mesh.V.rows(); ++v) {
+    if ((p.fx.shape.mesh.V.row(v) - Eigen::RowVector3d(0.3, 0.1, 0.0)).norm() < 1e-12) edge_middle = static_cast<int>(v);
+  }
+  ASSERT_GE(edge_middle, 0);
+  EXPECT_NEAR(out.V(edge_middle, 1), 0.125, 1e-12);
+  // The opposite corner of the face has weight 0 for the moved one: it stays (identity).
   int centre = -1;
   for (int v : on_plane(p.fx, 0, 0, 0.3)) {
     if (std::abs(p.fx.shape.mesh.V(v, 1) + 0.1) < 1e-12 && std::abs(p.fx.shape.mesh.V(v, 2) + 0.15) < 1e-12) centre = v;

@@ -9,6 +9,7 @@
 
 #include "cohandle/core/parallel.h"
 #include "cohandle/error.h"
+#include "cohandle/geometry/triangle_distance.h"
 
 namespace cohandle::deform {
 
@@ -193,22 +194,30 @@ Eigen::Vector3d target_position(const HandleIndex& index, const SurfaceTarget& t
   // The later of two targets for one volume vertex wins.
   std::map<int, Eigen::Vector3d> explicit_targets;
   for (const auto& [vertex, position] : target.vertex_targets) explicit_targets[vertex] = position;
+  auto displacement = [&](int v) -> Eigen::Vector3d {
+    const Eigen::Vector3d x = seg.volume.V.row(v).transpose();
+    const auto it = explicit_targets.find(v);
+    return it == explicit_targets.end() ? Eigen::Vector3d(target.transform * x - x) : Eigen::Vector3d(it->second - x);
+  };
+  // The nearest triangle of the surface (the first of equals); p moves by the barycentric
+  // interpolation of its corners' displacements at p's nearest point on it.
   double best = std::numeric_limits<double>::infinity();
   int nearest = -1;
-  auto consider = [&](int v) {
-    const double d = (seg.volume.V.row(v).transpose() - p).squaredNorm();
-    if (d < best || (d == best && v < nearest)) {
-      best = d;
-      nearest = v;
-    }
-  };
   for (int f : surface.faces) {
-    for (int c = 0; c < 3; ++c) consider(seg.volume.F(f, c));
+    const double d = point_triangle_distance(p, seg.volume.V.row(seg.volume.F(f, 0)).transpose(),
+                                             seg.volume.V.row(seg.volume.F(f, 1)).transpose(),
+                                             seg.volume.V.row(seg.volume.F(f, 2)).transpose());
+    if (d < best) {
+      best = d;
+      nearest = f;
+    }
   }
-  for (const auto& entry : explicit_targets) consider(entry.first);
-  const auto it = explicit_targets.find(nearest);
-  if (it == explicit_targets.end()) return target.transform * p;
-  return p + (it->second - seg.volume.V.row(nearest).transpose());
+  if (nearest < 0) return target.transform * p;
+  const Eigen::Vector3i F = seg.volume.F.row(nearest).transpose();
+  const Eigen::Vector3d w = closest_triangle_barycentric(p, seg.volume.V.row(F(0)).transpose(),
+                                                         seg.volume.V.row(F(1)).transpose(),
+                                                         seg.volume.V.row(F(2)).transpose());
+  return p + w(0) * displacement(F(0)) + w(1) * displacement(F(1)) + w(2) * displacement(F(2));
 }
 
 std::vector<VertexConstraint> constrain_vertices(const HandleIndex& index, const DeformRequest& request) {
