@@ -40,7 +40,13 @@ nlohmann::json scalar_to_json(const YAML::Node& node) {
       return text;
     }
   }
-  if (std::regex_match(text, float_re)) return std::stod(text);
+  if (std::regex_match(text, float_re)) {
+    try {
+      return std::stod(text);
+    } catch (const std::out_of_range&) {
+      return text;  // beyond a double (1e999): left a string, which the key's check reports
+    }
+  }
   return text;
 }
 
