@@ -29,6 +29,7 @@
 #include "cohandle/stages/clusterer.h"
 #include "cohandle/stages/propagator.h"
 #include "cohandle/stages/segmenter.h"
+#include "cohandle/deform/contact_gap.h"
 #include "cohandle/deform/deform_request.h"
 #include "cohandle/propagate/handle_configuration.h"
 #include "cohandle/propagate/handle_motions.h"
@@ -312,7 +313,7 @@ void run_tasks(RunState& state, const HandleModel& model, const Segmentation& se
   if (deform_spec != nullptr) deformer = create_stage<Deformer>(state, *deform_spec, &deform_plugin);
   std::map<int, std::unique_ptr<DeformSession>> sessions;  // one per edited model, prepared once
   std::vector<double> deform_seconds;
-  double precompute_seconds = 0.0, worst_residual = 0.0, worst_volume_change = 0.0, distortion_sum = 0.0;
+  double precompute_seconds = 0.0, worst_residual = 0.0, worst_volume_change = 0.0, distortion_sum = 0.0, worst_gap = 0.0;
   long long inverted = 0;
   const auto start = Clock::now();
   const PropagationOptions options = propagation_options_from_json(p.propagation);
@@ -372,8 +373,12 @@ void run_tasks(RunState& state, const HandleModel& model, const Segmentation& se
         if (!session) throw PluginError(deform_plugin, deform_spec->plugin, "prepare returned no session");
         precompute_seconds += seconds_since(t);
       }
-      const DeformRequest request =
-          deform_request(model, shape, co_constrained[static_cast<std::size_t>(shape)], handle_motions(plan));
+      DeformRequest request;
+      try {
+        request = deform_request(model, shape, co_constrained[static_cast<std::size_t>(shape)], handle_motions(plan));
+      } catch (const InputError& e) {
+        rethrow_at(InputError("tasks[" + std::to_string(task.task.index) + "]: " + e.message()), task);
+      }
       DeformResult result =
           call_stage(deform_plugin, deform_spec->plugin, [&] { return session->deform(request, deform_context); });
       if (result.V.rows() != model_shape.mesh.V.rows() || !result.V.allFinite()) {
@@ -387,6 +392,8 @@ void run_tasks(RunState& state, const HandleModel& model, const Segmentation& se
       write_mesh((state.work_dir / folder / ("deformed." + p.output.format)).string(), deformed);
       nlohmann::json figures = result;
       figures.erase("V");
+      worst_gap = std::max(worst_gap, add_contact_gap_figures(model_shape.mesh, segmentation.shapes[static_cast<std::size_t>(shape)].face_segment,
+                                                              segmentation.segment_names, result.V, figures));
       write_text(state.work_dir / folder / "deform.json", figures.dump(1) + "\n");
       deform_seconds.push_back(result.solve_seconds);
       worst_residual = std::max(worst_residual, result.handle_residual);
@@ -406,6 +413,7 @@ void run_tasks(RunState& state, const HandleModel& model, const Segmentation& se
     state.metrics["deform.volume_change"] = worst_volume_change;
     state.metrics["deform.salient_distortion"] = deform_seconds.empty() ? 0.0 : distortion_sum / deform_seconds.size();
     state.metrics["deform.inverted_tets"] = inverted;
+    state.metrics["deform.contact_gap_change"] = worst_gap;
   }
   state.products.push_back("edits/");
   state.metrics["propagate.tasks"] = p.tasks.size();
