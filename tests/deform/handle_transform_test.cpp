@@ -138,8 +138,8 @@ Abstraction two_face_abstraction() {
 TEST(DeformRequest, moved_handles_become_targets_and_anchors_are_held) {
   const HandleModel m = two_handle_model();
   // Shape 1 is twice the mean size: its statistics-frame values are twice its normalised ones.
-  HandleMotion lift{0, HandleRole::UserEdited, {{Dof::Tz, 0.4}, {Dof::Sx, 0.8}}, {{Dof::Tz, 0.6}, {Dof::Sx, 1.2}}};
-  HandleMotion hold{1, HandleRole::Anchored, {}, {}};
+  HandleMotion lift{0, HandleRole::UserEdited, {{Dof::Tz, 0.4}, {Dof::Sx, 0.8}}, {{Dof::Tz, 0.6}, {Dof::Sx, 1.2}}, {}};
+  HandleMotion hold{1, HandleRole::Anchored, {}, {}, {}};
   const DeformRequest r = deform_request(m, 1, two_face_abstraction(), {lift, hold});
   ASSERT_EQ(r.targets.size(), 2u);
   EXPECT_EQ(r.targets[0].surface, 0);
@@ -149,19 +149,55 @@ TEST(DeformRequest, moved_handles_become_targets_and_anchors_are_held) {
   EXPECT_EQ(r.targets[1].role, HandleRole::Anchored);
   EXPECT_TRUE(r.targets[1].transform.matrix().isApprox(Eigen::Matrix4d::Identity()));
   // An anchor that keeps its place but follows a size: scaled about its own centre.
-  HandleMotion grow{1, HandleRole::Anchored, {{Dof::Sx, 0.8}}, {{Dof::Sx, 1.6}}};
+  HandleMotion grow{1, HandleRole::Anchored, {{Dof::Sx, 0.8}}, {{Dof::Sx, 1.6}}, {}};
   const DeformRequest g = deform_request(m, 1, two_face_abstraction(), {grow});
   ASSERT_EQ(g.targets.size(), 1u);
   expect_near(g.targets[0].transform * Eigen::Vector3d(0.2, 0.0, -0.2), Eigen::Vector3d(0.4, 0.0, -0.2));
-  const DeformRequest u = deform_request(m, 1, two_face_abstraction(), {HandleMotion{1, HandleRole::Untouched, {{Dof::Sx, 0.8}}, {{Dof::Sx, 1.6}}}});
+  const DeformRequest u = deform_request(m, 1, two_face_abstraction(), {HandleMotion{1, HandleRole::Untouched, {{Dof::Sx, 0.8}}, {{Dof::Sx, 1.6}}, {}}});
   EXPECT_TRUE(u.targets[0].transform.matrix().isApprox(Eigen::Matrix4d::Identity()));
 }
 
 TEST(DeformRequest, bad_references_are_refused) {
   const HandleModel m = two_handle_model();
   EXPECT_THROW(deform_request(m, 5, two_face_abstraction(), {}), InputError);
-  EXPECT_THROW(deform_request(m, 0, two_face_abstraction(), {HandleMotion{7, HandleRole::UserEdited, {}, {}}}), InputError);
+  EXPECT_THROW(deform_request(m, 0, two_face_abstraction(), {HandleMotion{7, HandleRole::UserEdited, {}, {}, {}}}), InputError);
   Abstraction missing = two_face_abstraction();
   missing.segments[0].surfaces.pop_back();
-  EXPECT_THROW(deform_request(m, 0, missing, {HandleMotion{1, HandleRole::UserEdited, {}, {}}}), InputError);
+  EXPECT_THROW(deform_request(m, 0, missing, {HandleMotion{1, HandleRole::UserEdited, {}, {}, {}}}), InputError);
+}
+
+TEST(DeformRequest, a_silhouette_becomes_targets_of_the_surface_volume_vertices) {
+  const HandleModel m = two_handle_model();
+  Abstraction a = two_face_abstraction();
+  // The +z surface is the square z = 0.2, x and y in [-0.2, 0.2], of a volume that also has a
+  // vertex off it.
+  Mesh& volume = a.segments[0].volume;
+  volume.V.resize(5, 3);
+  volume.V << -0.2, -0.2, 0.2, 0.2, -0.2, 0.2, 0.2, 0.2, 0.2, -0.2, 0.2, 0.2, 0.0, 0.0, -0.2;
+  volume.F.resize(2, 3);
+  volume.F << 0, 1, 2, 0, 2, 3;
+  a.segments[0].surfaces[0].faces = {0, 1};
+  Silhouette s;
+  s.view = "front";  // (u, v) = (x, y): the upper outline y = 0.2 goes to 0.3
+  s.space = "model";
+  s.points = {{-0.2, 0.3}, {0.2, 0.3}};
+  // Lifted by tz first (+0.1 in the shape's frame), then reshaped.
+  HandleMotion lift{0, HandleRole::UserEdited, {{Dof::Tz, 0.4}}, {{Dof::Tz, 0.6}}, {s}};
+  const DeformRequest r = deform_request(m, 1, a, {lift});
+  ASSERT_EQ(r.targets.size(), 1u);
+  ASSERT_EQ(r.targets[0].vertex_targets.size(), 4u);  // the surface's vertices only
+  for (const auto& [v, p] : r.targets[0].vertex_targets) {
+    const Eigen::Vector3d x = volume.V.row(v).transpose();
+    const double raise = 0.1 * (x.y() + 0.2) / 0.4;  // the lower edge stays (far_side: stay)
+    expect_near(p, Eigen::Vector3d(x.x(), x.y() + raise, x.z() + 0.1));
+  }
+  // Seen from the side the square is edge-on: an error naming the handle.
+  lift.silhouettes[0].view = "side";
+  try {
+    deform_request(m, 1, a, {lift});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("handle 'body:+z'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no extent along z"), std::string::npos) << e.what();
+  }
 }

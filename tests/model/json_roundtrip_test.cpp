@@ -160,7 +160,7 @@ TEST(ModelJson, handle_model_round_trips) {
 }
 
 TEST(ModelJson, edit_plan_and_result_round_trip) {
-  Edit e{"car-03", "wheel-front-left:radial", {{Dof::R, 0.2, true, false}}};
+  Edit e{"car-03", "wheel-front-left:radial", {{Dof::R, 0.2, true, false}}, std::nullopt};
   EXPECT_TRUE(round_trip(e).targets.at(0).relative);
   EditPlan p;
   p.shape_id = "car-03";
@@ -193,8 +193,22 @@ TEST(ModelJson, edit_plan_and_result_round_trip) {
   EXPECT_TRUE(copy.user_values.at(0).beyond_range);
   EXPECT_EQ(copy.notes, p.notes);
   EXPECT_EQ(copy.objective_before, 2.5);
-  Edit offset{"car-03", "body:+x", {{Dof::Tx, -0.05, false, true}}};
+  Edit offset{"car-03", "body:+x", {{Dof::Tx, -0.05, false, true}}, std::nullopt};
   EXPECT_TRUE(round_trip(offset).targets.at(0).offset);
+  Edit free_form{"car-03", "body:+y", {}, Silhouette{"top", "model", "lower", "follow", {{0.0, 0.1}, {0.5, 0.2}}}};
+  const Edit free_copy = round_trip(free_form);
+  ASSERT_TRUE(free_copy.silhouette.has_value());
+  EXPECT_EQ(free_copy.silhouette->view, "top");
+  EXPECT_EQ(free_copy.silhouette->space, "model");
+  EXPECT_EQ(free_copy.silhouette->outline, "lower");
+  EXPECT_EQ(free_copy.silhouette->far_side, "follow");
+  EXPECT_EQ(free_copy.silhouette->points, free_form.silhouette->points);
+  EXPECT_FALSE(round_trip(offset).silhouette.has_value());
+  p.silhouettes.push_back({0, 2, "body:+y", *free_form.silhouette});
+  const EditPlan with_silhouette = round_trip(p);
+  ASSERT_EQ(with_silhouette.silhouettes.size(), 1u);
+  EXPECT_EQ(with_silhouette.silhouettes[0].handle_name, "body:+y");
+  EXPECT_EQ(with_silhouette.silhouettes[0].silhouette.points.at(1)[1], 0.2);
   DeformResult r;
   r.shape_id = "car-03";
   r.V = tetrahedron().V;

@@ -132,6 +132,49 @@ TEST(LoadPipeline, tasks_need_the_cluster_and_propagate_stages) {
       << e;
 }
 
+TEST(LoadPipeline, silhouette_edits_are_checked_where_they_are_written) {
+  const std::string yaml = std::string(kGood) +
+                           "tasks:\n"
+                           "  - edit: { shape: car-01, handle: \"body:+y\", silhouette: { view: side, points: [[0, 0]] } }\n"
+                           "  - edit:\n"
+                           "      shape: car-01\n"
+                           "      handle: \"body:+y\"\n"
+                           "      silhouette:\n"
+                           "        view: back\n"
+                           "        points: [[0, 0], [0.5, 1e999], [0.4, 0.1], [0.2, 0.1], [1, x]]\n"
+                           "        spcae: handle\n"
+                           "  - alter: { shape: car-01, handle: \"body:+y\", silhouette: { view: side, points: [[0, 0], [1, 0]] } }\n";
+  const std::string e = load_errors(yaml);
+  EXPECT_NE(e.find("p.yaml:7:81: error: tasks[0].edit.silhouette.points: expected at least 2 points"), std::string::npos) << e;
+  EXPECT_NE(e.find("p.yaml:12:15: error: tasks[1].edit.silhouette.view: expected one of side, top, front, got 'back'"),
+            std::string::npos)
+      << e;
+  // A number beyond a double stays a string (it used to escape as an internal error).
+  EXPECT_NE(e.find("tasks[1].edit.silhouette.points[1]: expected a point [u, v] of two numbers, got [0.5,\"1e999\"]"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("tasks[1].edit.silhouette.points[3]: u must increase strictly"), std::string::npos) << e;
+  EXPECT_NE(e.find("tasks[1].edit.silhouette.points[4]: expected a point [u, v] of two numbers"), std::string::npos) << e;
+  EXPECT_NE(e.find("tasks[1].edit.silhouette.spcae: unknown key (did you mean 'space'?)"), std::string::npos) << e;
+  EXPECT_NE(e.find("tasks[2].alter.silhouette: a silhouette is a free-form edit"), std::string::npos) << e;
+  // A silhouette alone is an edit; with the default space, outline and far side.
+  Pipeline p;
+  const std::string good = std::string(kGood) +
+                           "  abstract: { plugin: primitive-fit }\n  cluster: { plugin: constrained-mean-shift }\n  propagate: { plugin: sqp }\n"
+                           "tasks:\n"
+                           "  - edit: { shape: car-01, handle: \"body:+y\", silhouette: { view: top, points: [[0, 0], [1, 0.1]] } }\n";
+  ASSERT_EQ(load_errors(good, {}, &p), "");
+  ASSERT_EQ(p.tasks.size(), 1u);
+  const Edit& edit = p.tasks[0].task.edits.at(0);
+  EXPECT_TRUE(edit.targets.empty());
+  ASSERT_TRUE(edit.silhouette.has_value());
+  EXPECT_EQ(edit.silhouette->view, "top");
+  EXPECT_EQ(edit.silhouette->space, "handle");
+  EXPECT_EQ(edit.silhouette->outline, "upper");
+  EXPECT_EQ(edit.silhouette->far_side, "stay");
+  EXPECT_EQ(edit.silhouette->points.size(), 2u);
+}
+
 TEST(LoadPipeline, resolved_yaml_loads_back_to_the_same_pipeline) {
   Pipeline p;
   ASSERT_EQ(load_errors(kGood, {}, &p), "");

@@ -4,6 +4,7 @@
 #include "cohandle/error.h"
 #include "cohandle/propagate/dof_value.h"
 #include "cohandle/propagate/handle_configuration.h"
+#include "cohandle/propagate/handle_motions.h"
 #include "cohandle/propagate/resolve_edits.h"
 #include "propagate_fixture.h"
 
@@ -169,4 +170,75 @@ TEST(Edits, a_model_not_in_the_collection_is_named_with_a_suggestion) {
   EXPECT_NE(m.find("model 'car-7x' is not in the collection"), std::string::npos) << m;
   EXPECT_NE(m.find("car-0, car-1"), std::string::npos) << m;
   EXPECT_EQ(shape_index(propagate_test::shape_ids(), "car-3"), 3);
+}
+
+namespace {
+
+Edit silhouette_edit(const std::string& handle) {
+  Edit e;
+  e.shape_id = "car-2";
+  e.handle = handle;
+  Silhouette s;
+  s.points = {{0.0, 0.0}, {0.5, 0.05}, {1.0, 0.0}};
+  e.silhouette = s;
+  return e;
+}
+
+}  // namespace
+
+TEST(Edits, a_silhouette_makes_its_handle_user_edited_without_values) {
+  ResolvedEdits r = resolve({silhouette_edit("body:+z")});
+  EXPECT_TRUE(r.values.empty());
+  ASSERT_EQ(r.silhouettes.size(), 1u);
+  EXPECT_EQ(r.silhouettes[0].handle, 1);
+  EXPECT_EQ(r.silhouettes[0].handle_name, "body:+z");
+  EXPECT_EQ(r.silhouettes[0].edit, 0);
+  EXPECT_EQ(r.user_handles, (std::vector<int>{1}));
+  // With values too: both stand.
+  Edit both = silhouette_edit("body:+z");
+  both.targets.push_back(parse_dof_target(Dof::Sz, 0.46));
+  r = resolve({both});
+  EXPECT_EQ(r.values.size(), 1u);
+  EXPECT_EQ(r.silhouettes.size(), 1u);
+  // A later edit on an adjacent handle overrides the silhouette, as it would values.
+  r = resolve({silhouette_edit("body:+x"), edit("body:+z", {{Dof::Sz, 0.46}})});
+  EXPECT_TRUE(r.silhouettes.empty());
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_NE(r.notes[0].find("edit 0 on 'body:+x' is overridden by edit 1 on 'body:+z'"), std::string::npos) << r.notes[0];
+  r = resolve({edit("body:+z", {{Dof::Sz, 0.46}}), silhouette_edit("body:+x")});
+  EXPECT_TRUE(r.values.empty());
+  EXPECT_EQ(r.silhouettes.size(), 1u);
+}
+
+TEST(Edits, an_edit_needs_values_or_a_good_silhouette) {
+  Edit nothing;
+  nothing.shape_id = "car-2";
+  nothing.handle = "body:+z";
+  std::string m = input_error([&] { resolve({nothing}); });
+  EXPECT_NE(m.find("it sets no DOF and draws no silhouette"), std::string::npos) << m;
+  Edit one = silhouette_edit("body:+z");
+  one.silhouette->points.resize(1);
+  m = input_error([&] { resolve({one}); });
+  EXPECT_NE(m.find("tasks[0] edit 0 ('body:+z'): silhouette: a silhouette needs at least 2 points"), std::string::npos) << m;
+}
+
+TEST(HandleMotions, a_user_edited_handle_carries_its_silhouettes) {
+  EditPlan plan;
+  PlannedHandle user;
+  user.handle = 1;
+  user.role = HandleRole::UserEdited;
+  PlannedHandle system;
+  system.handle = 2;
+  system.role = HandleRole::SystemSet;
+  plan.handles = {user, system};
+  SilhouetteEdit s;
+  s.handle = 1;
+  s.silhouette.points = {{0.0, 0.0}, {1.0, 0.1}};
+  plan.silhouettes = {s, s};
+  const std::vector<HandleMotion> motions = handle_motions(plan);
+  ASSERT_EQ(motions.size(), 2u);
+  EXPECT_EQ(motions[0].handle, 2);
+  EXPECT_TRUE(motions[0].silhouettes.empty());
+  EXPECT_EQ(motions[1].handle, 1);
+  EXPECT_EQ(motions[1].silhouettes.size(), 2u);
 }

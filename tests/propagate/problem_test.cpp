@@ -37,7 +37,7 @@ int variable(const PropagationProblem& p, int handle, Dof dof) {
 }
 
 Edit edit(const std::string& handle, Dof dof, const nlohmann::json& v, const std::string& shape = "car-2") {
-  return Edit{shape, handle, {parse_dof_target(dof, v)}};
+  return Edit{shape, handle, {parse_dof_target(dof, v)}, std::nullopt};
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 #include "cohandle/deform/deform_request.h"
 
+#include <algorithm>
 #include <string>
 
 #include "cohandle/deform/handle_transform.h"
+#include "cohandle/deform/silhouette.h"
 #include "cohandle/error.h"
 
 namespace cohandle {
@@ -60,6 +62,26 @@ DeformRequest deform_request(const HandleModel& model, int shape, const Abstract
         const Surface& surface =
             abstraction.segments[static_cast<std::size_t>(segment_index)].surfaces[static_cast<std::size_t>(inst.surface)];
         target.transform = handle_transform(surface, inst.values, moved_values(inst.values, motion), scale);
+        if (!motion.silhouettes.empty()) {
+          const Mesh& volume = abstraction.segments[static_cast<std::size_t>(segment_index)].volume;
+          MatrixX3d X = (volume.V * target.transform.linear().transpose()).rowwise() +
+                        target.transform.translation().transpose();
+          for (std::size_t k = 0; k < motion.silhouettes.size(); ++k) {
+            try {
+              for (const auto& [v, p] : apply_silhouette(volume.F, surface.faces, X, motion.silhouettes[k])) X.row(v) = p;
+            } catch (const InputError& e) {
+              throw InputError("deform request: silhouette " + std::to_string(k) + " of handle '" + handle.name +
+                               "' (surface '" + surface.name + "' of shape '" + abstraction.shape_id + "'): " + e.message());
+            }
+          }
+          std::vector<int> vertices;
+          for (int f : surface.faces) {
+            for (int c = 0; c < 3; ++c) vertices.push_back(volume.F(f, c));
+          }
+          std::sort(vertices.begin(), vertices.end());
+          vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+          for (int v : vertices) target.vertex_targets.emplace_back(v, X.row(v).transpose());
+        }
       }
       request.targets.push_back(std::move(target));
     }

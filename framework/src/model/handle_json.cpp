@@ -233,13 +233,36 @@ void from_json(const nlohmann::json& j, DofTarget& t) {
   t.offset = j.value("offset", false);
 }
 
+void to_json(nlohmann::json& j, const Silhouette& s) {
+  j = nlohmann::json{{"view", s.view}, {"space", s.space}, {"outline", s.outline}, {"far_side", s.far_side},
+                     {"points", s.points}};
+}
+void from_json(const nlohmann::json& j, Silhouette& s) {
+  s.view = j.at("view").get<std::string>();
+  s.space = j.at("space").get<std::string>();
+  s.outline = j.value("outline", "upper");
+  s.far_side = j.value("far_side", "stay");
+  s.points = j.at("points").get<std::vector<std::array<double, 2>>>();
+}
+void to_json(nlohmann::json& j, const SilhouetteEdit& s) {
+  j = nlohmann::json{{"edit", s.edit}, {"handle", s.handle}, {"handle_name", s.handle_name}, {"silhouette", s.silhouette}};
+}
+void from_json(const nlohmann::json& j, SilhouetteEdit& s) {
+  s.edit = j.at("edit").get<int>();
+  s.handle = j.at("handle").get<int>();
+  s.handle_name = j.at("handle_name").get<std::string>();
+  s.silhouette = j.at("silhouette").get<Silhouette>();
+}
 void to_json(nlohmann::json& j, const Edit& e) {
   j = nlohmann::json{{"shape_id", e.shape_id}, {"handle", e.handle}, {"targets", e.targets}};
+  if (e.silhouette) j["silhouette"] = *e.silhouette;
 }
 void from_json(const nlohmann::json& j, Edit& e) {
   e.shape_id = j.at("shape_id").get<std::string>();
   e.handle = j.at("handle").get<std::string>();
   e.targets = j.at("targets").get<std::vector<DofTarget>>();
+  e.silhouette.reset();
+  if (j.contains("silhouette")) e.silhouette = j.at("silhouette").get<Silhouette>();
 }
 
 void to_json(nlohmann::json& j, const TermProvenance& t) {
@@ -338,6 +361,7 @@ void to_json(nlohmann::json& j, const EditPlan& p) {
                      {"variables", p.variables},
                      {"terms", p.terms},
                      {"user_values", p.user_values},
+                     {"silhouettes", p.silhouettes},
                      {"notes", p.notes},
                      {"soft_sigmas", p.soft_sigmas},
                      {"violations_before", p.violations_before},
@@ -361,6 +385,7 @@ void from_json(const nlohmann::json& j, EditPlan& p) {
   p.variables = j.value("variables", 0);
   p.terms = j.value("terms", 0);
   p.user_values = j.value("user_values", std::vector<ResolvedDofValue>{});
+  p.silhouettes = j.value("silhouettes", std::vector<SilhouetteEdit>{});
   p.notes = j.value("notes", std::vector<std::string>{});
   p.soft_sigmas = j.value("soft_sigmas", 0.0);
   p.violations_before = j.value("violations_before", std::vector<SoftConstraintViolation>{});

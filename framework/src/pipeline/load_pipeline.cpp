@@ -1,8 +1,11 @@
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 
+#include "cohandle/core/format_number.h"
 #include "cohandle/generate/generator.h"
 #include "cohandle/learn/learn_handles.h"
 #include "cohandle/learn/seed_clusters.h"
@@ -24,8 +27,9 @@ const std::vector<std::string> kCollectionKeys = {"generate", "count", "seed", "
 const std::vector<std::string> kLabelModes = {"auto", "obj-groups", "gltf-nodes", "label-files", "none"};
 const std::vector<std::string> kStageKeys = {"plugin", "params"};
 const std::vector<std::string> kTaskKinds = {"edit", "alter"};
-const std::vector<std::string> kTaskKeys = {"shape", "handle", "set", "edits"};
-const std::vector<std::string> kEditKeys = {"handle", "set"};
+const std::vector<std::string> kTaskKeys = {"shape", "handle", "set", "silhouette", "edits"};
+const std::vector<std::string> kEditKeys = {"handle", "set", "silhouette"};
+const std::vector<std::string> kSilhouetteKeys = {"view", "points", "space", "outline", "far_side"};
 const std::vector<std::string> kOutputKeys = {"dir", "segments", "format"};
 const std::vector<std::string> kOutputFormats = {"obj", "ply", "glb"};
 
@@ -363,7 +367,7 @@ class Validator {
     } else {
       task->shape_id = body["shape"].get<std::string>();
     }
-    const bool single = body.contains("handle") || body.contains("set");
+    const bool single = body.contains("handle") || body.contains("set") || body.contains("silhouette");
     if (single && body.contains("edits")) {
       tree_.error(detail::join_key(path, "edits"), "give either 'handle' and 'set' (one edit) or 'edits' (a list), not both",
                   true);
@@ -388,6 +392,14 @@ class Validator {
     } else if (kind == "edit") {
       tree_.error(path, "missing the edit: add 'handle: NAME' and 'set: { DOF: VALUE }', or 'edits: [ ... ]'");
     }
+    if (kind == "alter") {
+      for (std::size_t k = 0; k < task->edits.size(); ++k) {
+        if (!task->edits[k].silhouette) continue;
+        const std::string at = body.contains("edits") ? detail::join_index(detail::join_key(path, "edits"), k) : path;
+        tree_.error(detail::join_key(at, "silhouette"),
+                    "a silhouette is a free-form edit of one handle; use it in an 'edit' task, not in 'alter'", true);
+      }
+    }
     for (Edit& e : task->edits) e.shape_id = task->shape_id;
     return tree_.diagnostics().size() == before;
   }
@@ -404,9 +416,19 @@ class Validator {
     } else {
       edit->handle = body["handle"].get<std::string>();
     }
+    if (body.contains("silhouette")) {
+      Silhouette silhouette;
+      if (silhouette_body(body["silhouette"], detail::join_key(path, "silhouette"), &silhouette)) {
+        edit->silhouette = silhouette;
+      } else {
+        ok = false;
+      }
+      if (!body.contains("set")) return ok;
+    }
     const std::string set_path = detail::join_key(path, "set");
     if (!body.contains("set")) {
-      tree_.error(path, "missing 'set': the DOF values, e.g. 'set: { r: \"+20%\", tx: 0.3 }'");
+      tree_.error(path, "missing 'set': the DOF values, e.g. 'set: { r: \"+20%\", tx: 0.3 }' (or a free-form edit, "
+                        "'silhouette: { view: side, points: [[0, 0], [0.5, 0.1], [1, 0]] }')");
       return false;
     }
     const auto& set = body["set"];
@@ -431,6 +453,62 @@ class Validator {
       }
     }
     return ok;
+  }
+
+  // `{ view: side, points: [[u, v], ...], space: handle, outline: upper, far_side: stay }`, checked
+  // as check_silhouette does, each problem at its key. False when something was reported.
+  bool silhouette_body(const nlohmann::json& body, const std::string& path, Silhouette* out) {
+    if (!expect_object(body, path, "{ view: side, points: [[0, 0], [0.5, 0.1], [1, 0]], space: handle }")) return false;
+    const std::size_t before = tree_.diagnostics().size();
+    check_keys(body, path, kSilhouetteKeys);
+    auto choice = [&](const char* key, const std::vector<std::string>& names, std::string* value) {
+      if (!body.contains(key)) return;
+      const std::string key_path = detail::join_key(path, key);
+      const auto& v = body[key];
+      if (!v.is_string() || std::find(names.begin(), names.end(), v.get<std::string>()) == names.end()) {
+        const std::string given = v.is_string() ? v.get<std::string>() : describe(v);
+        tree_.error(key_path, "expected one of " + join(names) + ", got '" + given + "'" +
+                                  (v.is_string() ? did_you_mean(given, names) : std::string()));
+        return;
+      }
+      *value = v.get<std::string>();
+    };
+    if (!body.contains("view")) {
+      tree_.error(path, "missing 'view': side ((u, v) = (z, y)), top ((z, x)) or front ((x, y))");
+    } else {
+      choice("view", {"side", "top", "front"}, &out->view);
+    }
+    choice("space", {"handle", "model"}, &out->space);
+    choice("outline", {"upper", "lower"}, &out->outline);
+    choice("far_side", {"stay", "follow"}, &out->far_side);
+    const std::string points_path = detail::join_key(path, "points");
+    if (!body.contains("points")) {
+      tree_.error(path, "missing 'points': the polyline as [[u, v], ...], e.g. [[0, 0], [0.5, 0.1], [1, 0]]");
+    } else if (!body["points"].is_array() || body["points"].size() < 2) {
+      tree_.error(points_path, "expected at least 2 points [u, v], e.g. [[0, 0], [0.5, 0.1], [1, 0]], got " +
+                                   describe(body["points"]));
+    } else {
+      const auto& points = body["points"];
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        const std::string point_path = detail::join_index(points_path, k);
+        const auto& p = points[k];
+        if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+          tree_.error(point_path, "expected a point [u, v] of two numbers, got " + describe(p));
+          continue;
+        }
+        const std::array<double, 2> q = {p[0].get<double>(), p[1].get<double>()};
+        if (!std::isfinite(q[0]) || !std::isfinite(q[1])) {
+          tree_.error(point_path, "the point is not finite");
+          continue;
+        }
+        if (!out->points.empty() && !(q[0] > out->points.back()[0])) {
+          tree_.error(point_path, "u must increase strictly along the polyline (the outline is a function of u): " +
+                                      format_number(q[0]) + " follows " + format_number(out->points.back()[0]));
+        }
+        out->points.push_back(q);
+      }
+    }
+    return tree_.diagnostics().size() == before;
   }
 
   void output(const nlohmann::json& o, OutputSpec* spec) {

@@ -6,12 +6,17 @@
 namespace cohandle {
 
 std::vector<HandleMotion> handle_motions(const EditPlan& plan) {
-  auto motion = [](const PlannedHandle& p) {
+  auto motion = [&plan](const PlannedHandle& p) {
     HandleMotion m;
     m.handle = p.handle;
     m.role = p.role;
     for (const auto& [dof, v] : p.before) m.before[dof_from_string(dof)] = v;
     for (const auto& [dof, v] : p.values) m.after[dof_from_string(dof)] = v;
+    if (p.role == HandleRole::UserEdited) {
+      for (const SilhouetteEdit& s : plan.silhouettes) {
+        if (s.handle == p.handle) m.silhouettes.push_back(s.silhouette);
+      }
+    }
     return m;
   };
   std::vector<HandleMotion> out;

@@ -85,6 +85,10 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
   plan.constraints = to_string(options.constraints);
   plan.plugin = plugin;
   plan.user_values = resolved.values;
+  plan.silhouettes = resolved.silhouettes;
+  if (task.kind == TaskKind::Alter && !resolved.silhouettes.empty()) {
+    throw InputError(where + ": a silhouette is a free-form edit of one handle; use it in an 'edit' task");
+  }
   plan.notes = resolved.notes;
   plan.soft_sigmas = options.soft_sigmas;
 

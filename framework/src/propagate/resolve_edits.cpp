@@ -8,6 +8,7 @@
 #include <fnmatch.h>
 
 #include "cohandle/core/format_number.h"
+#include "cohandle/deform/silhouette.h"
 #include "cohandle/error.h"
 #include "cohandle/params/resolve_params.h"
 #include "cohandle/propagate/dof_value.h"
@@ -93,10 +94,20 @@ ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration&
   const auto adjacency = handle_adjacency(model);
   // Per edit, its values (one per matched handle and DOF).
   std::vector<std::vector<ResolvedDofValue>> per_edit(edits.size());
+  std::vector<std::vector<SilhouetteEdit>> per_edit_silhouettes(edits.size());
   for (std::size_t e = 0; e < edits.size(); ++e) {
     const Edit& edit = edits[e];
     const std::string at = where + " edit " + std::to_string(e) + " ('" + edit.handle + "')";
-    if (edit.targets.empty()) throw InputError(at + ": it sets no DOF; add e.g. 'set: { r: \"+20%\" }'");
+    if (edit.targets.empty() && !edit.silhouette) {
+      throw InputError(at + ": it sets no DOF and draws no silhouette; add e.g. 'set: { r: \"+20%\" }'");
+    }
+    if (edit.silhouette) {
+      try {
+        check_silhouette(*edit.silhouette);
+      } catch (const InputError& error) {
+        throw InputError(at + ": silhouette: " + error.message());
+      }
+    }
     std::vector<int> matched = match_handles(model, edit.handle, at);
     std::vector<int> present;
     for (int h : matched) {
@@ -121,6 +132,7 @@ ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration&
     }
     for (int h : present) {
       const Handle& handle = model.handles[static_cast<std::size_t>(h)];
+      if (edit.silhouette) per_edit_silhouettes[e].push_back({static_cast<int>(e), h, handle.name, *edit.silhouette});
       for (const DofTarget& target : edit.targets) {
         const std::string dof = to_string(target.dof);
         const DofStatistics* stats = statistics_of(handle, target.dof);
@@ -172,9 +184,11 @@ ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration&
   ResolvedEdits out;
   std::set<int> kept;
   std::vector<std::vector<ResolvedDofValue>> kept_values(edits.size());
+  std::vector<std::vector<SilhouetteEdit>> kept_silhouettes(edits.size());
   for (std::size_t e = edits.size(); e-- > 0;) {
     std::set<int> handles_of_edit;
     for (const ResolvedDofValue& r : per_edit[e]) handles_of_edit.insert(r.handle);
+    for (const SilhouetteEdit& r : per_edit_silhouettes[e]) handles_of_edit.insert(r.handle);
     for (int h : handles_of_edit) {
       int winner = -1;
       if (kept.count(h) == 0) {
@@ -191,6 +205,9 @@ ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration&
           for (const ResolvedDofValue& r : kept_values[l]) {
             if (r.handle == winner) later_edit = static_cast<int>(l);
           }
+          for (const SilhouetteEdit& r : kept_silhouettes[l]) {
+            if (r.handle == winner && later_edit < 0) later_edit = static_cast<int>(l);
+          }
         }
         out.notes.push_back("edit " + std::to_string(e) + " on '" + model.handles[static_cast<std::size_t>(h)].name +
                             "' is overridden by edit " + std::to_string(later_edit) + " on '" +
@@ -202,12 +219,22 @@ ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration&
       for (const ResolvedDofValue& r : per_edit[e]) {
         if (r.handle == h) kept_values[e].push_back(r);
       }
+      for (const SilhouetteEdit& r : per_edit_silhouettes[e]) {
+        if (r.handle == h) kept_silhouettes[e].push_back(r);
+      }
     }
     for (const ResolvedDofValue& r : kept_values[e]) kept.insert(r.handle);
+    for (const SilhouetteEdit& r : kept_silhouettes[e]) kept.insert(r.handle);
   }
 
   // Two edits that keep the same DOF must agree.
   for (std::size_t e = 0; e < edits.size(); ++e) {
+    for (const SilhouetteEdit& r : kept_silhouettes[e]) {
+      out.silhouettes.push_back(r);
+      if (std::find(out.user_handles.begin(), out.user_handles.end(), r.handle) == out.user_handles.end()) {
+        out.user_handles.push_back(r.handle);
+      }
+    }
     for (const ResolvedDofValue& r : kept_values[e]) {
       bool duplicate = false;
       for (const ResolvedDofValue& earlier : out.values) {

@@ -17,6 +17,8 @@ struct HandleMotion {
   HandleRole role = HandleRole::SystemSet;
   std::map<Dof, double> before;
   std::map<Dof, double> after;
+  /// Free-form edits of the handle's surface, applied in order after the DOF change.
+  std::vector<Silhouette> silhouettes;
 };
 
 /// The deformer's targets for shape `shape` (index into the collection) of `model`: one
@@ -26,9 +28,13 @@ struct HandleMotion {
 /// instance's own values, through handle_transform on the instance's surface in `abstraction`
 /// (the abstraction the instances index: the co-constrained one) with HandleModel::shape_scale.
 /// Untouched handles give identity targets (held in place); an anchored handle's pose DOFs do
-/// not change (the propagation holds them), so its target moves it only by its size changes. Throws InputError
-/// for a handle index out of range, a shape outside the model, or an instance naming a segment or
-/// surface `abstraction` does not have.
+/// not change (the propagation holds them), so its target moves it only by its size changes.
+/// A motion with silhouettes (free-form edits) gives its targets explicit vertex_targets: every
+/// volume vertex of the instance's surface goes where apply_silhouette sends it, the silhouettes
+/// applied one after the other to the surface moved by the DOF change. Throws InputError
+/// for a handle index out of range, a shape outside the model, an instance naming a segment or
+/// surface `abstraction` does not have, or a silhouette apply_silhouette rejects (the message
+/// names the handle).
 COHANDLE_EXPORT DeformRequest deform_request(const HandleModel& model, int shape, const Abstraction& abstraction,
                                              const std::vector<HandleMotion>& motions);
 

@@ -1,7 +1,9 @@
 #pragma once
 // Edit: what a user asks; EditPlan: what propagation decided, per handle, and why
 // (YK14 §4.4).
+#include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,10 +22,31 @@ struct DofTarget {
   bool offset = false;
 };
 
+/// A free-form edit (YK14 §6): a polyline drawn in an orthographic view of the handle that its
+/// outline in that view must follow (docs/deformation.md, "Silhouette edits"). Coordinates are
+/// in the shape's normalised frame (x left, y up, z forward; bounding-box diagonal 1).
+struct Silhouette {
+  /// "side" (the view's plane is (u, v) = (z, y)), "top" ((z, x)) or "front" ((x, y)).
+  std::string view = "side";
+  /// "model": points are (u, v) coordinates of the normalised frame; "handle": u is the fraction
+  /// of the handle surface's extent along u (0 at its smallest u, 1 at its largest) and v the
+  /// offset from the surface's current outline along v, in units of that extent.
+  std::string space = "handle";
+  /// Which boundary of the surface's outline moves: "upper" (largest v at each u) or "lower".
+  std::string outline = "upper";
+  /// "stay": the opposite boundary of the outline keeps its place and the vertices between the
+  /// two follow in proportion; "follow": every vertex of the surface moves with the outline.
+  std::string far_side = "stay";
+  /// The polyline, u strictly increasing, at least two points, all finite.
+  std::vector<std::array<double, 2>> points;
+};
+
 struct Edit {
   std::string shape_id;
   std::string handle;  ///< handle name, or a glob (`*`, `?`, `[...]`) matched against Handle::name
   std::vector<DofTarget> targets;
+  /// A free-form edit of the handle's surface; an edit has targets, a silhouette, or both.
+  std::optional<Silhouette> silhouette;
 };
 
 /// user-edited, anchored (held fixed while the user edits), system-set (values chosen by the
@@ -89,6 +112,15 @@ struct ResolvedDofValue {
   bool beyond_range = false;  ///< outside [range_min, range_max] (±range_sigmas σ) of the collection
 };
 
+/// A free-form edit as the plan records it: the handle it reshapes (user-edited in the plan) and
+/// the silhouette the deformation applies to its surface after the DOF changes.
+struct SilhouetteEdit {
+  int edit = -1;  ///< index of the edit in its task
+  int handle = -1;
+  std::string handle_name;
+  Silhouette silhouette;
+};
+
 struct EditPlan {
   std::string shape_id;
   std::vector<PlannedHandle> handles;  ///< every handle present on the model, in handle order
@@ -104,6 +136,7 @@ struct EditPlan {
   double objective_before = 0.0;
   double seconds = 0.0;    ///< the solve
   std::vector<ResolvedDofValue> user_values;
+  std::vector<SilhouetteEdit> silhouettes;  ///< free-form edits, in edit order
   std::vector<std::string> notes;  ///< things the user is told: overridden edits, values beyond range, dropped anchors
   double soft_sigmas = 0.0;        ///< the threshold of the soft-constraint reports
   std::vector<SoftConstraintViolation> violations_before;
@@ -114,6 +147,10 @@ struct EditPlan {
 
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const DofTarget& t);
 COHANDLE_EXPORT void from_json(const nlohmann::json& j, DofTarget& t);
+COHANDLE_EXPORT void to_json(nlohmann::json& j, const Silhouette& s);
+COHANDLE_EXPORT void from_json(const nlohmann::json& j, Silhouette& s);
+COHANDLE_EXPORT void to_json(nlohmann::json& j, const SilhouetteEdit& s);
+COHANDLE_EXPORT void from_json(const nlohmann::json& j, SilhouetteEdit& s);
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const Edit& e);
 COHANDLE_EXPORT void from_json(const nlohmann::json& j, Edit& e);
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const TermProvenance& t);

@@ -12,7 +12,8 @@ namespace cohandle {
 /// are left out: the deformation moves them freely with their segments), with the plan's DOF
 /// values before and after. Order: system-set, then anchored, then user-edited handles in the
 /// order of the user's values, so that on shared vertices (deform_request: a later motion wins)
-/// the user's edits win. Throws InputError for a DOF name that is not one.
+/// the user's edits win. A user-edited handle's motion carries the plan's silhouettes of that
+/// handle (free-form edits), in edit order. Throws InputError for a DOF name that is not one.
 COHANDLE_EXPORT std::vector<HandleMotion> handle_motions(const EditPlan& plan);
 
 }  // namespace cohandle

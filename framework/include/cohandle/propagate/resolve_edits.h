@@ -24,20 +24,25 @@ COHANDLE_EXPORT std::vector<std::vector<int>> handle_adjacency(const HandleModel
 
 struct ResolvedEdits {
   std::vector<ResolvedDofValue> values;  ///< the values that stand, in edit order
-  std::vector<int> user_handles;         ///< distinct handles with values, in order of their first value
+  std::vector<int> user_handles;         ///< distinct handles with values or silhouettes, in order of their first
+  std::vector<SilhouetteEdit> silhouettes;  ///< free-form edits that stand, one per matched handle, in edit order
   std::vector<std::string> notes;        ///< overridden edits, values beyond range
 };
 
 /// Resolves `edits` (all on the model of `configuration`) in order. Relative and offset values
 /// are taken from the configuration before the task. A glob sets every matching handle present
 /// on the model. When a later edit sets a handle adjacent to one set by an earlier edit, the
-/// later one wins: the earlier handle's values are dropped and a note says so.
+/// later one wins: the earlier handle's values are dropped and a note says so. An edit's
+/// silhouette (a free-form edit) makes every matched handle present on the model user-edited
+/// (its DOFs are held at their current values unless the edit also sets them) and is subject to
+/// the same later-wins rule.
 /// Throws InputError, its message starting with `where`, for: an unknown handle (did you
 /// mean), a handle absent from the model, a DOF the handle does not have (naming those it
 /// has), a fixed DOF in `on` mode (naming the handle, the DOF, its std, count and threshold), a
 /// ranged DOF set outside its range in `on` mode, a value outside a hard bound (r, l > 0;
 /// sx, sy, sz >= 0), one edit matching two adjacent handles, and two edits setting the same DOF
-/// to different values.
+/// to different values, an edit with neither values nor a silhouette, and a silhouette
+/// check_silhouette rejects.
 COHANDLE_EXPORT ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration& configuration,
                                             const std::string& shape_id, const std::vector<Edit>& edits,
                                             ConstraintsMode mode, const std::string& where);
