@@ -3,7 +3,9 @@
 // solve + embedding) and the first edit of a new handle (including the refactorisation), and,
 // on the same model and a comparable handle, one iteration of CGAL's Surface_mesh_deformation
 // (SRE_ARAP). Segments from the generator's part labels (given-labels), volumes from
-// primitive-fit. Usage: deformation_bench [density ...] (default 5 25 100).
+// primitive-fit. The fem's triangular solves are compared with the time of reading their CHOLMOD
+// factor at the machine's measured memory read bandwidth. Usage: deformation_bench [density ...]
+// (default 5 25 100).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -49,6 +51,39 @@ double median(std::vector<double> x) {
   return x.empty() ? 0.0 : x[x.size() / 2];
 }
 
+// The number after `key` in a deformer's message (the fem plugin reports its factor's size and
+// the time of its triangular solves there); -1 when the message has none.
+double message_figure(const std::string& message, const std::string& key) {
+  const std::size_t at = message.find(key);
+  if (at == std::string::npos) return -1.0;
+  return std::strtod(message.c_str() + at + key.size(), nullptr);
+}
+
+// Memory read bandwidth in GB/s (1e9 bytes per second): the best of `runs` passes summing a
+// buffer of `bytes` (far larger than the caches), four independent sums so that the loop is
+// bound by the loads, not by the additions' latency.
+double read_bandwidth_gbs(std::size_t bytes, int runs) {
+  std::vector<double> buffer(bytes / sizeof(double));
+  for (std::size_t i = 0; i < buffer.size(); ++i) buffer[i] = static_cast<double>(i % 1024);
+  double best = 0.0;
+  volatile double sink = 0.0;
+  for (int r = 0; r < runs; ++r) {
+    const auto start = Clock::now();
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    const std::size_t n = buffer.size() & ~static_cast<std::size_t>(3);
+    for (std::size_t i = 0; i < n; i += 4) {
+      s0 += buffer[i];
+      s1 += buffer[i + 1];
+      s2 += buffer[i + 2];
+      s3 += buffer[i + 3];
+    }
+    const double seconds = ms_since(start) / 1000.0;
+    sink = sink + s0 + s1 + s2 + s3;
+    best = std::max(best, static_cast<double>(n * sizeof(double)) / seconds / 1e9);
+  }
+  return best;
+}
+
 struct Row {
   int vertices = 0;
   int tets = 0;
@@ -58,6 +93,8 @@ struct Row {
   double first_ms = 0.0;
   double drag_cpu_ms = 0.0;
   double first_cpu_ms = 0.0;
+  double solve_ms = -1.0;      ///< median time of the fem's two triangular solves in a drag (< 0: not reported)
+  double factor_bytes = -1.0;  ///< size of the CHOLMOD factor those solves read
   double cgal_ms = -1.0;  ///< < 0 when CGAL could not build or deform the mesh
   double cgal_cpu_ms = -1.0;
   std::string cgal_note;
@@ -235,7 +272,7 @@ int main(int argc, char** argv) {
 
     const std::vector<HandlePair> pairs = handle_pairs(abstraction);
     const int drags = 40;
-    std::vector<double> drag, first, drag_cpu, first_cpu;
+    std::vector<double> drag, first, drag_cpu, first_cpu, triangular;
     cohandle::DeformResult last;
     session->deform(request_for(pairs.front(), {0, 0.001, 0}), context);  // factorise
     for (int k = 1; k <= drags; ++k) {
@@ -244,6 +281,7 @@ int main(int argc, char** argv) {
       last = session->deform(request_for(pairs.front(), {0, 0.02 * k / drags, 0}), context);
       drag_cpu.push_back(thread_cpu_ms() - c0);
       drag.push_back(ms_since(t0));
+      triangular.push_back(message_figure(last.message, "triangular solves ms "));
     }
     for (int k = 0; k < 12; ++k) {
       const HandlePair& p = pairs[static_cast<std::size_t>(k + 1) % pairs.size()];
@@ -259,6 +297,8 @@ int main(int argc, char** argv) {
     row.drag_ms = median(drag);
     row.first_ms = median(first);
     row.drag_cpu_ms = median(drag_cpu);
+    row.solve_ms = median(triangular);
+    row.factor_bytes = message_figure(last.message, "factor bytes ");
     row.first_cpu_ms = median(first_cpu);
     row.tets = last.tets;
     row.outside = last.outside_vertices;
@@ -294,6 +334,21 @@ int main(int argc, char** argv) {
     collection_s = ms_since(start) / 1000.0;
   }
 
+  // The triangular solves against the memory-bandwidth bound of reading their factor twice
+  // (forward and back substitution each read all of L once).
+  const double bandwidth = read_bandwidth_gbs(std::size_t(512) << 20, 7);
+  std::printf("memory read bandwidth (best of 7 passes over 512 MiB): %.2f GB/s\n", bandwidth);
+  std::printf("%10s %12s %14s %16s %8s\n", "vertices", "factor_MB", "solve_ms", "bound_ms", "ratio");
+  for (const Row& r : rows) {
+    if (r.factor_bytes < 0 || r.solve_ms < 0) continue;
+    const double bound_ms = 2.0 * r.factor_bytes / (bandwidth * 1e9) * 1e3;
+    // The same read loop over a buffer of the factor's size: what the caches give when L stays in them.
+    const double cached = read_bandwidth_gbs(static_cast<std::size_t>(r.factor_bytes), 200);
+    std::printf("%10d %12.3f %14.4f %16.4f %8.2f   (a %.2f MB buffer reads at %.2f GB/s: bound %.4f ms)\n", r.vertices,
+                r.factor_bytes / 1e6, r.solve_ms, bound_ms, r.solve_ms / bound_ms, r.factor_bytes / 1e6, cached,
+                2.0 * r.factor_bytes / (cached * 1e9) * 1e3);
+  }
+
   std::printf("%10s %8s %8s %14s %10s %10s %14s %14s %14s %9s  %s\n", "vertices", "tets", "outside", "precompute_s",
               "drag_ms", "drag_cpu", "first_edit_ms", "first_cpu", "cgal_arap_ms", "speedup", "cgal mesh");
   for (const Row& r : rows) {
@@ -303,7 +358,15 @@ int main(int argc, char** argv) {
   }
   std::printf("20 cars at density 5, prepared on %d threads: %.3f s\n", cohandle::resolve_threads(0), collection_s);
   std::printf("deform.precompute_seconds.20models=%.4f\n", collection_s);
+  std::printf("deform.bandwidth_gbs=%.3f\n", bandwidth);
   for (const Row& r : rows) {
+    if (r.factor_bytes >= 0 && r.solve_ms >= 0) {
+      const double bound_ms = 2.0 * r.factor_bytes / (bandwidth * 1e9) * 1e3;
+      std::printf("deform.solve_ms.%d=%.5f\n", r.vertices, r.solve_ms);
+      std::printf("deform.factor_mb.%d=%.4f\n", r.vertices, r.factor_bytes / 1e6);
+      std::printf("deform.solve_bound_ms.%d=%.5f\n", r.vertices, bound_ms);
+      std::printf("deform.solve_bound_ratio.%d=%.3f\n", r.vertices, r.solve_ms / bound_ms);
+    }
     std::printf("deform.drag_ms_median.%d=%.4f\n", r.vertices, r.drag_ms);
     std::printf("deform.first_edit_ms_median.%d=%.4f\n", r.vertices, r.first_ms);
     std::printf("deform.precompute_seconds.%d=%.4f\n", r.vertices, r.precompute_s);

@@ -47,12 +47,28 @@ struct FemOptions {
   int arap_iterations = 3;                  ///< ARAP iterations for the vertices outside every volume
 };
 
+/// Eigen's CHOLMOD wrapper with the size of its factor L.
+class Cholmod : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>> {
+ public:
+  /// Bytes a triangular solve reads from L: its values (8 each) and row indices (4 or 8): for a
+  /// supernodal factor the supernodes' dense blocks (xsize) and index lists (ssize), for a
+  /// simplicial one nzmax entries and the column pointers. 0 before a factorisation.
+  double factor_bytes() const {
+    const cholmod_factor* L = m_cholmodFactor;
+    if (L == nullptr) return 0.0;
+    const double index = L->itype == CHOLMOD_LONG ? 8.0 : 4.0;
+    if (L->is_super) return 8.0 * static_cast<double>(L->xsize) + index * static_cast<double>(L->ssize);
+    return (8.0 + index) * static_cast<double>(L->nzmax) + index * static_cast<double>(L->n + 1);
+  }
+  bool supernodal() const { return m_cholmodFactor != nullptr && m_cholmodFactor->is_super != 0; }
+};
+
 /// One factorisation of K_ff for one set of constrained tet vertices.
 struct Factor {
   std::vector<int> constrained;  ///< sorted tet vertices
   std::vector<int> free_slot;    ///< per tet vertex its index among the free ones, -1 if constrained
   Eigen::SparseMatrix<double> K_fc;
-  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>> llt;
+  Cholmod llt;
 };
 
 /// Everything about one segment that does not depend on the edit.
@@ -465,6 +481,8 @@ DeformResult FemSession::deform(const DeformRequest& request, const StageContext
   std::vector<MatrixX3d> deformed(models.size());
   std::vector<int> factorizations(models.size(), 0);
   std::vector<double> residual(models.size(), 0.0);
+  std::vector<double> factor_bytes(models.size(), 0.0), triangular_ms(models.size(), 0.0);
+  std::vector<int> supernodal(models.size(), 0);
   parallel_for(models.size(), std::max(1, context.threads), [&](std::size_t i) {
     if (targets_of[i].empty()) return;  // rigid in place
     SegmentModel& m = models[i];
@@ -483,7 +501,11 @@ DeformResult FemSession::deform(const DeformRequest& request, const StageContext
     Eigen::VectorXd df;
     if (free_dofs > 0) {
       const Eigen::VectorXd rhs = -(factor.K_fc * dc);
+      const auto solve_start = Clock::now();
       df = factor.llt.solve(rhs);
+      triangular_ms[i] = 1000.0 * seconds_since(solve_start);
+      factor_bytes[i] = factor.llt.factor_bytes();
+      supernodal[i] = factor.llt.supernodal() ? 1 : 0;
     }
     MatrixX3d X = m.mesh.V;
     for (int v = 0; v < X.rows(); ++v) {
@@ -501,7 +523,12 @@ DeformResult FemSession::deform(const DeformRequest& request, const StageContext
   DeformResult result;
   result.shape_id = shape_id_;
   int solved = 0;
+  double bytes = 0.0, triangular = 0.0;
+  int supernodal_factors = 0;
   for (std::size_t i = 0; i < models.size(); ++i) {
+    bytes += factor_bytes[i];
+    triangular += triangular_ms[i];
+    supernodal_factors += supernodal[i];
     result.tets += static_cast<int>(models[i].mesh.T.rows());
     result.factorizations += factorizations[i];
     result.handle_residual = std::max(result.handle_residual, residual[i]);
@@ -556,7 +583,9 @@ DeformResult FemSession::deform(const DeformRequest& request, const StageContext
                    std::to_string(models.size()) + " segments solved, " + std::to_string(result.factorizations) +
                    " factorisation(s) computed, " + std::to_string(result.outside_vertices) +
                    " vertices outside every volume; ms: solve " + format_number(solve_ms) + ", embedding " +
-                   format_number(embed_ms) + ", arap " + format_number(arap_ms);
+                   format_number(embed_ms) + ", arap " + format_number(arap_ms) + "; factor bytes " +
+                   std::to_string(static_cast<long long>(bytes)) + " (" + std::to_string(supernodal_factors) + " supernodal), triangular solves ms " +
+                   format_number(triangular);
   if (result.inverted_tets > 0) {
     result.message += "; WARNING: " + std::to_string(result.inverted_tets) +
                       " tetrahedra inverted (the edit folds the volume; reduce it)";
