@@ -229,6 +229,31 @@ TEST(Arap, energy_does_not_increase_with_iterations) {
   }
 }
 
+TEST(Arap, solve_positions_gives_solve_s_positions_without_the_last_energy) {
+  const int around = 10, rings = 31;
+  const Mesh m = tube(around, rings, 0.25, 3.0);
+  const Bend b = bend(m, around, rings, 1.0);
+  ArapOptions options;
+  options.max_iterations = 3;
+  ArapSolver solver(m, b.fixed, options);
+  const ArapSolver::Result full = solver.solve(b.targets);
+  const ArapSolver::Result fast = solver.solve_positions(b.targets);
+  ASSERT_FALSE(full.converged);
+  EXPECT_EQ(fast.V, full.V);  // bit for bit
+  EXPECT_EQ(fast.iterations, 3);
+  EXPECT_TRUE(std::isnan(fast.energy));
+  EXPECT_FALSE(fast.converged);
+  // Converged before the last iteration: the same result, energy included.
+  options.max_iterations = 500;
+  options.tolerance = 1e-4;
+  ArapSolver patient(m, b.fixed, options);
+  const ArapSolver::Result a = patient.solve(b.targets), c = patient.solve_positions(b.targets);
+  ASSERT_TRUE(a.converged);
+  EXPECT_EQ(c.V, a.V);
+  EXPECT_EQ(c.energy, a.energy);
+  EXPECT_TRUE(c.converged);
+}
+
 TEST(Arap, initial_guess_from_a_previous_solve_converges_at_once) {
   const int around = 10, rings = 31;
   const Mesh m = tube(around, rings, 0.25, 3.0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -368,6 +369,14 @@ int ArapSolver::part_count() const { return impl_->part_count; }
 int ArapSolver::constrained_part_count() const { return impl_->constrained_part_count; }
 
 ArapSolver::Result ArapSolver::solve(const MatrixX3d& fixed_positions, const MatrixX3d* initial) const {
+  return run(fixed_positions, initial, true);
+}
+
+ArapSolver::Result ArapSolver::solve_positions(const MatrixX3d& fixed_positions, const MatrixX3d* initial) const {
+  return run(fixed_positions, initial, false);
+}
+
+ArapSolver::Result ArapSolver::run(const MatrixX3d& fixed_positions, const MatrixX3d* initial, bool last_energy) const {
   const Impl& s = *impl_;
   const Eigen::Index n = s.rest.rows();
   if (fixed_positions.rows() != static_cast<Eigen::Index>(s.fixed.size())) {
@@ -411,6 +420,12 @@ ArapSolver::Result ArapSolver::solve(const MatrixX3d& fixed_positions, const Mat
   }
   for (int it = 1; it <= s.options.max_iterations; ++it) {
     s.global_step(R, fixed_positions, result.V);
+    if (!last_energy && it == s.options.max_iterations) {
+      // The positions are final; the local step would only price them.
+      result.iterations = it;
+      result.energy = std::numeric_limits<double>::quiet_NaN();
+      return result;
+    }
     s.local_step(result.V, R, cell_energy);
     const double next = total();
     result.iterations = it;

@@ -126,7 +126,7 @@ void OutsideVertices::follow(MatrixX3d& V) const {
       const int k = piece->nearest_fixed[static_cast<std::size_t>(i)];
       if (k >= 0) initial.row(i) += targets.row(k) - piece->rest.row(fixed[static_cast<std::size_t>(k)]);
     }
-    const ArapSolver::Result r = piece->solver->solve(targets, &initial);
+    const ArapSolver::Result r = piece->solver->solve_positions(targets, &initial);  // the energy is not used
     for (std::size_t i = 0; i < piece->full.size(); ++i) V.row(piece->full[i]) = r.V.row(static_cast<Eigen::Index>(i));
   }
 }

@@ -65,7 +65,14 @@ class COHANDLE_EXPORT ArapSolver {
   /// InputError for a size mismatch or non-finite targets or initial positions.
   Result solve(const MatrixX3d& fixed_positions, const MatrixX3d* initial = nullptr) const;
 
+  /// As solve(), for callers that need the positions only (a drag): when the iterations reach
+  /// options.max_iterations without converging, the last local step — which after the last global
+  /// step only evaluates the energy — is skipped. V and iterations are exactly solve()'s; in that
+  /// case `energy` is NaN and `converged` false. Throws what solve() throws.
+  Result solve_positions(const MatrixX3d& fixed_positions, const MatrixX3d* initial = nullptr) const;
+
  private:
+  Result run(const MatrixX3d& fixed_positions, const MatrixX3d* initial, bool last_energy) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
