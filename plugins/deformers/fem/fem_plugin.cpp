@@ -112,6 +112,8 @@ class FemSession : public DeformSession {
   /// Original-mesh edges of salient regions (vulnerability >= 0.3) and their weights.
   std::vector<std::array<int, 2>> salient_edges;
   std::vector<double> salient_weights;
+  std::vector<double> salient_rest;    ///< rest length of each salient edge
+  double salient_weight_sum = 0.0;     ///< of the salient edges with a positive rest length, in order
   std::unique_ptr<OutsideVertices> outside;
   double precompute_seconds = 0.0;
 };
@@ -290,6 +292,9 @@ std::unique_ptr<DeformSession> Fem::prepare(const Shape& shape, const ShapeSegme
       if (w >= 0.3 && seen.insert(e).second) {
         session->salient_edges.push_back(e);
         session->salient_weights.push_back(w);
+        const double rest = (mesh.V.row(a) - mesh.V.row(b)).norm();
+        session->salient_rest.push_back(rest);
+        if (rest > 0.0) session->salient_weight_sum += w;
       }
     }
   }
@@ -565,14 +570,17 @@ DeformResult FemSession::deform(const DeformRequest& request, const StageContext
   const double arap_ms = 1000.0 * seconds_since(arap_start);
 
   double weighted = 0.0, weights = 0.0;
+  // An edge whose two ends did not move adds exactly 0, so only moved ones are evaluated; the
+  // weights' sum does not depend on the edit.
   for (std::size_t e = 0; e < salient_edges.size(); ++e) {
     const auto [a, b] = salient_edges[e];
-    const double rest = (original_.V.row(a) - original_.V.row(b)).norm();
+    const double rest = salient_rest[e];
     if (!(rest > 0.0)) continue;
+    if (result.V.row(a) == original_.V.row(a) && result.V.row(b) == original_.V.row(b)) continue;
     const double now = (result.V.row(a) - result.V.row(b)).norm();
     weighted += salient_weights[e] * std::abs(now - rest) / rest;
-    weights += salient_weights[e];
   }
+  weights = salient_weight_sum;
   result.salient_distortion = weights > 0.0 ? weighted / weights : 0.0;
 
   result.converged = true;
