@@ -4,6 +4,7 @@
 #include "cohandle/error.h"
 #include "cohandle/propagate/dof_value.h"
 #include "cohandle/propagate/handle_configuration.h"
+#include "cohandle/propagate/edit_plan_report.h"
 #include "cohandle/propagate/handle_motions.h"
 #include "cohandle/propagate/resolve_edits.h"
 #include "propagate_fixture.h"
@@ -241,4 +242,19 @@ TEST(HandleMotions, a_user_edited_handle_carries_its_silhouettes) {
   EXPECT_TRUE(motions[0].silhouettes.empty());
   EXPECT_EQ(motions[1].handle, 1);
   EXPECT_EQ(motions[1].silhouettes.size(), 2u);
+}
+
+TEST(EditPlanReport, lists_the_silhouettes) {
+  EditPlan plan;
+  plan.shape_id = "car-2";
+  plan.kind = "edit";
+  SilhouetteEdit s;
+  s.handle = 1;
+  s.handle_name = "body:+y";
+  s.silhouette.view = "top";
+  s.silhouette.points = {{0.0, 0.0}, {0.5, 0.1}, {1.0, 0.0}};
+  plan.silhouettes = {s};
+  const std::string text = format_edit_plan(plan, 3);
+  EXPECT_NE(text.find("Silhouettes (free-form edits)"), std::string::npos) << text;
+  EXPECT_NE(text.find("top view, upper outline, handle space, far side stay, 3 points"), std::string::npos) << text;
 }

@@ -43,6 +43,14 @@ std::string format_edit_plan(const EditPlan& plan, int top_terms) {
           << num(u.value) << (u.beyond_range ? "  beyond range" : "") << "\n";
     }
   }
+  if (!plan.silhouettes.empty()) {
+    out << "\nSilhouettes (free-form edits)\n";
+    for (const SilhouetteEdit& e : plan.silhouettes) {
+      const Silhouette& sil = e.silhouette;
+      out << "  " << pad(e.handle_name, 40) << sil.view << " view, " << sil.outline << " outline, " << sil.space
+          << " space, far side " << sil.far_side << ", " << sil.points.size() << " points\n";
+    }
+  }
   if (!plan.notes.empty()) {
     out << "\nNotes\n";
     for (const std::string& n : plan.notes) out << "  - " << n << "\n";
