@@ -173,6 +173,14 @@ TEST(LoadPipeline, silhouette_edits_are_checked_where_they_are_written) {
   EXPECT_EQ(edit.silhouette->outline, "upper");
   EXPECT_EQ(edit.silhouette->far_side, "stay");
   EXPECT_EQ(edit.silhouette->points.size(), 2u);
+  // resolved.yaml keeps it.
+  const std::string resolved = to_yaml(p);
+  EXPECT_NE(resolved.find("silhouette"), std::string::npos) << resolved;
+  Pipeline again;
+  ASSERT_EQ(load_errors(resolved, {}, &again), "") << resolved;
+  EXPECT_EQ(to_json(again), to_json(p));
+  ASSERT_TRUE(again.tasks.at(0).task.edits.at(0).silhouette.has_value());
+  EXPECT_EQ(again.tasks[0].task.edits[0].silhouette->points, edit.silhouette->points);
 }
 
 TEST(LoadPipeline, resolved_yaml_loads_back_to_the_same_pipeline) {

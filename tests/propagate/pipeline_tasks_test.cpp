@@ -249,6 +249,10 @@ TEST(PipelineTasks, the_schema_describes_tasks_and_the_propagation_options) {
   ASSERT_EQ(tasks["items"]["oneOf"].size(), 2u);
   EXPECT_TRUE(tasks["items"]["oneOf"][0]["properties"].contains("edit"));
   EXPECT_TRUE(tasks["items"]["oneOf"][1]["properties"].contains("alter"));
+  const nlohmann::json& edit = tasks["items"]["oneOf"][0]["properties"]["edit"];
+  EXPECT_EQ(edit["properties"]["silhouette"]["properties"]["view"]["enum"], (nlohmann::json{"side", "top", "front"}));
+  EXPECT_EQ(edit["properties"]["silhouette"]["required"], (nlohmann::json{"view", "points"}));
+  EXPECT_FALSE(tasks["items"]["oneOf"][1]["properties"]["alter"]["properties"].contains("silhouette"));
   const nlohmann::json& propagation = schema["properties"]["stages"]["properties"]["propagation"];
   EXPECT_EQ(propagation["properties"]["constraints"]["enum"], (nlohmann::json{"off", "on", "ranges"}));
   EXPECT_EQ(propagation["properties"]["soft_sigmas"]["default"], 3.0);

@@ -19,7 +19,7 @@ namespace {
 const std::vector<std::string> kKeyOrder = {
     "version", "name",    "generate", "path",      "labels", "count",  "seed",   "density", "collection", "stages",
     "segment", "abstract", "cluster", "propagate", "deform", "plugin", "params", "tasks",   "output",     "dir",
-    "shape",   "handle",   "set",     "edits"};
+    "shape",   "handle",   "set",     "silhouette", "view", "points", "space", "outline", "far_side", "edits"};
 
 void emit(YAML::Emitter& out, const nlohmann::json& v) {
   if (v.is_object()) {
@@ -134,10 +134,35 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
           {{"type", "string"}, {"pattern", "^([0-9]*\\.?[0-9]+([eE][+-]?[0-9]+)?|[+-][0-9]*\\.?[0-9]+([eE][+-]?[0-9]+)?%?)$"}}}}}}};
   const nlohmann::json handle = {{"type", "string"}, {"minLength", 1},
                                  {"description", "a handle name or glob (*, ?, [...]) matched against the learned names"}};
-  const nlohmann::json one_edit = {{"type", "object"},
-                                   {"properties", {{"handle", handle}, {"set", set}}},
-                                   {"required", {"handle", "set"}},
-                                   {"additionalProperties", false}};
+  const nlohmann::json silhouette = {
+      {"type", "object"},
+      {"description", "a free-form edit (YK14 §6): the handle's outline in an orthographic view redrawn as a polyline "
+                      "(docs/deformation.md, \"Silhouette edits\")"},
+      {"properties",
+       {{"view", {{"enum", {"side", "top", "front"}}, {"description", "side: (u, v) = (z, y); top: (z, x); front: (x, y)"}}},
+        {"points",
+         {{"type", "array"},
+          {"minItems", 2},
+          {"description", "the polyline [[u, v], ...], u strictly increasing"},
+          {"items", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 2}}}}},
+        {"space", {{"enum", {"handle", "model"}}, {"default", "handle"}}},
+        {"outline", {{"enum", {"upper", "lower"}}, {"default", "upper"}}},
+        {"far_side", {{"enum", {"stay", "follow"}}, {"default", "stay"}}}}},
+      {"required", {"view", "points"}},
+      {"additionalProperties", false}};
+  const nlohmann::json values_or_silhouette = {{{"required", {"set"}}}, {{"required", {"silhouette"}}}};
+  auto one_edit = [&](bool edit) {
+    nlohmann::json e = {{"type", "object"},
+                        {"properties", {{"handle", handle}, {"set", set}}},
+                        {"required", {"handle", "set"}},
+                        {"additionalProperties", false}};
+    if (edit) {
+      e["properties"]["silhouette"] = silhouette;
+      e["required"] = {"handle"};
+      e["anyOf"] = values_or_silhouette;
+    }
+    return e;
+  };
   auto task_body = [&](bool edit) {
     nlohmann::json body = {
         {"type", "object"},
@@ -145,11 +170,12 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
          {{"shape", {{"type", "string"}, {"minLength", 1}, {"description", "id of the model in the collection"}}},
           {"handle", handle},
           {"set", set},
-          {"edits", {{"type", "array"}, {"minItems", 1}, {"items", one_edit}}}}},
+          {"edits", {{"type", "array"}, {"minItems", 1}, {"items", one_edit(edit)}}}}},
         {"required", {"shape"}},
         {"additionalProperties", false}};
     if (edit) {
-      body["oneOf"] = {{{"required", {"handle", "set"}}}, {{"required", {"edits"}}}};
+      body["properties"]["silhouette"] = silhouette;
+      body["oneOf"] = {{{"required", {"handle"}}, {"anyOf", values_or_silhouette}}, {{"required", {"edits"}}}};
     }
     return body;
   };
