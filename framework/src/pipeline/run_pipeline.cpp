@@ -35,6 +35,8 @@
 #include "cohandle/stages/clusterer.h"
 #include "cohandle/stages/propagator.h"
 #include "cohandle/stages/segmenter.h"
+#include "cohandle/deform/contact_gap.h"
+#include "cohandle/deform/contact_gap.h"
 #include "cohandle/deform/deform_request.h"
 #include "cohandle/deform/moved_abstraction.h"
 #include "cohandle/propagate/handle_configuration.h"
@@ -581,8 +583,15 @@ class DeformStep {
                    {"learn", input_ref("learn", learn_key_.key)}};
     const StageKey key = record_key(state_, "deform[" + name + "]", std::move(c));
     record_.keys[name] = key.key;
+    const std::size_t index = static_cast<std::size_t>(shape);
+    DeformRequest request;
+    try {
+      request = deform_request(model_, shape, co_constrained_[index], handle_motions(plan));
+    } catch (const InputError& e) {
+      rethrow_at(InputError("tasks[" + std::to_string(task.task.index) + "]: " + e.message()), task);
+    }
     auto outcome = get_or_compute<DeformResult>(state_, "deform", key, [&](nlohmann::json& info) {
-      return deform(shape, model_shape, plan, info);
+      return deform(shape, model_shape, request, info);
     });
     const DeformResult& result = outcome.value;
     ++record_.items;
@@ -600,12 +609,12 @@ class DeformStep {
     Mesh original = model_shape.mesh;
     original.V = to_original(model_shape.mesh.V, model_shape.frame);
     write_mesh((state_.work_dir / folder / ("original." + state_.pipeline.output.format)).string(), original);
-    const std::size_t index = static_cast<std::size_t>(shape);
-    const DeformRequest request = deform_request(model_, shape, co_constrained_[index], handle_motions(plan));
     write_mesh((state_.work_dir / folder / ("handles." + state_.pipeline.output.format)).string(),
                abstraction_mesh(moved_abstraction(co_constrained_[index], request), model_shape));
     nlohmann::json figures = result;
     figures.erase("V");
+    worst_gap_ = std::max(worst_gap_, add_contact_gap_figures(model_shape.mesh, segmentation_.shapes[index].face_segment,
+                                                            segmentation_.segment_names, result.V, figures));
     write_text(state_.work_dir / folder / "deform.json", figures.dump(1) + "\n");
     deform_seconds_.push_back(result.solve_seconds);
     worst_residual_ = std::max(worst_residual_, result.handle_residual);
@@ -628,10 +637,11 @@ class DeformStep {
     m["deform.volume_change"] = worst_volume_change_;
     m["deform.salient_distortion"] = deform_seconds_.empty() ? 0.0 : distortion_sum_ / deform_seconds_.size();
     m["deform.inverted_tets"] = inverted_;
+    m["deform.contact_gap_change"] = worst_gap_;
   }
 
  private:
-  DeformResult deform(int shape, const Shape& model_shape, const EditPlan& plan, nlohmann::json& info) {
+  DeformResult deform(int shape, const Shape& model_shape, const DeformRequest& request, nlohmann::json& info) {
     if (!deformer_) deformer_ = create_stage<Deformer>(state_, spec_, &plugin_name_);
     StageContext context;
     context.threads = state_.threads;
@@ -649,7 +659,6 @@ class DeformStep {
       prepare_seconds = seconds_since(t);
     }
     info["prepare_seconds"] = prepare_seconds;
-    const DeformRequest request = deform_request(model_, shape, co_constrained_[index], handle_motions(plan));
     DeformResult result = call_stage(plugin_name_, spec_.plugin, [&] { return session->deform(request, context); });
     if (result.V.rows() != model_shape.mesh.V.rows() || !result.V.allFinite()) {
       throw PluginError(plugin_name_, spec_.plugin,
@@ -672,7 +681,8 @@ class DeformStep {
   std::shared_ptr<Deformer> deformer_;
   std::map<int, std::unique_ptr<DeformSession>> sessions_;  // one per edited model, prepared once
   std::vector<double> deform_seconds_;
-  double precompute_seconds_ = 0.0, worst_residual_ = 0.0, worst_volume_change_ = 0.0, distortion_sum_ = 0.0;
+  double precompute_seconds_ = 0.0, worst_residual_ = 0.0, worst_volume_change_ = 0.0, distortion_sum_ = 0.0,
+         worst_gap_ = 0.0;
   long long inverted_ = 0;
 };
 
