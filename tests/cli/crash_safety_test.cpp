@@ -78,6 +78,26 @@ void expect_complete_or_absent(const fs::path& run) {
   }
 }
 
+// Every entry under its final name in a stage cache (<stage>/<xx>/<key>/) is whole: its
+// entry.json, written last, is there and names every payload it lists.
+void expect_cache_entries_complete(const fs::path& cache) {
+  if (!fs::exists(cache)) return;
+  for (const auto& stage : fs::directory_iterator(cache)) {
+    if (!stage.is_directory()) continue;
+    for (const auto& prefix : fs::directory_iterator(stage.path())) {
+      if (!prefix.is_directory()) continue;
+      for (const auto& entry : fs::directory_iterator(prefix.path())) {
+        if (entry.path().filename().string()[0] == '.') continue;  // a writer's temporary folder
+        ASSERT_TRUE(fs::exists(entry.path() / "entry.json")) << entry.path() << " is an entry without entry.json";
+        const nlohmann::json e = nlohmann::json::parse(read_file((entry.path() / "entry.json").string()));
+        for (const auto& payload : e.at("payloads")) {
+          EXPECT_TRUE(fs::exists(entry.path() / payload.at("name").get<std::string>())) << entry.path();
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TEST(CrashSafety, a_killed_run_leaves_nothing_partial_and_the_next_run_finishes) {
@@ -93,14 +113,18 @@ TEST(CrashSafety, a_killed_run_leaves_nothing_partial_and_the_next_run_finishes)
   int killed_while_running = 0;
   for (int attempt = 0; attempt < 6; ++attempt) {
     const auto delay = std::chrono::milliseconds(delay_ms(random));
-    killed_while_running += start_and_kill({"run", "p.yaml", "--quiet", "--threads", "2", "--out", "out"}, dir.path(), delay);
+    killed_while_running += start_and_kill(
+        {"run", "p.yaml", "--quiet", "--threads", "2", "--out", "out", "--cache", "cache"}, dir.path(), delay);
     expect_complete_or_absent(dir.path() / "out");
+    expect_cache_entries_complete(dir.path() / "cache");
   }
   EXPECT_GT(killed_while_running, 0) << "every run finished before its kill: nothing was tested";
-  const auto again = run_cohandle("run p.yaml --quiet --threads 2 --out out", dir.path().string());
+  const auto again = run_cohandle("run p.yaml --quiet --threads 2 --out out --cache cache", dir.path().string());
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(figures(dir.path() / "out"), figures(dir.path() / "ref"));
-  // The killed runs' temporary folders are gone: the next run into the same place removed them.
+  // What the killed runs stored is used, and their temporary folders are gone: the next run into
+  // the same place removed them.
+  EXPECT_EQ(again.err.find("warning"), std::string::npos) << again.err;
   for (const auto& entry : fs::directory_iterator(dir.path())) {
     EXPECT_EQ(entry.path().filename().string().find(".out.tmp-"), std::string::npos) << entry.path();
   }
@@ -126,8 +150,10 @@ TEST(CrashSafety, a_killed_sweep_resumes_to_the_results_of_an_uninterrupted_one)
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     if (!fs::exists(dir.path() / "out")) continue;
     for (const auto& entry : fs::directory_iterator(dir.path() / "out")) {
-      if (entry.is_directory() && entry.path().filename().string()[0] != '.') expect_complete_or_absent(entry.path());
+      const std::string name = entry.path().filename().string();
+      if (entry.is_directory() && name[0] != '.' && name != "cache") expect_complete_or_absent(entry.path());
     }
+    expect_cache_entries_complete(dir.path() / "out" / "cache");
   }
   EXPECT_GT(killed_while_running, 0) << "every sweep finished before its kill: nothing was tested";
   const auto resumed = run_cohandle("sweep s.yaml --out out --jobs 2 --threads 1 --resume", dir.path().string());
