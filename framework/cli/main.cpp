@@ -73,6 +73,7 @@ struct Settings {
   bool no_cache = false;    ///< --no-cache
   std::string other;        ///< explain: the second run
   std::string max_size;     ///< cache prune --max-size
+  bool isolate = false;     ///< run/sweep --isolate
 };
 
 std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
@@ -169,6 +170,7 @@ int run(const Settings& s) {
   options.threads = s.threads;
   options.quiet = s.quiet;
   options.cache_dir = cohandle::resolve_cache_folder(s.cache.empty() ? pipeline.output.cache : s.cache, s.no_cache);
+  options.isolate = s.isolate;
   cohandle::RunSummary summary = cohandle::run_pipeline(pipeline, *host, options);
   std::cout << "results in " << summary.out_dir << "\n";
   return kExitOk;
@@ -208,6 +210,7 @@ int sweep(const Settings& s, const std::string& executable) {
   options.resume = s.resume;
   options.fail_fast = s.fail_fast;
   options.quiet = s.quiet;
+  options.isolate = s.isolate;
   // The runs share one cache: --cache, else COHANDLE_CACHE_DIR, else <out>/cache.
   if (s.no_cache) {
     options.no_cache = true;
@@ -426,6 +429,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--threads", s.threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));
   run_cmd->add_flag("--quiet", s.quiet, "no progress output");
+  run_cmd->add_flag("--isolate", s.isolate,
+                    "run each plugin call in a child process: a crash or a stage past its time_limit is reported "
+                    "and loses only that process (docs/reliability.md)");
   auto add_cache_options = [&s](CLI::App* cmd, const std::string& default_text) {
     CLI::Option* cache = cmd->add_option("--cache", s.cache, "stage cache folder (docs/cache.md; default: " + default_text + ")");
     cmd->add_flag("--no-cache", s.no_cache, "compute every stage; read and write no cache")->excludes(cache);
@@ -450,6 +456,7 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--dry-run", s.dry_run, "validate the sweep and list its runs without running them");
   sweep_cmd->add_flag("--json", s.json, "with --dry-run: print the expanded sweep as JSON");
   sweep_cmd->add_flag("--quiet", s.quiet, "no progress output");
+  sweep_cmd->add_flag("--isolate", s.isolate, "pass --isolate to every run (docs/reliability.md)");
   add_cache_options(sweep_cmd, "shared by the runs: COHANDLE_CACHE_DIR, else <out>/cache");
 
   CLI::App* results_cmd = app.add_subcommand(

@@ -12,7 +12,7 @@ function(cohandle_add_test_plugin case)
 endfunction()
 
 foreach(case good not_a_plugin abi_major abi_minor abi_older_minor abi_older_major missing_symbol crash hang register_throws bad_kind
-             bad_schema shadow same_name wrong_kind exits large)
+             bad_schema shadow same_name wrong_kind exits large faulty)
   cohandle_add_test_plugin(${case})
 endforeach()
 # The shipped plugins are part of what the tests scan.

@@ -25,7 +25,9 @@ namespace {
 const std::vector<std::string> kTopKeys = {"version", "name", "seed", "collection", "stages", "tasks", "output"};
 const std::vector<std::string> kCollectionKeys = {"generate", "count", "seed", "density", "path", "labels"};
 const std::vector<std::string> kLabelModes = {"auto", "obj-groups", "gltf-nodes", "label-files", "none"};
-const std::vector<std::string> kStageKeys = {"plugin", "params"};
+const std::vector<std::string> kStageKeys = {"plugin", "params", "time_limit"};
+// Bound on a stage call's time limit: about eleven days.
+constexpr double kMaxTimeLimitSeconds = 1e6;
 const std::vector<std::string> kTaskKinds = {"edit", "alter"};
 const std::vector<std::string> kTaskKeys = {"shape", "handle", "set", "silhouette", "edits"};
 const std::vector<std::string> kEditKeys = {"handle", "set", "silhouette"};
@@ -285,7 +287,18 @@ class Validator {
         }
         tree_.error(key_path, issue.message, at_key);
       }
-      result.push_back({*kind, name, params});
+      double time_limit = 0;
+      if (value.contains("time_limit")) {
+        const nlohmann::json& t = value["time_limit"];
+        if (!t.is_number() || !(t.get<double>() > 0) || t.get<double>() > kMaxTimeLimitSeconds) {
+          tree_.error(path + ".time_limit", "expected the seconds one call of the stage may take, a number in (0, " +
+                                                std::to_string(static_cast<long long>(kMaxTimeLimitSeconds)) +
+                                                "], got " + describe(t));
+        } else {
+          time_limit = t.get<double>();
+        }
+      }
+      result.push_back({*kind, name, params, time_limit});
     }
     std::sort(result.begin(), result.end(),
               [](const StageSpec& a, const StageSpec& b) { return static_cast<int>(a.kind) < static_cast<int>(b.kind); });
@@ -598,7 +611,10 @@ nlohmann::json to_json(const Pipeline& p) {
     collection = {{"path", p.collection.path}, {"labels", p.collection.labels}};
   }
   nlohmann::json stages = nlohmann::json::object();
-  for (const StageSpec& s : p.stages) stages[to_string(s.kind)] = {{"plugin", s.plugin}, {"params", s.params}};
+  for (const StageSpec& s : p.stages) {
+    stages[to_string(s.kind)] = {{"plugin", s.plugin}, {"params", s.params}};
+    if (s.time_limit_seconds > 0) stages[to_string(s.kind)]["time_limit"] = s.time_limit_seconds;
+  }
   if (p.stage(StageKind::Cluster) != nullptr) {
     stages["seeds"] = p.seeds;
     stages["learn"] = p.learn;

@@ -110,7 +110,14 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
       const StageInfo* info = host.find_stage(kind, name);
       variants.push_back({{"type", "object"},
                           {"description", info->description},
-                          {"properties", {{"plugin", {{"const", name}}}, {"params", param_schema_to_json_schema(info->schema)}}},
+                          {"properties",
+                           {{"plugin", {{"const", name}}},
+                            {"params", param_schema_to_json_schema(info->schema)},
+                            {"time_limit",
+                             {{"type", "number"},
+                              {"exclusiveMinimum", 0},
+                              {"maximum", 1e6},
+                              {"description", "seconds one call of the stage may take (docs/reliability.md)"}}}}},
                           {"required", {"plugin"}},
                           {"additionalProperties", false}});
     }

@@ -295,7 +295,8 @@ Segmentation run_segment(RunState& state, StageKey* key_out) {
     auto segmenter = create_stage<Segmenter>(state, spec, &plugin_name);
     Progress progress("segment", collection.shapes.size(), state.quiet);
     StageContext context = make_context(state, progress);
-    Segmentation s = call_stage(plugin_name, spec.plugin, [&] { return segmenter->segment(collection, context); });
+    Segmentation s =
+        plugin_call<Segmentation>(state, spec, plugin_name, [&] { return segmenter->segment(collection, context); });
     check_segmentation(s, collection, plugin_name);
     return s;
   });
@@ -353,10 +354,11 @@ std::vector<Abstraction> run_abstract(RunState& state, const Segmentation& segme
     StageContext context;
     context.threads = 1;  // the host already runs shapes in parallel
     context.seed = p.seed;
-    parallel_for(n, state.threads, [&](std::size_t i) {
+    // Isolated calls fork, which only the main thread may do: then one shape at a time.
+    parallel_for(n, state.isolate ? 1 : state.threads, [&](std::size_t i) {
       outcomes[i] = get_or_compute<Abstraction>(state, "abstract", shape_keys[i], [&](nlohmann::json&) {
         std::call_once(created, [&] { abstractor = create_stage<Abstractor>(state, spec, &plugin_name); });
-        Abstraction a = call_stage(plugin_name, spec.plugin, [&] {
+        Abstraction a = plugin_call<Abstraction>(state, spec, plugin_name, [&] {
           return abstractor->abstract(collection.shapes[i], segmentation.shapes[i], segmentation.segment_names, context);
         });
         check_abstraction(a, collection.shapes[i], segmentation.segment_names.size(), plugin_name);
@@ -424,7 +426,7 @@ Clustering run_cluster(RunState& state, const Segmentation& segmentation, const 
       // Clusterers report their own steps (iterations, components), not shapes.
       Progress progress("cluster", input.surfaces.size(), state.quiet, "steps");
       StageContext context = make_context(state, progress);
-      clustering = call_stage(plugin_name, spec.plugin, [&] { return clusterer->cluster(input, context); });
+      clustering = plugin_call<Clustering>(state, spec, plugin_name, [&] { return clusterer->cluster(input, context); });
     }
     if (clustering.cluster.size() != input.surfaces.size()) {
       throw PluginError(plugin_name, spec.plugin, "returned " + std::to_string(clustering.cluster.size()) +
@@ -551,6 +553,25 @@ LearnResult run_learn(RunState& state, const Segmentation& segmentation, const s
   return outcome.value;
 }
 
+// A solver's answer as JSON, to cross the boundary of an isolated call.
+nlohmann::json solution_json(const PropagationSolution& s) {
+  return {{"values", s.values},       {"status", s.status},         {"objective_before", s.objective_before},
+          {"objective_after", s.objective_after}, {"iterations", s.iterations}, {"seconds", s.seconds},
+          {"message", s.message}};
+}
+
+PropagationSolution solution_from_json(const nlohmann::json& j) {
+  PropagationSolution s;
+  s.values = j.at("values").get<std::vector<double>>();
+  s.status = j.at("status").get<std::string>();
+  s.objective_before = j.at("objective_before").get<double>();
+  s.objective_after = j.at("objective_after").get<double>();
+  s.iterations = j.at("iterations").get<int>();
+  s.seconds = j.at("seconds").get<double>();
+  s.message = j.at("message").get<std::string>();
+  return s;
+}
+
 // deform: each plan applied to its model's original mesh (docs/deformation.md). Each edit is a
 // cache entry keyed by its plan's key and the model's shape key; the deformer is prepared once
 // per edited model, when the first of its edits that is not in the cache needs it.
@@ -647,26 +668,47 @@ class DeformStep {
     context.threads = state_.threads;
     context.seed = state_.pipeline.seed;
     const auto index = static_cast<std::size_t>(shape);
+    if (state_.isolate) {
+      // An isolated call cannot keep a session between calls: the child prepares and deforms.
+      const nlohmann::json answer = plugin_call<nlohmann::json>(state_, spec_, plugin_name_, [&]() -> nlohmann::json {
+        const auto t = Clock::now();
+        std::unique_ptr<DeformSession> fresh = deformer_->prepare(model_shape, segmentation_.shapes[index],
+                                                                  segmentation_.segment_names, co_constrained_[index], context);
+        if (!fresh) throw PluginError(plugin_name_, spec_.plugin, "prepare returned no session");
+        const double prepared = seconds_since(t);
+        return {{"result", fresh->deform(request, context)}, {"prepare_seconds", prepared}};
+      });
+      info["prepare_seconds"] = answer.at("prepare_seconds").get<double>();
+      DeformResult result = answer.at("result").get<DeformResult>();
+      check_result(result, model_shape);
+      return result;
+    }
     auto& session = sessions_[shape];
     double prepare_seconds = 0.0;
     if (!session) {
       const auto t = Clock::now();
-      session = call_stage(plugin_name_, spec_.plugin, [&] {
-        return deformer_->prepare(model_shape, segmentation_.shapes[index], segmentation_.segment_names,
-                                  co_constrained_[index], context);
+      // A session stays in this process: the time limit applies, isolation cannot.
+      run_with_time_limit(plugin_name_, spec_.plugin, fault_policy(state_, spec_), [&] {
+        session = deformer_->prepare(model_shape, segmentation_.shapes[index], segmentation_.segment_names,
+                                     co_constrained_[index], context);
       });
       if (!session) throw PluginError(plugin_name_, spec_.plugin, "prepare returned no session");
       prepare_seconds = seconds_since(t);
     }
     info["prepare_seconds"] = prepare_seconds;
-    DeformResult result = call_stage(plugin_name_, spec_.plugin, [&] { return session->deform(request, context); });
+    DeformResult result =
+        plugin_call<DeformResult>(state_, spec_, plugin_name_, [&] { return session->deform(request, context); });
+    check_result(result, model_shape);
+    return result;
+  }
+
+  void check_result(const DeformResult& result, const Shape& model_shape) const {
     if (result.V.rows() != model_shape.mesh.V.rows() || !result.V.allFinite()) {
       throw PluginError(plugin_name_, spec_.plugin,
                         "returned " + std::to_string(result.V.rows()) + " vertices (finite: " +
                             (result.V.allFinite() ? "yes" : "no") + ") for a mesh of " +
                             std::to_string(model_shape.mesh.V.rows()));
     }
-    return result;
   }
 
   RunState& state_;
@@ -727,7 +769,9 @@ void run_tasks(RunState& state, const LearnResult& learned, const StageKey& lear
         return plan_task(
             model, ids, task.task, options, seed,
             [&](const PropagationProblem& problem) {
-              return call_stage(plugin_name, spec->plugin, [&] { return propagator->solve(problem, context); });
+              return plugin_call<PropagationSolution>(
+                  state, *spec, plugin_name, [&] { return propagator->solve(problem, context); }, solution_json,
+                  solution_from_json);
             },
             spec->plugin);
       } catch (const PipelineError&) {
@@ -798,6 +842,14 @@ RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOpt
       final_dir.parent_path() / ("." + final_dir.filename().string() + ".tmp-" + std::to_string(getpid()));
   fs::remove_all(work_dir);
   fs::create_directories(work_dir);
+  // A stage past its time limit ends the process from a watchdog; the run's folder goes with it.
+  on_fatal_cleanup([work_dir] {
+    std::error_code ec;
+    fs::remove_all(work_dir, ec);
+  });
+  struct ClearCleanup {
+    ~ClearCleanup() { on_fatal_cleanup(nullptr); }
+  } clear_cleanup;
 
   try {
     auto run_start = Clock::now();
@@ -822,7 +874,7 @@ RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOpt
     std::unique_ptr<StageCache> cache;
     if (!options.cache_dir.empty()) cache = std::make_unique<StageCache>(fs::absolute(options.cache_dir).lexically_normal().string());
     RunState state{pipeline, host,    collection, threads, options.quiet, metrics, stage_results,
-                   work_dir, {},      nullptr,    nlohmann::json::array(),     {},      {}, {}};
+                   work_dir, {},      nullptr,    nlohmann::json::array(),     {},      {}, {}, options.isolate};
     state.cache = cache.get();
     state.shape_keys.resize(collection.shapes.size());
     parallel_for(collection.shapes.size(), threads,

@@ -9,6 +9,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,7 @@
 #include "cohandle/core/progress.h"
 #include "cohandle/model/collection.h"
 #include "cohandle/pipeline/pipeline.h"
+#include "cohandle/plugin/guarded_call.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/stage.h"
 #include "cohandle/version.h"
@@ -51,7 +54,53 @@ struct RunState {
   std::vector<std::string> shape_keys;            ///< per shape, shape_sha256
   std::map<std::string, std::string> library_hashes;  ///< library path -> SHA-256, hashed once per run
   std::vector<std::string> notes;  ///< fallbacks and warnings, also in results.json
+  bool isolate = false;            ///< RunOptions::isolate
 };
+
+/// A call into plugin `plugin_name`'s stage `spec` under the run's fault policy: the stage's
+/// `time_limit`, and with `--isolate` a child process of its own (guarded_call), the result
+/// crossing the process boundary as JSON, which every stage result type reads back exactly.
+/// The fault policy of stage `spec` in this run.
+inline FaultPolicy fault_policy(const RunState& state, const StageSpec& spec) {
+  FaultPolicy policy;
+  policy.isolate = state.isolate;
+  policy.time_limit_seconds = spec.time_limit_seconds;
+  policy.time_limit_key = "stages." + to_string(spec.kind) + ".time_limit";
+  return policy;
+}
+
+/// `to_json` / `from_json` carry the result for types without nlohmann conversions.
+template <class T, class F>
+T plugin_call(const RunState& state, const StageSpec& spec, const std::string& plugin_name, F&& fn,
+              const std::function<nlohmann::json(const T&)>& to_json = nullptr,
+              const std::function<T(const nlohmann::json&)>& from_json = nullptr) {
+  const FaultPolicy policy = fault_policy(state, spec);
+  if (!policy.isolate) {
+    std::optional<T> result;
+    run_with_time_limit(plugin_name, spec.plugin, policy, [&] { result.emplace(fn()); });
+    return std::move(*result);
+  }
+  const nlohmann::json j = guarded_call(plugin_name, spec.plugin, policy, [&]() -> nlohmann::json {
+    if (to_json) return to_json(fn());
+    if constexpr (std::is_constructible_v<nlohmann::json, T>) {
+      return nlohmann::json(fn());
+    } else {
+      throw std::logic_error("plugin_call: no JSON conversion for this result");
+    }
+  });
+  try {
+    if (from_json) return from_json(j);
+    if constexpr (std::is_constructible_v<nlohmann::json, T>) {
+      return j.template get<T>();
+    } else {
+      throw std::logic_error("plugin_call: no JSON conversion for this result");
+    }
+  } catch (const nlohmann::json::exception& e) {
+    // JSON has no NaN or infinity: a result holding them arrives as null.
+    throw PluginError(plugin_name, spec.plugin,
+                      std::string("returned a result that does not read back (non-finite numbers?): ") + e.what());
+  }
+}
 
 inline StageContext make_context(const RunState& state, Progress& progress) {
   StageContext context;

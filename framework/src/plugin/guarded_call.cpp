@@ -135,12 +135,19 @@ void on_fatal_cleanup(std::function<void()> cleanup) {
   fatal_cleanup = std::move(cleanup);
 }
 
+void run_with_time_limit(const std::string& plugin, const std::string& stage, const FaultPolicy& policy,
+                         const std::function<void()>& fn) {
+  if (policy.time_limit_seconds <= 0) return call_stage(plugin, stage, fn);
+  Watchdog watchdog(plugin, stage, policy);
+  call_stage(plugin, stage, fn);
+}
+
 nlohmann::json guarded_call(const std::string& plugin, const std::string& stage, const FaultPolicy& policy,
                             const std::function<nlohmann::json()>& fn) {
   if (policy.isolate) return isolated(plugin, stage, policy, fn);
-  if (policy.time_limit_seconds <= 0) return call_stage(plugin, stage, fn);
-  Watchdog watchdog(plugin, stage, policy);
-  return call_stage(plugin, stage, fn);
+  nlohmann::json result;
+  run_with_time_limit(plugin, stage, policy, [&] { result = fn(); });
+  return result;
 }
 
 }  // namespace cohandle

@@ -244,6 +244,7 @@ class SweepRunner {
       args.push_back(a);
     }
     args.insert(args.end(), {"--out", folder.string(), "--threads", std::to_string(threads_), "--quiet"});
+    if (options_.isolate) args.push_back("--isolate");
     if (options_.no_cache) {
       args.push_back("--no-cache");
     } else {

@@ -32,6 +32,9 @@ struct StageSpec {
   StageKind kind = StageKind::Segment;
   std::string plugin;     ///< the stage's name among the plugins' stages, e.g. "given-labels"
   nlohmann::json params;  ///< validated, every default filled in
+  /// `time_limit`: seconds one call of the stage may take (a shape, a task, or the whole stage
+  /// for collection-wide stages); 0: no limit (docs/reliability.md, "Plugin faults").
+  double time_limit_seconds = 0;
 };
 
 /// One entry of `tasks:` (docs/pipelines.md): an edit (YK14 Eq. 4) or an alteration (Eq. 6).

@@ -20,6 +20,10 @@ struct RunOptions {
   /// The stage cache's folder (docs/cache.md); empty: no cache, every stage computes.
   /// `cohandle run` resolves it with resolve_cache_folder (cohandle/cache/stage_cache.h).
   std::string cache_dir;
+  /// Run every plugin call in a child process of its own (`--isolate`): a plugin that crashes
+  /// or outlives its stage's time_limit loses only that process and the run reports it
+  /// (docs/reliability.md, "Plugin faults"). Per-shape calls then run one at a time.
+  bool isolate = false;
 };
 
 struct RunSummary {

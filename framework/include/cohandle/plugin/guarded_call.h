@@ -33,6 +33,12 @@ struct COHANDLE_EXPORT FaultPolicy {
 COHANDLE_EXPORT nlohmann::json guarded_call(const std::string& plugin, const std::string& stage,
                                             const FaultPolicy& policy, const std::function<nlohmann::json()>& fn);
 
+/// Runs `fn` in this process under policy.time_limit_seconds (> 0): past the limit a watchdog
+/// ends the process as described for FaultPolicy. For calls whose results cannot cross a
+/// process boundary (a deformer's prepared session).
+COHANDLE_EXPORT void run_with_time_limit(const std::string& plugin, const std::string& stage, const FaultPolicy& policy,
+                                         const std::function<void()>& fn);
+
 /// Registers `cleanup` (removing a run's temporary folder), run by a watchdog that ends the
 /// process at a time limit; replaces the previous one; an empty function clears it.
 COHANDLE_EXPORT void on_fatal_cleanup(std::function<void()> cleanup);

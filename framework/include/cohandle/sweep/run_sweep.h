@@ -28,6 +28,7 @@ struct SweepOptions {
   /// The stage cache the runs share (docs/cache.md): `cache_dir`, or <out>/cache when empty.
   std::string cache_dir;
   bool no_cache = false;   ///< the runs use no cache (each passed --no-cache)
+  bool isolate = false;    ///< each run gets --isolate
 };
 
 struct SweepSummary {
