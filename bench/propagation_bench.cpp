@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
       std::printf("%-8d %-8s %8d %12.3f %12.3f %10.0f %d/%d converged\n", models, solver.c_str(), edits, med,
                   *std::max_element(ms.begin(), ms.end()), median(handles), converged, edits);
       figures.push_back("propagate." + solver + ".ms_median." + std::to_string(models) + "=" + std::to_string(med));
-      if (solver == "sqp") figures.push_back("propagate.ms_median." + std::to_string(models) + "=" + std::to_string(med));
+      // The headline figure is the shipped pipelines' solver's.
+      if (solver == "lp") figures.push_back("propagate.ms_median." + std::to_string(models) + "=" + std::to_string(med));
     }
   }
   for (const std::string& f : figures) std::printf("%s\n", f.c_str());

@@ -12,7 +12,7 @@ stages:
   segment:   { plugin: given-labels }
   abstract:  { plugin: primitive-fit }
   cluster:   { plugin: constrained-mean-shift }
-  propagate: { plugin: sqp }
+  propagate: { plugin: lp }
   deform:    { plugin: fem }
 tasks:
   - edit: { shape: car-03, handle: "wheel-front-left:radial", set: { r: "+20%" } }

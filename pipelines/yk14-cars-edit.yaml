@@ -14,7 +14,7 @@ stages:
   seeds:       { distance_factor: 0.1 }
   cluster:     { plugin: constrained-mean-shift }
   learn:       { translation_std: 0.05, rotation_std_deg: 10, scale_std: 0.05, family_threshold: 0.9 }
-  propagate:   { plugin: sqp }
+  propagate:   { plugin: lp }
   propagation: { constraints: on, soft_sigmas: 3, lambda: 1 }
   deform:      { plugin: fem }
 tasks:

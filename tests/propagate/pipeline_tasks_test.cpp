@@ -269,7 +269,7 @@ TEST(PipelineTasks, the_shipped_edit_pipeline_runs_with_sqp) {
   if (run_cohandle("plugins inspect sqp").exit_code != 0) GTEST_SKIP() << "the sqp solver plugin is not built";
   TempDir dir;
   const std::string file = std::string(COHANDLE_SOURCE_DIR) + "/pipelines/yk14-cars-edit.yaml";
-  auto r = run_cohandle("run --quiet --out '" + (dir / "out") + "' '" + file + "'");
+  auto r = run_cohandle("run --quiet --no-cache --out '" + (dir / "out") + "' '" + file + "' --set stages.propagate.plugin=sqp");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json plan = read_json(dir.path() / "out" / "edits" / "0-car-03" / "edit_plan.json");
   EXPECT_EQ(plan["plugin"], "sqp");
