@@ -144,13 +144,14 @@ Eigen::VectorXd curvature_histogram(const SegmentAbstraction& segment, const Sur
   for (const auto& [edge, faces] : edge_faces) {
     if (faces.size() != 2) continue;
     const int f1 = faces[0], f2 = faces[1];
-    const Eigen::Vector3d p = vertex(edge.first), q = vertex(edge.second);
+    const int a = edge.first, b = edge.second;  // lambdas cannot capture structured bindings in C++17
+    const Eigen::Vector3d p = vertex(a), q = vertex(b);
     const double len = (q - p).norm();
     if (!(len > 0.0)) continue;
     auto opposite = [&](int f) {
       for (int k = 0; k < 3; ++k) {
         const int v = volume.F(f, k);
-        if (v != edge.first && v != edge.second) return vertex(v);
+        if (v != a && v != b) return vertex(v);
       }
       return vertex(volume.F(f, 0));
     };

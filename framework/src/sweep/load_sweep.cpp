@@ -327,7 +327,7 @@ class SweepLoader {
       RunSources sources;
       std::vector<Override> overrides;
       for (std::size_t s = 0; s < sweep->set.size(); ++s) {
-        const auto& [key, value] = sweep->set[s];
+        const std::string& key = sweep->set[s].first;
         bool replaced = std::any_of(points[p].begin(), points[p].end(), [&](const Override& o) { return o.first == key; });
         if (replaced) continue;
         overrides.push_back(sweep->set[s]);
