@@ -35,17 +35,8 @@ const std::vector<std::string> kSilhouetteKeys = {"view", "points", "space", "ou
 const std::vector<std::string> kOutputKeys = {"dir", "segments", "format", "cache"};
 const std::vector<std::string> kOutputFormats = {"obj", "ply", "glb"};
 
-std::string join(const std::vector<std::string>& items) {
-  std::string text;
-  for (const auto& s : items) text += (text.empty() ? "" : ", ") + s;
-  return text;
-}
-
-std::string describe(const nlohmann::json& v) {
-  if (v.is_string()) return "'" + v.get<std::string>() + "'";
-  if (v.is_null()) return "nothing";
-  return v.dump();
-}
+using detail::describe;
+using detail::join;
 
 class Validator {
  public:

@@ -373,4 +373,16 @@ std::string read_yaml_file(const std::string& file, const std::string& what) {
   return buffer.str();
 }
 
+std::string join(const std::vector<std::string>& items) {
+  std::string text;
+  for (const auto& s : items) text += (text.empty() ? "" : ", ") + s;
+  return text;
+}
+
+std::string describe(const nlohmann::json& v) {
+  if (v.is_string()) return "'" + v.get<std::string>() + "'";
+  if (v.is_null()) return "nothing";
+  return v.dump();
+}
+
 }  // namespace cohandle::detail

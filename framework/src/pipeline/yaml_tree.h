@@ -61,6 +61,12 @@ constexpr std::uintmax_t kMaxYamlFileBytes = 16u * 1024 * 1024;
 /// cannot be read.
 std::string read_yaml_file(const std::string& file, const std::string& what);
 
+/// "a, b, c": the items joined for a message.
+std::string join(const std::vector<std::string>& items);
+
+/// A value for a message: a string in quotes, null as "nothing", anything else as JSON.
+std::string describe(const nlohmann::json& v);
+
 /// "a.b" + "c" -> "a.b.c"; "" + "c" -> "c".
 std::string join_key(const std::string& parent, const std::string& key);
 /// "tasks" + 2 -> "tasks[2]".

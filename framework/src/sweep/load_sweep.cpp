@@ -27,17 +27,8 @@ constexpr int kMaxRepeat = 1000;
 constexpr std::size_t kMaxRuns = 100000;
 constexpr std::size_t kMaxDiagnostics = 50;
 
-std::string join(const std::vector<std::string>& items) {
-  std::string text;
-  for (const auto& s : items) text += (text.empty() ? "" : ", ") + s;
-  return text;
-}
-
-std::string describe(const nlohmann::json& v) {
-  if (v.is_string()) return "'" + v.get<std::string>() + "'";
-  if (v.is_null()) return "nothing";
-  return v.dump();
-}
+using detail::describe;
+using detail::join;
 
 bool is_int(const nlohmann::json& v) { return v.is_number_integer() || v.is_number_unsigned(); }
 
