@@ -89,7 +89,9 @@ TEST(PipelineTasks, an_edit_writes_its_plan_and_the_metrics) {
   for (const auto& h : plan["handles"]) {
     if (h["role"] != "system-set") continue;
     ++system;
-    for (const auto& [dof, terms] : h.value("provenance", nlohmann::json::object()).items()) {
+    // A named copy: items() of the temporary that value() returns would outlive it.
+    const nlohmann::json provenance = h.value("provenance", nlohmann::json::object());
+    for (const auto& [dof, terms] : provenance.items()) {
       for (const auto& t : terms) EXPECT_EQ(t["label"].get<std::string>().rfind("P(", 0), 0u) << dof;
     }
   }
