@@ -12,16 +12,11 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
-
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include "support/child_process.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -105,56 +100,21 @@ std::set<std::string> entries_of(const fs::path& folder) {
   return names;
 }
 
+// Runs cohandle with `args` in `cwd`, standard input closed, caches kept inside `scratch`.
 struct Outcome {
-  bool exited = false;
-  int exit_code = -1;
-  int signal = 0;
-  bool timed_out = false;
+  cohandle::test::ChildStatus status;
   std::string err;
 };
 
-// Runs cohandle with `args` in `cwd`, standard input closed, caches kept inside `scratch`.
 Outcome run(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& scratch) {
-  const std::string err_path = (scratch / "stderr").string(), out_path = (scratch / "stdout").string();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(cwd.c_str()) != 0) _exit(126);
-    setenv("XDG_CACHE_HOME", (scratch / "xdg-cache").c_str(), 1);
-    setenv("COHANDLE_CACHE_DIR", (scratch / "cache").c_str(), 1);
-    const int in = open("/dev/null", O_RDONLY);
-    const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in < 0 || out < 0 || err < 0) _exit(126);
-    dup2(in, 0);
-    dup2(out, 1);
-    dup2(err, 2);
-    std::vector<char*> argv;
-    std::string exe = COHANDLE_EXE;
-    argv.push_back(exe.data());
-    std::vector<std::string> copies = args;
-    for (std::string& a : copies) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
+  cohandle::test::ChildSetup setup;
+  setup.cwd = cwd;
+  setup.env = {{"XDG_CACHE_HOME", (scratch / "xdg-cache").string()}, {"COHANDLE_CACHE_DIR", (scratch / "cache").string()}};
+  setup.stdout_path = (scratch / "stdout").string();
+  setup.stderr_path = (scratch / "stderr").string();
   Outcome o;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kTimeLimitSeconds);
-  int status = 0;
-  while (true) {
-    const pid_t done = waitpid(pid, &status, WNOHANG);
-    if (done == pid) break;
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      o.timed_out = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  o.exited = WIFEXITED(status);
-  o.exit_code = o.exited ? WEXITSTATUS(status) : -1;
-  o.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-  o.err = read_file(err_path);
+  o.status = cohandle::test::wait_for_child(cohandle::test::start_cohandle(args, setup), std::chrono::seconds(kTimeLimitSeconds));
+  o.err = read_file(setup.stderr_path);
   return o;
 }
 
@@ -177,9 +137,9 @@ TEST_P(BadInput, fails_cleanly) {
 
   const Outcome o = run(x.args, work, scratch);
   SCOPED_TRACE("fault: " + x.fault);
-  ASSERT_FALSE(o.timed_out) << "hung: still running after " << kTimeLimitSeconds << " s";
-  ASSERT_EQ(o.signal, 0) << "crashed with signal " << o.signal << " (" << strsignal(o.signal) << ")\n" << o.err;
-  EXPECT_EQ(o.exit_code, x.exit_code) << o.err;
+  ASSERT_FALSE(o.status.timed_out) << "hung: still running after " << kTimeLimitSeconds << " s";
+  ASSERT_EQ(o.status.signal, 0) << "crashed with signal " << o.status.signal << " (" << strsignal(o.status.signal) << ")\n" << o.err;
+  EXPECT_EQ(o.status.exit_code, x.exit_code) << o.err;
   for (const std::string& s : x.stderr_has) EXPECT_NE(o.err.find(s), std::string::npos) << "missing '" << s << "' in:\n" << o.err;
   for (const std::string& s : x.stderr_lacks) EXPECT_EQ(o.err.find(s), std::string::npos) << "unexpected '" << s << "' in:\n" << o.err;
 

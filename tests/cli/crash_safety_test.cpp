@@ -10,13 +10,10 @@
 #include <thread>
 #include <vector>
 
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/child_process.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -37,25 +34,9 @@ const char* kPipeline =
 // Starts cohandle with `args` in `cwd` and kills it with SIGKILL after `delay`; true when it was
 // still running then.
 bool start_and_kill(const std::vector<std::string>& args, const fs::path& cwd, std::chrono::milliseconds delay) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(cwd.c_str()) != 0) _exit(126);
-    std::vector<char*> argv;
-    std::string exe = COHANDLE_EXE;
-    argv.push_back(exe.data());
-    std::vector<std::string> copies = args;
-    for (std::string& a : copies) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  std::this_thread::sleep_for(delay);
-  const bool running = waitpid(pid, nullptr, WNOHANG) == 0;
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-  return running;
+  cohandle::test::ChildSetup setup;
+  setup.cwd = cwd;
+  return cohandle::test::kill_child_after(cohandle::test::start_cohandle(args, setup), delay);
 }
 
 // The metrics of a run, without the ones that measure time.

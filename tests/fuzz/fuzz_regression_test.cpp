@@ -6,16 +6,14 @@
 #include <chrono>
 #include <filesystem>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
 #include "../../fuzz/fuzz_targets.h"
+#include "support/child_process.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -51,21 +49,10 @@ TEST_P(FuzzRegression, replays_every_input_without_a_finding) {
                                  bytes.size());
       _exit(0);
     }
-    int status = 0;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    bool hung = false;
-    while (waitpid(pid, &status, WNOHANG) != pid) {
-      if (std::chrono::steady_clock::now() > deadline) {
-        kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
-        hung = true;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    EXPECT_FALSE(hung) << file << " hung";
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
-        << file << ": " << (WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status)) : "exit code " + std::to_string(WEXITSTATUS(status)));
+    const cohandle::test::ChildStatus status = cohandle::test::wait_for_child(pid, std::chrono::seconds(60));
+    EXPECT_FALSE(status.timed_out) << file << " hung";
+    EXPECT_TRUE(status.exited && status.exit_code == 0)
+        << file << ": " << (status.signal != 0 ? "killed by signal " + std::to_string(status.signal) : "exit code " + std::to_string(status.exit_code));
   }
 }
 

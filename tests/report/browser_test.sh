@@ -7,22 +7,7 @@ set -euo pipefail
 cohandle="$1" node="$2" node_modules="$3" source="$4" out="$5"
 rm -rf "$out"
 mkdir -p "$out"
-cat >"$out/tiny.yaml" <<'YAML'
-version: 1
-name: tiny
-seed: 1
-collection: { generate: cars, count: 8, seed: 1 }
-stages:
-  segment:   { plugin: given-labels }
-  abstract:  { plugin: primitive-fit }
-  cluster:   { plugin: constrained-mean-shift }
-  propagate: { plugin: lp }
-  deform:    { plugin: influence }
-tasks:
-  - edit: { shape: car-01, handle: "wheel-front-left:radial", set: { r: "+20%" } }
-  - edit: { shape: car-02, handle: "wheel-front-left:radial", set: { r: "-10%" } }
-output: { segments: false }
-YAML
+cp "$source/tests/report/tiny.yaml" "$out/tiny.yaml"
 cat >"$out/sizes.yaml" <<'YAML'
 version: 1
 name: sizes

@@ -20,29 +20,14 @@ using cohandle::test::write_file;
 
 namespace {
 
-// Eight generated cars learned, two wheel edits propagated by lp and deformed by influence: the
-// smallest run with every product a report shows (under two seconds).
-const char* kPipeline = R"(version: 1
-name: tiny
-seed: 1
-collection: { generate: cars, count: 8, seed: 1 }
-stages:
-  segment:   { plugin: given-labels }
-  abstract:  { plugin: primitive-fit }
-  cluster:   { plugin: constrained-mean-shift }
-  propagate: { plugin: lp }
-  deform:    { plugin: influence }
-tasks:
-  - edit: { shape: car-01, handle: "wheel-front-left:radial", set: { r: "+20%" } }
-  - edit: { shape: car-02, handle: "wheel-front-left:radial", set: { r: "-10%" } }
-output: { segments: false }
-)";
+// The smallest run with every product a report shows.
+const fs::path kPipeline = fs::path(COHANDLE_SOURCE_DIR) / "tests" / "report" / "tiny.yaml";
 
 class ReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    write_file(*dir_ / "p.yaml", kPipeline);
+    fs::copy_file(kPipeline, *dir_ / "p.yaml");
     auto r = run_cohandle("run p.yaml --out run --quiet", dir_->path().string());
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
