@@ -3,6 +3,7 @@
 // state, stage creation, the components of cache keys, and get_or_compute, the one place where a
 // stage's result meets the stage cache (docs/cache.md).
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -69,6 +70,27 @@ inline FaultPolicy fault_policy(const RunState& state, const StageSpec& spec) {
   return policy;
 }
 
+/// The JSON path of the first number in `j` that is NaN or infinite ("" for `j` itself), or
+/// nullopt when all are finite. JSON text has no such numbers: they would cross the process
+/// boundary as null.
+inline std::optional<std::string> first_non_finite(const nlohmann::json& j, const std::string& path = "") {
+  if (j.is_number_float()) {
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) return path;
+    return std::nullopt;
+  }
+  if (j.is_array()) {
+    for (std::size_t k = 0; k < j.size(); ++k) {
+      if (auto p = first_non_finite(j[k], path + "[" + std::to_string(k) + "]")) return p;
+    }
+  } else if (j.is_object()) {
+    for (const auto& [key, value] : j.items()) {
+      if (auto p = first_non_finite(value, path + "." + key)) return p;
+    }
+  }
+  return std::nullopt;
+}
+
 /// `to_json` / `from_json` carry the result for types without nlohmann conversions.
 template <class T, class F>
 T plugin_call(const RunState& state, const StageSpec& spec, const std::string& plugin_name, F&& fn,
@@ -81,12 +103,19 @@ T plugin_call(const RunState& state, const StageSpec& spec, const std::string& p
     return std::move(*result);
   }
   const nlohmann::json j = guarded_call(plugin_name, spec.plugin, policy, [&]() -> nlohmann::json {
-    if (to_json) return to_json(fn());
-    if constexpr (std::is_constructible_v<nlohmann::json, T>) {
-      return nlohmann::json(fn());
+    nlohmann::json out;
+    if (to_json) {
+      out = to_json(fn());
+    } else if constexpr (std::is_constructible_v<nlohmann::json, T>) {
+      out = nlohmann::json(fn());
     } else {
       throw std::logic_error("plugin_call: no JSON conversion for this result");
     }
+    // Checked in the child, where the numbers still are: the parent would read null.
+    if (const auto where = first_non_finite(out)) {
+      throw PluginError(plugin_name, spec.plugin, "returned a non-finite number (at result" + *where + ")");
+    }
+    return out;
   });
   try {
     if (from_json) return from_json(j);
