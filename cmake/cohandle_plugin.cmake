@@ -76,7 +76,10 @@ function(cohandle_add_plugin name)
   if(arg_OUTPUT_NAME)
     set_target_properties(${name} PROPERTIES OUTPUT_NAME ${arg_OUTPUT_NAME})
   endif()
-  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+  # Not with clang's sanitizers: their runtime is linked into the executable only, so a plugin
+  # has undefined references to it by design.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE
+     AND NOT (CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND "${CMAKE_CXX_FLAGS} ${COHANDLE_SANITIZE}" MATCHES "sanitize|address|undefined"))
     target_link_options(${name} PRIVATE "LINKER:--no-undefined")
   endif()
 
