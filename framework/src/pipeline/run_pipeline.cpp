@@ -828,6 +828,12 @@ void run_stages(RunState& state) {
   if (p.stage(StageKind::Cluster) == nullptr) return;
   const Clustering clustering = run_cluster(state, segmentation, segment_key.key, abstractions, abstract_keys, &cluster_key);
   const LearnResult learned = run_learn(state, segmentation, abstractions, clustering, cluster_key, &learn_key);
+  if (state.analysis) {
+    state.analysis->collection = state.collection;
+    state.analysis->segmentation = segmentation;
+    state.analysis->co_constrained = learned.co_constrained;
+    state.analysis->model = learned.model;
+  }
   run_tasks(state, learned, learn_key, segmentation);
 }
 
@@ -876,6 +882,7 @@ RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOpt
     RunState state{pipeline, host,    collection, threads, options.quiet, metrics, stage_results,
                    work_dir, {},      nullptr,    nlohmann::json::array(),     {},      {}, {}, options.isolate};
     state.cache = cache.get();
+    state.analysis = options.analysis;
     state.shape_keys.resize(collection.shapes.size());
     parallel_for(collection.shapes.size(), threads,
                  [&](std::size_t i) { state.shape_keys[i] = shape_sha256(collection.shapes[i]); });

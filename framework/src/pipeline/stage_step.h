@@ -24,6 +24,7 @@
 #include "cohandle/core/progress.h"
 #include "cohandle/model/collection.h"
 #include "cohandle/pipeline/pipeline.h"
+#include "cohandle/pipeline/run_pipeline.h"
 #include "cohandle/plugin/guarded_call.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/stage.h"
@@ -55,6 +56,7 @@ struct RunState {
   std::map<std::string, std::string> library_hashes;  ///< library path -> SHA-256, hashed once per run
   std::vector<std::string> notes;  ///< fallbacks and warnings, also in results.json
   bool isolate = false;            ///< RunOptions::isolate
+  AnalysisResult* analysis = nullptr;  ///< RunOptions::analysis
 };
 
 /// A call into plugin `plugin_name`'s stage `spec` under the run's fault policy: the stage's

@@ -8,10 +8,22 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cohandle/model/abstraction.h"
 #include "cohandle/model/collection.h"
+#include "cohandle/model/handle_model.h"
+#include "cohandle/model/segmentation.h"
 #include "cohandle/pipeline/pipeline.h"
 
 namespace cohandle {
+
+/// What the analysis of a run produced, in memory, for callers that go on working with it (the
+/// interactive editor, docs/editor.md). Filled only when the pipeline has a cluster stage.
+struct AnalysisResult {
+  Collection collection;                    ///< shapes in the normalised frame
+  Segmentation segmentation;
+  std::vector<Abstraction> co_constrained;  ///< per shape, the learned (co-constrained) abstraction
+  HandleModel model;
+};
 
 struct RunOptions {
   std::string out_dir;  ///< overrides Pipeline::output.dir when not empty
@@ -24,6 +36,9 @@ struct RunOptions {
   /// or outlives its stage's time_limit loses only that process and the run reports it
   /// (docs/reliability.md, "Plugin faults"). Per-shape calls then run one at a time.
   bool isolate = false;
+  /// When not null, receives the run's collection, segmentation, co-constrained abstractions and
+  /// handle model once the learn step is done (also when loaded from the cache).
+  AnalysisResult* analysis = nullptr;
 };
 
 struct RunSummary {
