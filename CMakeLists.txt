@@ -62,6 +62,10 @@ find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
 # SHA-256 for the stage cache's keys and payload checks (docs/cache.md).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# The interactive editor's HTTP server (cohandle serve, docs/editor.md): Debian's libcpp-httplib,
+# a compiled library whose header must see the same CPPHTTPLIB_* options (pkg-config gives them).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 include(cmake/cohandle_plugin.cmake)
 _cohandle_read_plugin_abi(${PROJECT_SOURCE_DIR}/framework/include/cohandle/version.h)

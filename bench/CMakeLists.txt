@@ -17,3 +17,9 @@ if(TARGET deformation_bench)
   target_link_libraries(deformation_bench PRIVATE CGAL::CGAL)
   add_dependencies(deformation_bench cohandle_plugin_fem cohandle_plugin_primitive_fit cohandle_plugin_given_labels)
 endif()
+# The editor benchmark talks to the editor's server over HTTP (cpp-httplib) and runs the plugins.
+if(TARGET editor_bench)
+  target_link_libraries(editor_bench PRIVATE PkgConfig::HTTPLIB)
+  add_dependencies(editor_bench cohandle_plugin_fem cohandle_plugin_influence cohandle_plugin_lp
+                   cohandle_plugin_primitive_fit cohandle_plugin_given_labels cohandle_plugin_constrained_mean_shift)
+endif()

@@ -34,6 +34,12 @@ target_link_libraries(cohandle_core
   PRIVATE yaml-cpp Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads OpenSSL::Crypto
           tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF)
 
+# cpp-httplib's options (CPPHTTPLIB_*_SUPPORT, from pkg-config) change its classes' layout, so
+# the one file that includes it compiles with them; the rest of the library does not see them.
+target_link_libraries(cohandle_core PRIVATE ${HTTPLIB_LINK_LIBRARIES})
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/editor/editor_server.cpp PROPERTIES
+  COMPILE_OPTIONS "${HTTPLIB_CFLAGS_OTHER}" INCLUDE_DIRECTORIES "${HTTPLIB_INCLUDE_DIRS}")
+
 add_executable(cohandle_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 file(GLOB COHANDLE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 target_sources(cohandle_cli PRIVATE ${COHANDLE_CLI_SOURCES})

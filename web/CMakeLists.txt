@@ -39,7 +39,23 @@ add_custom_command(
   DEPENDS ${web_sources} ${web_work}/node_modules/.package-lock.json
   COMMENT "esbuild: the report bundle (share/cohandle/web)"
   VERBATIM)
-add_custom_target(cohandle_web ALL DEPENDS ${COHANDLE_WEB_BUILD_DIR}/cohandle-report.js)
+# The editor page of cohandle serve (docs/editor.md): its bundle, its stylesheet and the page,
+# which the server reads once when it starts.
+add_custom_command(
+  OUTPUT ${COHANDLE_WEB_BUILD_DIR}/cohandle-editor.js ${COHANDLE_WEB_BUILD_DIR}/cohandle-editor.css
+         ${COHANDLE_WEB_BUILD_DIR}/editor.html
+  COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${web_work}/node_modules
+          ${web_work}/node_modules/.bin/esbuild ${CMAKE_CURRENT_SOURCE_DIR}/src/editor.js
+          --bundle --minify --format=iife --target=es2020 --legal-comments=eof --log-level=warning
+          --outfile=${COHANDLE_WEB_BUILD_DIR}/cohandle-editor.js
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/src/editor.html ${COHANDLE_WEB_BUILD_DIR}/editor.html
+  DEPENDS ${web_sources} ${CMAKE_CURRENT_SOURCE_DIR}/src/editor.html ${web_work}/node_modules/.package-lock.json
+  COMMENT "esbuild: the editor bundle (share/cohandle/web)"
+  VERBATIM)
+add_custom_target(cohandle_web ALL DEPENDS ${COHANDLE_WEB_BUILD_DIR}/cohandle-report.js
+                                           ${COHANDLE_WEB_BUILD_DIR}/cohandle-editor.js)
 
 install(FILES ${COHANDLE_WEB_BUILD_DIR}/cohandle-report.js ${COHANDLE_WEB_BUILD_DIR}/cohandle-report.css
+              ${COHANDLE_WEB_BUILD_DIR}/cohandle-editor.js ${COHANDLE_WEB_BUILD_DIR}/cohandle-editor.css
+              ${COHANDLE_WEB_BUILD_DIR}/editor.html
         DESTINATION ${CMAKE_INSTALL_DATADIR}/cohandle/web)

@@ -1,4 +1,4 @@
-// The cohandle command: plugins, validate, run, sweep, results, report, explain, cache, generate, schema.
+// The cohandle command: plugins, validate, run, serve, sweep, results, report, explain, cache, generate, schema.
 //
 // Exit codes: 0 success, 2 invalid input, 3 plugin failure, 1 internal error.
 #include <algorithm>
@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include <pthread.h>
 #include <sys/prctl.h>
+#include <thread>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +23,9 @@
 #include "cohandle/cache/cache_maintenance.h"
 #include "cohandle/cache/explain_runs.h"
 #include "cohandle/cache/stage_cache.h"
+#include "cohandle/editor/editor_api.h"
+#include "cohandle/editor/editor_model.h"
+#include "cohandle/editor/editor_server.h"
 #include "cohandle/error.h"
 #include "cohandle/generate/generator.h"
 #include "cohandle/learn/handle_report.h"
@@ -74,6 +79,8 @@ struct Settings {
   std::string other;        ///< explain: the second run
   std::string max_size;     ///< cache prune --max-size
   bool isolate = false;     ///< run/sweep --isolate
+  std::string host = "127.0.0.1";  ///< serve --host
+  int port = 8080;                 ///< serve --port
 };
 
 std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
@@ -173,6 +180,51 @@ int run(const Settings& s) {
   options.isolate = s.isolate;
   cohandle::RunSummary summary = cohandle::run_pipeline(pipeline, *host, options);
   std::cout << "results in " << summary.out_dir << "\n";
+  return kExitOk;
+}
+
+// The interactive editor (docs/editor.md): the analysis once, then the page and its API until
+// SIGINT or SIGTERM.
+int serve(const Settings& s, const std::string& executable) {
+  auto host = make_host(s);
+  print_warnings(*host);
+  cohandle::Pipeline pipeline = cohandle::load_pipeline(s.pipeline, s.overrides, *host);
+  // The page's files first: a missing bundle is said before the analysis runs.
+  auto files = cohandle::editor_page_files(cohandle::find_report_bundle(executable));
+  cohandle::EditorModelOptions options;
+  options.threads = s.threads;
+  options.quiet = s.quiet;
+  options.cache_dir = cohandle::resolve_cache_folder(s.cache.empty() ? pipeline.output.cache : s.cache, s.no_cache);
+  // The signals that end the server are taken by a thread of their own (sigwait), so every
+  // thread started from here on, the server's included, has them blocked.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  auto model = cohandle::make_editor_model(pipeline, *host, options);
+  cohandle::EditorApiOptions api_options;
+  cohandle::EditorApi api(model, std::move(files), api_options);
+  cohandle::EditorServerOptions server_options;
+  server_options.host = s.host;
+  server_options.port = s.port;
+  server_options.max_body_bytes = api_options.max_body_bytes;
+  cohandle::EditorServer server(api, server_options);
+  if (!cohandle::is_loopback_host(s.host)) {
+    std::cerr << "warning: --host " << s.host << " is not a loopback address: anyone who can reach it can edit\n";
+  }
+  const std::string shown = s.host.find(':') != std::string::npos ? "[" + s.host + "]" : s.host;
+  std::cout << "serving the editor of " << pipeline.name << " at http://" << shown << ":" << server.port()
+            << "/ (Ctrl-C ends it)" << std::endl;
+  std::thread waiter([&] {
+    int signal = 0;
+    sigwait(&stop_signals, &signal);
+    server.stop();
+  });
+  server.run();
+  // run() also returns when listening fails: wake the waiter so that it can be joined.
+  pthread_kill(waiter.native_handle(), SIGTERM);
+  waiter.join();
   return kExitOk;
 }
 
@@ -439,6 +491,18 @@ int main(int argc, char** argv) {
   add_cache_options(run_cmd, "output.cache of the pipeline, else COHANDLE_CACHE_DIR, else $XDG_CACHE_HOME/cohandle, "
                              "else ~/.cache/cohandle; off: none");
 
+  CLI::App* serve_cmd = app.add_subcommand(
+      "serve", "run a pipeline's analysis, then serve the interactive editor: a web page and its JSON API "
+               "(docs/editor.md)");
+  add_pipeline_options(serve_cmd);
+  serve_cmd->add_option("--port", s.port, "port to listen on; 0: pick a free one (printed)")
+      ->default_val(8080)
+      ->check(CLI::Range(0, 65535));
+  serve_cmd->add_option("--host", s.host, "address to listen on (loopback by default)")->default_val("127.0.0.1");
+  serve_cmd->add_option("--threads", s.threads, "analysis threads (default: all cores)")->check(CLI::Range(0, 1024));
+  serve_cmd->add_flag("--quiet", s.quiet, "no progress output during the analysis");
+  add_cache_options(serve_cmd, "as cohandle run");
+
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "run every point of a sweep file (a grid over a pipeline's keys), each in <out>/<index>-<hash>/ "
                "(docs/ablations.md); exit 4 when a run failed");
@@ -565,6 +629,7 @@ int main(int argc, char** argv) {
     if (check->parsed()) return plugins_check(s);
     if (validate_cmd->parsed()) return validate(s);
     if (run_cmd->parsed()) return run(s);
+    if (serve_cmd->parsed()) return serve(s, own_executable(argv[0]));
     if (sweep_cmd->parsed()) return sweep(s, own_executable(argv[0]));
     if (results_cmd->parsed()) return results(s);
     if (report_cmd->parsed()) return report(s, own_executable(argv[0]));

@@ -4,42 +4,11 @@
 import './report.css';
 
 import { conditionalChart, lineChart, stripChart } from './plots.js';
+import { ROLE_COLORS, el, fmt } from './page.js';
 import { color, colorForName, createViewer, segmentOfLabel, webglAvailable } from './viewer.js';
-
-// Handle roles in an edit plan (docs/propagation.md) and their colours in the 3D views.
-const ROLE_COLORS = { 'user-edited': 0xd62728, 'system-set': 0xff8c1a, anchored: 0x1f5fd6 };
 
 const state = { charts: [], viewers: [], ready: false, errors: [] };
 window.cohandleReport = state;
-
-function el(tag, attrs = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'class') e.className = v;
-    else if (k === 'text') e.textContent = v;
-    else e.setAttribute(k, v);
-  }
-  for (const c of children) e.append(c);
-  return e;
-}
-
-function fmt(v) {
-  if (v === null || v === undefined) return '';
-  if (typeof v === 'number') {
-    if (Number.isInteger(v)) return String(v);
-    const a = Math.abs(v);
-    return a !== 0 && (a < 1e-3 || a >= 1e6) ? v.toExponential(3) : String(Number(v.toPrecision(6)));
-  }
-  if (typeof v === 'object') {
-    // A stage given whole ({ plugin, params }), as a sweep may vary it: "fem (material=homogeneous)".
-    if (!Array.isArray(v) && typeof v.plugin === 'string') {
-      const params = Object.entries(v.params || {}).map(([k, x]) => `${k}=${fmt(x)}`);
-      return params.length ? `${v.plugin} (${params.join(', ')})` : v.plugin;
-    }
-    return JSON.stringify(v);
-  }
-  return String(v);
-}
 
 function describeValues(values) {
   const parts = Object.entries(values || {}).map(([, v]) => fmt(v));
@@ -291,7 +260,7 @@ function views(data) {
   s.appendChild(el('p', {
     text: 'Drag to turn, scroll to zoom, right-drag to pan; the two views turn together. The translucent ' +
           'volumes are the handles (the co-constrained abstraction) before the edit and where the edit puts them: ' +
-          'red the handle edited, orange those the propagation set, blue the anchors; the untouched ones faint, ' +
+          'green the handle edited, blue those the propagation set, red the anchors (YK14 Fig. 10); the untouched ones faint, ' +
           'coloured per segment.',
   }));
   for (const view of data.views) {

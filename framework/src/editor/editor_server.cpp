@@ -1,0 +1,71 @@
+#include "cohandle/editor/editor_server.h"
+
+#include <httplib.h>
+
+#include "cohandle/error.h"
+
+namespace cohandle {
+
+struct EditorServer::Impl {
+  httplib::Server server;
+};
+
+namespace {
+
+void answer(const ApiResponse& a, httplib::Response& res) {
+  res.status = a.status;
+  res.set_content(a.body, a.content_type);
+  res.set_header("Cache-Control", "no-store");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  if (!a.filename.empty()) res.set_header("Content-Disposition", "attachment; filename=\"" + a.filename + "\"");
+}
+
+}  // namespace
+
+bool is_loopback_host(const std::string& host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+EditorServer::EditorServer(EditorApi& api, const EditorServerOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (options.port < 0 || options.port > 65535) {
+    throw InputError("--port " + std::to_string(options.port) + " is outside 0..65535 (0: pick a free port)");
+  }
+  httplib::Server& s = impl_->server;
+  s.set_payload_max_length(options.max_body_bytes);
+  // Each drag step is one small request answered at once: Nagle's delay would add tens of ms.
+  s.set_tcp_nodelay(true);
+  s.set_keep_alive_max_count(100000);
+  s.set_keep_alive_timeout(30);
+  auto handler = [&api](const httplib::Request& req, httplib::Response& res) {
+    answer(api.handle({req.method, req.path, req.body}), res);
+  };
+  s.Get(".*", handler);
+  s.Post(".*", handler);
+  // Anything httplib refuses itself (a body over the limit: 413, unknown methods, bad requests)
+  // is answered in the API's JSON form too.
+  s.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const std::string message = res.status == 413 ? "the request body is larger than the limit"
+                                                  : "the request was refused (HTTP " + std::to_string(res.status) + ")";
+    res.set_content(nlohmann::json({{"error", {{"status", res.status}, {"message", message}}}}).dump(),
+                    "application/json");
+  });
+  const std::string host = options.host == "localhost" ? "127.0.0.1" : options.host;
+  if (options.port == 0) {
+    port_ = s.bind_to_any_port(host);
+  } else {
+    port_ = s.bind_to_port(host, options.port) ? options.port : -1;
+  }
+  if (port_ <= 0) {
+    throw InputError("cannot listen on " + options.host + ":" + std::to_string(options.port) +
+                     " (in use, or not an address of this machine); choose another --port or --host");
+  }
+}
+
+EditorServer::~EditorServer() { stop(); }
+
+void EditorServer::run() { impl_->server.listen_after_bind(); }
+
+void EditorServer::stop() { impl_->server.stop(); }
+
+}  // namespace cohandle
