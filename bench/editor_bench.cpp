@@ -16,7 +16,6 @@
 #include <thread>
 #include <vector>
 
-#include <httplib.h>
 #include <nlohmann/json.hpp>
 
 #include "cohandle/editor/editor_api.h"
@@ -24,7 +23,9 @@
 #include "cohandle/editor/editor_server.h"
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
-#include "cohandle/propagate/handle_configuration.h"
+
+// After Eigen: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
+#include <httplib.h>
 
 namespace {
 
@@ -62,6 +63,7 @@ Figures measure(const std::string& deformer, double density, int count, int step
   const cohandle::Pipeline pipeline = cohandle::load_pipeline(file, {}, host);
   cohandle::EditorModelOptions options;
   options.quiet = true;
+  options.threads = 2;  // the analysis; the drag itself runs on the request's thread
   options.cache_dir = build + "/bench-cache";
   auto model = cohandle::make_editor_model(pipeline, host, options);
 

@@ -204,7 +204,8 @@ function buildScene() {
   viewer.scene.add(gizmo.getHelper());
   gizmo.enabled = false;
   gizmo.getHelper().visible = false;
-  viewer.frame();
+  // Framed on the model alone: the manipulator's helper holds a large invisible picking plane.
+  viewer.frame(new THREE.Box3().setFromObject(modelMesh));
   pickOnClick();
 }
 
@@ -466,19 +467,28 @@ function rangeBar(handle, dof) {
     `${fmt(Number(dof.range_max.toPrecision(4)))}], mean ${fmt(Number(dof.mean.toPrecision(4)))}` + (inside ? '' : ' — outside the range');
 }
 
-// The soft constraints (YK14 §4.4) the configuration violates: |z| above the threshold.
+// The soft constraints (YK14 §4.4) the configuration violates: |z| above the threshold. Those
+// with an untouched handle (one the propagation left to the deformation, which moves it with its
+// segment) come after the others and are marked: the handle configuration violates them, the
+// deformed shape may not.
 function gauges() {
   const list = document.getElementById('gauges');
   list.textContent = '';
   const violations = (state.update && state.update.violations) || [];
+  const constrained = violations.filter((v) => !v.untouched).length;
   document.getElementById('gauge-count').textContent =
-    `${violations.length} violated (|z| > ${fmt(state.update ? state.update.soft_sigmas : 3)})`;
-  for (const v of violations.slice(0, 40)) {
+    `${violations.length} violated (|z| > ${fmt(state.update ? state.update.soft_sigmas : 3)}), ` +
+    `${constrained} between constrained handles`;
+  const ordered = [...violations].sort((a, b) => a.untouched - b.untouched);
+  for (const v of ordered.slice(0, 40)) {
     const width = Math.min(Math.abs(v.z) / 10, 1) * 100;
     const fill = el('div', { class: 'fill' });
     fill.style.width = `${width}%`;
-    list.appendChild(el('li', { 'data-z': String(v.z) }, el('span', { class: 'label', text: v.label }),
-                        el('div', { class: 'gauge' }, fill), el('span', { class: 'z', text: `z = ${v.z.toFixed(2)}` })));
+    const z = Math.abs(v.z) >= 1000 ? v.z.toExponential(1) : v.z.toFixed(2);
+    list.appendChild(el('li', { 'data-z': String(v.z), class: v.untouched ? 'untouched' : '',
+                                title: v.untouched ? 'one of its handles is untouched: the deformation moves it with its segment' : '' },
+                        el('span', { class: 'label', text: v.label }),
+                        el('div', { class: 'gauge' }, fill), el('span', { class: 'z', text: `z = ${z}` })));
   }
 }
 
@@ -599,7 +609,7 @@ function keys() {
     else if (k === 'r' || k === 'e') setMode('rotate');
     else if (k === 's') setMode('scale');
     else if (k === 'escape') select(-1);
-    else if (k === 'f') viewer && viewer.frame();
+    else if (k === 'f' && viewer) viewer.frame(new THREE.Box3().setFromObject(modelMesh));
   });
 }
 

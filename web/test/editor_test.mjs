@@ -79,9 +79,21 @@ try {
   const original = await positions(page);
   check(original.length === 3 * model.vertices, `the page holds its ${model.vertices} vertices`);
 
+  // A handle to drag: the first mode (translate, scale, rotate) in which one has a free DOF,
+  // the front-left wheel first.
+  const modes = { translate: ['tx', 'ty', 'tz'], scale: ['sx', 'sy', 'sz'], rotate: ['rx', 'ry', 'rz'] };
+  const ordered = [...model.handles].sort((a, b) => (b.name === 'wheel-front-left:radial') - (a.name === 'wheel-front-left:radial'));
+  let target = null, mode = null;
+  for (const m of Object.keys(modes)) {
+    target = ordered.find((h) => h.dofs.some((d) => modes[m].includes(d.dof) && d.state !== 'fixed'));
+    if (target) {
+      mode = m;
+      break;
+    }
+  }
+  check(!!target, `a handle with a free DOF to drag exists (${target ? target.name + ', ' + mode : 'none'})`);
+
   // A click in 3D on a handle picks it.
-  const target = model.handles.find((h) => h.dofs.some((d) => ['tx', 'ty', 'tz'].includes(d.dof) && d.state !== 'fixed'));
-  check(!!target, 'a handle with a movable translation exists');
   const aim = await page.evaluate((c) => window.cohandleEditor.screenPoint(c), target.instances[0].centroid);
   await page.mouse.click(aim.x, aim.y);
   const picked = await page.evaluate(() => window.cohandleEditor.selected);
@@ -89,16 +101,17 @@ try {
 
   // The list picks the handle to drag; its manipulator shows only its movable axes.
   await page.click(`#handle-list li[data-handle="${target.index}"]`);
-  await page.keyboard.press('t');
+  await page.keyboard.press(mode[0]);
   const axes = await page.evaluate(() => window.cohandleEditor.gizmoAxes());
-  const free = ['tx', 'ty', 'tz'].map((n) => target.dofs.some((d) => d.dof === n && d.state !== 'fixed'));
-  check(axes.mode === 'translate' && axes.x === free[0] && axes.y === free[1] && axes.z === free[2],
-        `the translate manipulator of ${target.name} offers x ${axes.x}, y ${axes.y}, z ${axes.z} (its free DOFs)`);
+  const free = modes[mode].map((n) => target.dofs.some((d) => d.dof === n && d.state !== 'fixed'));
+  check(axes.mode === mode && axes.x === free[0] && axes.y === free[1] && axes.z === free[2],
+        `the ${mode} manipulator of ${target.name} offers x ${axes.x}, y ${axes.y}, z ${axes.z} (its free DOFs)`);
   const axis = free.indexOf(true);
-  const dofName = ['tx', 'ty', 'tz'][axis];
+  const dofName = modes[mode][axis];
   // The range bar shows the DOF being dragged.
   await page.click(`#dofs .dof[data-dof="${dofName}"] .name`);
   const barBefore = await page.getAttribute('#range-bar', 'data-value');
+  const gaugesBefore = await page.evaluate(() => [...document.querySelectorAll('#gauges li')].map((li) => Number(li.dataset.z)));
   const updateBefore = await page.evaluate(() => window.cohandleEditor.requests);
 
   // Drag the arrow: press on it, move in steps, release.
@@ -128,9 +141,10 @@ try {
   const userValue = after.update.values.find((v) => v.handle === target.index);
   check(barAfter !== barBefore && userValue && Math.abs(Number(barAfter) - userValue.values[dofName]) < 1e-9,
         `the range bar moved from ${Number(barBefore).toPrecision(4)} to ${Number(barAfter).toPrecision(4)} (${dofName}, the server's value)`);
-  const expectedZ = after.update.violations.slice(0, 40).map((v) => v.z);
-  check(same(after.gauges, expectedZ) && after.gaugeCount.startsWith(`${after.update.violations.length} violated`),
-        `the gauges show the server's ${after.update.violations.length} violated soft constraints`);
+  const expectedZ = [...after.update.violations].sort((a, b) => a.untouched - b.untouched).slice(0, 40).map((v) => v.z);
+  check(same(after.gauges, expectedZ) && after.gaugeCount.startsWith(`${after.update.violations.length} violated`) &&
+        !same(after.gauges, gaugesBefore),
+        `the gauges changed (${gaugesBefore.length} before, ${after.gauges.length} after) to the server's ${after.update.violations.length} violated soft constraints`);
   check(/server \d/.test(after.server), `the page shows the server's time (${after.server})`);
   await page.screenshot({ path: path.join(out, 'editor.png') });
   await page.locator('#view').screenshot({ path: path.join(out, 'editor-view.png') });
@@ -144,11 +158,11 @@ try {
   const row = page.locator(`#dofs .dof[data-dof="${lockedDof.dof}"]`);
   check((await row.getAttribute('data-locked')) === 'true' && (await row.locator('input').isDisabled()),
         `${lockedHandle.name}: ${lockedDof.dof} is shown locked and its slider is disabled`);
-  const mode = { t: 'translate', r: 'rotate', s: 'scale' }[lockedDof.dof[0]];
-  if (mode && lockedDof.dof.length === 2) {
-    await page.evaluate((m) => window.cohandleEditor.setMode(m), mode);
+  const lockedMode = { t: 'translate', r: 'rotate', s: 'scale' }[lockedDof.dof[0]];
+  if (lockedMode && lockedDof.dof.length === 2) {
+    await page.evaluate((m) => window.cohandleEditor.setMode(m), lockedMode);
     const a = await page.evaluate(() => window.cohandleEditor.gizmoAxes());
-    check(a[lockedDof.dof[1]] === false, `the ${mode} manipulator has no ${lockedDof.dof[1]} axis`);
+    check(a[lockedDof.dof[1]] === false, `the ${lockedMode} manipulator has no ${lockedDof.dof[1]} axis`);
   }
   const beforeLocked = await positions(page);
   const session = await page.evaluate(() => window.cohandleEditor.session);
