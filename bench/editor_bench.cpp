@@ -5,13 +5,16 @@
 // the answer's JSON on the client is printed on its own. The analysis is cached in
 // <build>/bench-cache (docs/cache.md), so a second run starts at once.
 // Usage: editor_bench [--density D] [--count N] [--steps N] [--deformer NAME ...]
-// (defaults 25, 4, 40, fem influence; the first deformer gives the headline figure).
+// (defaults 25, 4, 40, influence arap fem; the first that succeeds gives the headline figure;
+// one that fails, e.g. a factorisation the fem plugin cannot do on this collection, is reported
+// and skipped).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -72,6 +75,14 @@ Figures measure(const std::string& deformer, double density, int count, int step
   server_options.port = 0;
   cohandle::EditorServer server(api, server_options);
   std::thread serving([&] { server.run(); });
+  struct StopServer {
+    cohandle::EditorServer& server;
+    std::thread& thread;
+    ~StopServer() {
+      server.stop();
+      if (thread.joinable()) thread.join();
+    }
+  } stop_server{server, serving};
 
   httplib::Client client("127.0.0.1", server.port());
   client.set_keep_alive(true);
@@ -81,10 +92,7 @@ Figures measure(const std::string& deformer, double density, int count, int step
     const auto start = Clock::now();
     auto r = client.Post(path.c_str(), body.dump(), "application/json");
     if (ms) *ms = ms_since(start);
-    if (!r || r->status != 200) {
-      std::fprintf(stderr, "%s failed: %s\n", path.c_str(), r ? r->body.c_str() : "no answer");
-      std::exit(1);
-    }
+    if (!r || r->status != 200) throw std::runtime_error(path + " failed: " + (r ? r->body : std::string("no answer")));
     if (bytes) *bytes = r->body.size();
     const auto parse_start = Clock::now();
     nlohmann::json j = nlohmann::json::parse(r->body);
@@ -135,8 +143,6 @@ Figures measure(const std::string& deformer, double density, int count, int step
     propagate.push_back(1000.0 * answer.at("seconds").at("propagate").get<double>());
     deform.push_back(1000.0 * answer.at("seconds").at("deform").get<double>());
   }
-  server.stop();
-  serving.join();
   f.roundtrip_median = percentile(roundtrip, 0.5);
   f.roundtrip_p90 = percentile(roundtrip, 0.9);
   f.server_median = percentile(server_ms, 0.5);
@@ -168,18 +174,20 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (deformers.empty()) deformers = {"fem", "influence"};
+  if (deformers.empty()) deformers = {"influence", "arap", "fem"};
   std::printf("editor round trip on loopback: generated cars, density %g, %d models; %d drag steps of one DOF\n",
               density, count, steps);
   std::printf("%-10s %8s %10s %10s %8s %9s %10s %9s %8s %9s\n", "deformer", "vertices", "open_ms", "rt_median",
               "rt_p90", "server", "propagate", "deform", "parse", "answer_kB");
   std::vector<Figures> all;
-  try {
-    for (const std::string& d : deformers) all.push_back(measure(d, density, count, steps));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  for (const std::string& d : deformers) {
+    try {
+      all.push_back(measure(d, density, count, steps));
+    } catch (const std::exception& e) {
+      std::printf("%-10s failed: %s\n", d.c_str(), e.what());
+    }
   }
+  if (all.empty()) return 1;
   const Figures& head = all.front();
   std::printf("editor.vertices=%ld\n", head.vertices);
   std::printf("editor.deformer=%s\n", head.deformer.c_str());

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "cohandle/error.h"
+#include "cohandle/io/mesh_io.h"
+#include "cohandle/pipeline/run_pipeline.h"
 #include "cohandle/propagate/handle_configuration.h"
 #include "editor_fixture.h"
 
@@ -156,6 +158,34 @@ TEST(EditorSession, co_deformation_drives_the_other_models) {
     }
   }
   EXPECT_GE(deformed, 1);
+}
+
+// The editor computes what `cohandle run` computes for the same edit as a pipeline task.
+TEST(EditorSession, an_edit_gives_the_mesh_a_pipeline_task_gives) {
+  auto model = editor_model();
+  const auto [handle, dof] = find_dof(*model, "free");
+  ASSERT_GE(handle, 0);
+  const std::string& name = model->analysis.model.handles[static_cast<std::size_t>(handle)].name;
+  const double value = changed(dof, value_on_shape0(*model, handle, dof));
+  EditorSession session(model);
+  session.open(0);
+  session.set_values(handle, {{dof, value}}, true);
+  const Mesh edited = session.deformed_mesh();
+
+  test::TempDir dir;
+  char number[64];
+  std::snprintf(number, sizeof number, "%.17g", value);
+  test::write_file(dir / "task.yaml", test::kEditorPipeline + "tasks:\n  - edit: { shape: " + model->shape_ids[0] +
+                                          ", handle: \"" + name + "\", set: { " + to_string(dof) + ": " + number + " } }\n");
+  const Pipeline pipeline = load_pipeline(dir / "task.yaml", {}, test::editor_host());
+  RunOptions run;
+  run.out_dir = dir / "out";
+  run.quiet = true;
+  run.threads = 2;
+  run_pipeline(pipeline, test::editor_host(), run);
+  const Mesh expected = read_mesh(dir / ("out/edits/0-" + model->shape_ids[0] + "/deformed.obj"));
+  ASSERT_EQ(expected.V.rows(), edited.V.rows());
+  EXPECT_LT((expected.V - edited.V).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(EditorSession, the_exported_mesh_is_in_file_coordinates_with_segment_labels) {

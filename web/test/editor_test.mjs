@@ -122,7 +122,7 @@ try {
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
   for (let k = 1; k <= 12; k++) {
-    await page.mouse.move(from.x + (dx / len) * 5 * k, from.y + (dy / len) * 5 * k);
+    await page.mouse.move(from.x + (dx / len) * 3 * k, from.y + (dy / len) * 3 * k);
     await page.waitForTimeout(30);
   }
   await page.mouse.up();
