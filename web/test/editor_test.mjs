@@ -177,6 +177,15 @@ try {
   check(JSON.stringify(stateAfterRefusal.values) === JSON.stringify(after.update.values) && same(beforeLocked, await positions(page)),
         'and nothing changed');
 
+  // Constraints off: the same DOF is free to move; back on, locked again.
+  await page.selectOption('#constraints', 'off');
+  await idle(page);
+  check((await row.getAttribute('data-locked')) === 'false' && !(await row.locator('input').isDisabled()),
+        `with constraints off ${lockedDof.dof} of ${lockedHandle.name} is movable`);
+  await page.selectOption('#constraints', 'on');
+  await idle(page);
+  check((await row.getAttribute('data-locked')) === 'true', 'with constraints on again it is locked');
+
   // Safety: malformed, oversized, foreign session, paths.
   const api = (p) => new URL(p, url).href;
   const bad = await page.request.post(api('/api/edit'), { data: '{oops', headers: { 'Content-Type': 'application/json' } });
