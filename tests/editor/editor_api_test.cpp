@@ -180,6 +180,20 @@ TEST(EditorApi, the_page_is_a_fixed_set_of_files) {
   EXPECT_TRUE(semantic.at("parameters").is_array());
 }
 
+TEST(EditorApi, semantic_parameters_name_their_handles) {
+  auto model = std::make_shared<EditorModel>(*editor_model());
+  const std::string wheel = model->analysis.model.handles.front().name;
+  model->semantic = nlohmann::json::array({{{"name", "first"}, {"handle", wheel}, {"dof", "r"}},
+                                           {{"name", "nothing"}, {"handle", "no-such-handle"}, {"dof", "r"}}});
+  EditorApi api(model, page());
+  const nlohmann::json j = json_of(api.handle({"GET", "/api/semantic", ""}));
+  ASSERT_EQ(j.at("parameters").size(), 2u);
+  EXPECT_EQ(j.at("parameters")[0].at("name"), "first");
+  EXPECT_FALSE(j.at("parameters")[0].at("handles").empty());
+  EXPECT_EQ(j.at("parameters")[0].at("handles")[0], 0);
+  EXPECT_TRUE(j.at("parameters")[1].at("handles").empty());
+}
+
 TEST(EditorApi, export_gives_the_deformed_model_as_obj_and_glb) {
   EditorApi api(editor_model(), page());
   const std::string s = new_session(api);

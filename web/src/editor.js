@@ -579,7 +579,7 @@ async function semanticSliders() {
     const input = el('input', { type: 'range', min: '-1', max: '1', step: '0.01', value: '0' });
     let first = true;
     input.addEventListener('input', () => {
-      const handle = state.model && state.model.handles.find((h) => h.name === p.handle);
+      const handle = state.model && state.model.handles.find((h) => (p.handles || []).includes(h.index));
       const dof = handle && handle.dofs.find((d) => d.dof === p.dof);
       if (!handle || !dof) return;
       // -1 .. 1 spans the DOF's ±3σ range about its value on this model.

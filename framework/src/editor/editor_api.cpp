@@ -20,6 +20,7 @@
 #include "cohandle/error.h"
 #include "cohandle/io/mesh_io.h"
 #include "cohandle/propagate/handle_configuration.h"
+#include "cohandle/propagate/resolve_edits.h"
 #include "cohandle/propagate/soft_constraints.h"
 #include "cohandle/report/mesh_payload.h"
 
@@ -336,7 +337,21 @@ ApiResponse EditorApi::route(const ApiRequest& request) {
   }
   if (path == "/api/semantic") {
     if (request.method != "GET") fail(405, path + " answers GET only");
-    return json_response(200, {{"parameters", model_->semantic}});
+    // Each parameter's handle (a name or a glob) as the indices of the handles it names, so
+    // that the page needs no glob matching of its own.
+    nlohmann::json parameters = nlohmann::json::array();
+    for (const nlohmann::json& p : model_->semantic) {
+      nlohmann::json entry = p;
+      std::vector<int> handles;
+      try {
+        handles = match_handles(model_->analysis.model, p.value("handle", std::string()), "semantic");
+      } catch (const InputError&) {
+        // A parameter whose handle the model did not learn has no handles: the page shows none.
+      }
+      entry["handles"] = handles;
+      parameters.push_back(std::move(entry));
+    }
+    return json_response(200, {{"parameters", parameters}});
   }
   static const std::vector<std::string> posts = {"/api/session", "/api/open",  "/api/edit",     "/api/undo",  "/api/redo",
                                                  "/api/state",   "/api/reset", "/api/constraints", "/api/codeform",

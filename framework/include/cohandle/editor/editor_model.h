@@ -30,8 +30,9 @@ struct EditorModel {
   std::string deform_plugin;           ///< the deform stage's name, e.g. "fem"
   PropagationOptions propagation;      ///< the pipeline's stages.propagation
   unsigned long long seed = 1;         ///< the propagation's seed (options.seed, else the pipeline's)
-  /// The pipeline's semantic parameters (HS19) as a JSON list, or an empty list when the pipeline
-  /// defines none.
+  /// The pipeline's semantic parameters (HS19) as a JSON list of {name, handle (a handle name or
+  /// glob), dof}, or an empty list when the pipeline defines none (the pipeline format has no
+  /// `semantic:` yet in this tree).
   nlohmann::json semantic = nlohmann::json::array();
   /// Makes a fresh propagator / deformer stage object (one per client, so that clients never
   /// share a stage's state). Thread-safe.
