@@ -382,14 +382,29 @@ function select(index) {
 
 // ---- the panel: DOFs, range bar, gauges ------------------------------------------------------------
 
+// The panel of the picked handle. Built anew when the handle or the constraints mode changes;
+// otherwise only its values move, so that a slider being dragged stays the same element.
 function refreshPanel() {
   const box = document.getElementById('dofs');
-  box.textContent = '';
   const handle = handleOf(state.selected);
+  const key = handle ? `${state.model.shape}:${handle.index}:${state.constraints}` : '';
+  if (handle && box.dataset.key === key) {
+    const values = currentValues(handle);
+    for (const row of box.querySelectorAll('.dof')) {
+      const value = values[row.dataset.dof];
+      row.querySelector('.value').textContent = fmt(Number(value.toPrecision(4)));
+      const slider = row.querySelector('input');
+      if (document.activeElement !== slider) slider.value = String(value);
+      row.classList.toggle('current', row.dataset.dof === state.selectedDof);
+    }
+    document.getElementById('handle-role').textContent = roleText(handle);
+    rangeBar(handle, handle.dofs.find((d) => d.dof === state.selectedDof));
+    return;
+  }
+  box.textContent = '';
+  box.dataset.key = key;
   document.getElementById('handle-title').textContent = handle ? handle.name : 'no handle picked';
-  document.getElementById('handle-role').textContent = handle
-    ? `${handle.family}; ${roleOf(handle.index) || 'untouched'}` + (handle.anchor >= 0 ? `; anchor: ${handleName(handle.anchor)}` : '')
-    : 'click a handle in the view or the list';
+  document.getElementById('handle-role').textContent = handle ? roleText(handle) : 'click a handle in the view or the list';
   if (!handle) {
     rangeBar(null, null);
     return;
@@ -404,6 +419,7 @@ function refreshPanel() {
                                  'data-dof': d.dof, 'aria-label': `${d.dof} of ${handle.name}` });
     slider.value = String(values[d.dof]);
     slider.disabled = isLocked;
+    // One undo step per slider gesture: the first value of a press (or of a key press) starts it.
     let first = true;
     slider.addEventListener('pointerdown', () => {
       first = true;
@@ -430,6 +446,11 @@ function refreshPanel() {
     box.appendChild(row);
   }
   rangeBar(handle, handle.dofs.find((d) => d.dof === state.selectedDof));
+}
+
+function roleText(handle) {
+  return `${handle.family}; ${roleOf(handle.index) || 'untouched'}` +
+    (handle.anchor >= 0 ? `; anchor: ${handleName(handle.anchor)}` : '');
 }
 
 // The selected DOF against the collection: its ±3σ range (mean ∓ range_sigmas std), the observed

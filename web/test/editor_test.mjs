@@ -150,6 +150,36 @@ try {
   await page.locator('#view').screenshot({ path: path.join(out, 'editor-view.png') });
   console.log(`screenshot: ${path.resolve(out, 'editor.png')}`);
 
+  // A DOF's slider (how a cylinder's r and l are set): one mouse drag, many edits, one slider.
+  const sliderDof = target.dofs.find((d) => d.state !== 'fixed' && ['r', 'l'].includes(d.dof)) ||
+                    target.dofs.find((d) => d.state !== 'fixed' && d.dof !== dofName);
+  if (sliderDof) {
+    const slider = page.locator(`#dofs .dof[data-dof="${sliderDof.dof}"] input`);
+    await slider.evaluate((e) => { e.dataset.mark = 'same'; });
+    const box = await slider.boundingBox();
+    const geometry = await slider.evaluate((e) => ({ min: Number(e.min), max: Number(e.max), value: Number(e.value) }));
+    const x0 = box.x + box.width * (geometry.value - geometry.min) / (geometry.max - geometry.min);
+    const requestsBefore = await page.evaluate(() => window.cohandleEditor.requests);
+    await page.mouse.move(x0, box.y + box.height / 2);
+    await page.mouse.down();
+    for (let k = 1; k <= 10; k++) {
+      await page.mouse.move(x0 + 3 * k, box.y + box.height / 2);
+      await page.waitForTimeout(30);
+    }
+    await page.mouse.up();
+    await idle(page);
+    const afterSlider = await page.evaluate((dof) => {
+      const e = document.querySelector(`#dofs .dof[data-dof="${dof}"] input`);
+      return { requests: window.cohandleEditor.requests, mark: e.dataset.mark, values: window.cohandleEditor.update.values };
+    }, sliderDof.dof);
+    const mine = afterSlider.values.find((v) => v.handle === target.index);
+    // At least the first value and a later one (values that arrive while one is answered are merged).
+    check(afterSlider.requests - requestsBefore >= 2 && afterSlider.mark === 'same' && mine &&
+          mine.values[sliderDof.dof] > sliderDof.value,
+          `dragging the ${sliderDof.dof} slider sent ${afterSlider.requests - requestsBefore} edits and set ${sliderDof.dof} ` +
+          `from ${sliderDof.value.toPrecision(4)} to ${mine ? mine.values[sliderDof.dof].toPrecision(4) : '?'}`);
+  }
+
   // A locked DOF: no axis, a disabled slider, and the server refuses it.
   const lockedHandle = model.handles.find((h) => h.dofs.some((d) => d.state === 'fixed'));
   check(!!lockedHandle, 'a handle with a fixed DOF exists');
@@ -165,6 +195,7 @@ try {
     check(a[lockedDof.dof[1]] === false, `the ${lockedMode} manipulator has no ${lockedDof.dof[1]} axis`);
   }
   const beforeLocked = await positions(page);
+  const valuesBefore = JSON.stringify(await page.evaluate(() => window.cohandleEditor.update.values));
   const session = await page.evaluate(() => window.cohandleEditor.session);
   const refused = await page.request.post(new URL('/api/edit', url).href, {
     data: { session, handle: lockedHandle.index, values: { [lockedDof.dof]: lockedDof.value + 1 } },
@@ -174,7 +205,7 @@ try {
         `the server refuses the locked DOF (${refused.status()}: ${refusedBody.error ? refusedBody.error.message.slice(0, 80) : ''})`);
   const stateAfterRefusal = await (await page.request.post(new URL('/api/state', url).href, { data: { session } })).json();
   await page.evaluate(() => window.cohandleEditor.setMode('translate'));
-  check(JSON.stringify(stateAfterRefusal.values) === JSON.stringify(after.update.values) && same(beforeLocked, await positions(page)),
+  check(JSON.stringify(stateAfterRefusal.values) === valuesBefore && same(beforeLocked, await positions(page)),
         'and nothing changed');
 
   // Constraints off: the same DOF is free to move; back on, locked again.
@@ -199,7 +230,7 @@ try {
   const file = await page.request.get(api('/cohandle-editor.js/../../../../etc/passwd'));
   check(file.status() === 404, 'a path outside the page gets 404');
   const stateAfterSafety = await (await page.request.post(api('/api/state'), { data: { session } })).json();
-  check(JSON.stringify(stateAfterSafety.values) === JSON.stringify(after.update.values), 'none of them changed the session');
+  check(JSON.stringify(stateAfterSafety.values) === valuesBefore, 'none of them changed the session');
 
   // Co-deformation: the edit drives every other model.
   await page.click('#codeform');
