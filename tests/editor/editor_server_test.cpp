@@ -81,6 +81,25 @@ TEST(EditorServer, a_body_above_the_limit_gets_413_json) {
   EXPECT_EQ(j.at("error").at("status"), 413);
 }
 
+TEST(EditorServer, refuses_other_sites_pages) {
+  RunningServer s;
+  httplib::Client c("127.0.0.1", s.server.port());
+  // DNS rebinding: a page of another site reaching the loopback port under its own name.
+  auto rebound = c.Post("/api/session", httplib::Headers{{"Host", "evil.example:8080"}}, "{}", "application/json");
+  ASSERT_TRUE(rebound);
+  EXPECT_EQ(rebound->status, 403);
+  EXPECT_EQ(nlohmann::json::parse(rebound->body).at("error").at("status"), 403);
+  // A cross-site form or fetch without preflight can send text/plain only.
+  auto plain = c.Post("/api/session", "{}", "text/plain");
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->status, 415);
+  EXPECT_EQ(s.api.session_count(), 0u);
+  auto named = c.Post("/api/session", httplib::Headers{{"Host", "localhost:" + std::to_string(s.server.port())}}, "{}",
+                      "application/json");
+  ASSERT_TRUE(named);
+  EXPECT_EQ(named->status, 200);
+}
+
 TEST(EditorServer, clients_at_once_do_not_interfere) {
   auto model = editor_model();
   const auto [handle, dof] = find_dof(*model, "free");

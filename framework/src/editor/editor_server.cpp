@@ -20,6 +20,11 @@ void answer(const ApiResponse& a, httplib::Response& res) {
   if (!a.filename.empty()) res.set_header("Content-Disposition", "attachment; filename=\"" + a.filename + "\"");
 }
 
+void refuse(httplib::Response& res, int status, const std::string& message) {
+  res.status = status;
+  res.set_content(nlohmann::json({{"error", {{"status", status}, {"message", message}}}}).dump(), "application/json");
+}
+
 }  // namespace
 
 bool is_loopback_host(const std::string& host) {
@@ -36,6 +41,28 @@ EditorServer::EditorServer(EditorApi& api, const EditorServerOptions& options) :
   s.set_tcp_nodelay(true);
   s.set_keep_alive_max_count(100000);
   s.set_keep_alive_timeout(30);
+  // Before any route: on loopback, a Host header other than the loopback names is a page of
+  // another site reaching this port through DNS rebinding (403); and API calls must say they
+  // send JSON, which a page of another site cannot do without the CORS preflight this server
+  // never grants (415).
+  const bool loopback = is_loopback_host(options.host);
+  s.set_pre_routing_handler([loopback](const httplib::Request& req, httplib::Response& res) {
+    if (loopback) {
+      std::string host = req.get_header_value("Host");
+      const std::size_t colon = host.rfind(':');
+      if (colon != std::string::npos && host.find(']', colon) == std::string::npos) host = host.substr(0, colon);
+      if (host != "127.0.0.1" && host != "localhost" && host != "[::1]" && host.rfind("127.", 0) != 0) {
+        refuse(res, 403, "this editor answers only requests addressed to a loopback name (127.0.0.1, localhost)");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    if (req.method == "POST" && req.path.rfind("/api/", 0) == 0 &&
+        req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
+      refuse(res, 415, "API calls take a JSON body: send Content-Type: application/json");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
   auto handler = [&api](const httplib::Request& req, httplib::Response& res) {
     answer(api.handle({req.method, req.path, req.body}), res);
   };
