@@ -549,6 +549,8 @@ async function coDeform() {
     coViewers = [];
     const grid = document.getElementById('co-grid');
     grid.textContent = '';
+    // Shown first: each viewer takes its width from its card.
+    document.getElementById('co-section').hidden = false;
     for (const m of answer.models) {
       const card = el('div', { class: 'co-card', 'data-shape': String(m.shape), 'data-deformed': String(m.deformed) },
                       el('div', { class: 'co-title', text: m.id + (m.deformed ? '' : ' (unchanged)') }));
@@ -560,7 +562,6 @@ async function coDeform() {
       if (coViewers.length) coViewers[0].link(v);
       coViewers.push(v);
     }
-    document.getElementById('co-section').hidden = false;
     say(`the edit drove ${answer.models.filter((m) => m.deformed).length} of ${answer.models.length} other models`);
   } catch (e) {
     say(e.message, 'error');
