@@ -105,28 +105,23 @@ Figures measure(const std::string& deformer, double density, int count, int step
   const std::string session = post("/api/session", nlohmann::json::object(), nullptr, nullptr, nullptr).at("session");
   const nlohmann::json opened = post("/api/open", {{"session", session}, {"shape", 0}}, &f.open_ms, nullptr, nullptr);
   f.vertices = opened.at("vertices").get<long>();
-  // The front-left wheel's radius, else the first free DOF of the model.
+  // The front-left wheel's radius, else the first DOF of the model that is not fixed.
   int handle = -1;
-  std::string dof;
+  std::string dof, handle_name;
+  double v0 = 0;
   for (const auto& h : opened.at("model").at("handles")) {
     for (const auto& d : h.at("dofs")) {
       if (d.at("state") == "fixed") continue;
-      const bool wheel = h.at("name").get<std::string>().rfind("wheel-front-left", 0) == 0 && d.at("dof") == "r";
+      const bool wheel = h.at("name") == "wheel-front-left:radial" && d.at("dof") == "r";
       if (handle < 0 || wheel) {
         handle = h.at("index");
+        handle_name = h.at("name");
         dof = d.at("dof");
-        if (wheel) break;
+        v0 = d.at("value");
       }
     }
-    if (handle >= 0 && dof == "r" && h.at("name").get<std::string>().rfind("wheel-front-left", 0) == 0) break;
   }
-  double v0 = 0;
-  for (const auto& h : opened.at("model").at("handles")) {
-    if (h.at("index") != handle) continue;
-    for (const auto& d : h.at("dofs")) {
-      if (d.at("dof") == dof) v0 = d.at("value");
-    }
-  }
+  if (handle < 0) throw std::runtime_error("the model has no DOF that is not fixed");
   std::vector<double> roundtrip, server_ms, propagate, deform, parse;
   std::size_t bytes = 0;
   for (int step = 1; step <= steps; ++step) {
@@ -150,10 +145,9 @@ Figures measure(const std::string& deformer, double density, int count, int step
   f.deform_median = percentile(deform, 0.5);
   f.parse_median = percentile(parse, 0.5);
   f.response_bytes = static_cast<double>(bytes);
-  std::printf("%-10s %8ld %10.0f %10.1f %8.1f %9.1f %10.1f %9.1f %8.1f %9.0f  (%s %s)\n", deformer.c_str(), f.vertices,
-              f.open_ms, f.roundtrip_median, f.roundtrip_p90, f.server_median, f.propagate_median, f.deform_median,
-              f.parse_median, f.response_bytes / 1024.0,
-              opened.at("model").at("handles")[0].at("name").get<std::string>().empty() ? "" : "dragging", dof.c_str());
+  std::printf("%-10s %8ld %10.0f %10.1f %8.1f %9.1f %10.1f %9.1f %8.1f %9.0f  (dragging %s %s)\n", deformer.c_str(),
+              f.vertices, f.open_ms, f.roundtrip_median, f.roundtrip_p90, f.server_median, f.propagate_median,
+              f.deform_median, f.parse_median, f.response_bytes / 1024.0, handle_name.c_str(), dof.c_str());
   return f;
 }
 
