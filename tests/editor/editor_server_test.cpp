@@ -142,6 +142,9 @@ TEST(EditorServer, refuses_an_address_it_cannot_bind) {
   options.host = "127.0.0.1";
   options.port = 70000;
   EXPECT_THROW(EditorServer(api, options), InputError);
+  options.port = 0;
+  options.threads = 0;
+  EXPECT_THROW(EditorServer(api, options), InputError);
 }
 
 TEST(EditorServer, knows_loopback_addresses) {

@@ -35,12 +35,18 @@ EditorServer::EditorServer(EditorApi& api, const EditorServerOptions& options) :
   if (options.port < 0 || options.port > 65535) {
     throw InputError("--port " + std::to_string(options.port) + " is outside 0..65535 (0: pick a free port)");
   }
+  if (options.threads < 1 || options.keep_alive_seconds < 1) {
+    throw InputError("editor server: threads (" + std::to_string(options.threads) + ") and keep_alive_seconds (" +
+                     std::to_string(options.keep_alive_seconds) + ") must be >= 1");
+  }
   httplib::Server& s = impl_->server;
+  const auto threads = static_cast<std::size_t>(options.threads);
+  s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   s.set_payload_max_length(options.max_body_bytes);
   // Each drag step is one small request answered at once: Nagle's delay would add tens of ms.
   s.set_tcp_nodelay(true);
   s.set_keep_alive_max_count(100000);
-  s.set_keep_alive_timeout(30);
+  s.set_keep_alive_timeout(options.keep_alive_seconds);
   // Before any route: on loopback, a Host header other than the loopback names is a page of
   // another site reaching this port through DNS rebinding (403); and API calls must say they
   // send JSON, which a page of another site cannot do without the CORS preflight this server
