@@ -739,6 +739,11 @@ state.axisPoint = (axis) => {
 };
 state.gizmoAxes = () => (gizmo ? { x: gizmo.showX, y: gizmo.showY, z: gizmo.showZ, enabled: gizmo.enabled, mode: gizmo.mode } : null);
 state.positions = () => Array.from(modelMesh.geometry.getAttribute('position').array);
+// The matrix (16, column-major) that places handle `index`'s first surface where the last answer put it.
+state.handleMatrix = (index) => {
+  const o = handleObjects.find((x) => x.handle === index);
+  return o ? o.mesh.matrix.toArray() : null;
+};
 state.select = select;
 state.setMode = setMode;
 

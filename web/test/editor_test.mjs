@@ -145,6 +145,9 @@ try {
   check(same(after.gauges, expectedZ) && after.gaugeCount.startsWith(`${after.update.violations.length} violated`) &&
         !same(after.gauges, gaugesBefore),
         `the gauges changed (${gaugesBefore.length} before, ${after.gauges.length} after) to the server's ${after.update.violations.length} violated soft constraints`);
+  const matrix = await page.evaluate((i) => window.cohandleEditor.handleMatrix(i), target.index);
+  const identity = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
+  check(matrix && matrix.some((x, i) => Math.abs(x - identity[i]) > 1e-6), `the translucent ${target.name} moved with the edit`);
   check(/server \d/.test(after.server), `the page shows the server's time (${after.server})`);
   await page.screenshot({ path: path.join(out, 'editor.png') });
   await page.locator('#view').screenshot({ path: path.join(out, 'editor-view.png') });
