@@ -4,7 +4,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "COHANDLE_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++ (scripts/fuzz does)")
 endif()
-set(COHANDLE_FUZZ_TARGETS obj off ply stl gltf glb labels pipeline sweep model_json)
+set(COHANDLE_FUZZ_TARGETS obj off ply stl gltf glb labels pipeline sweep model_json editor_api)
 foreach(target ${COHANDLE_FUZZ_TARGETS})
   add_executable(${target}_fuzz fuzz_main.cpp)
   target_compile_definitions(${target}_fuzz PRIVATE COHANDLE_FUZZ_TARGET="${target}"

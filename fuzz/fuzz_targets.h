@@ -20,6 +20,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cohandle/editor/editor_api.h"
+#include "cohandle/editor/editor_model.h"
 #include "cohandle/error.h"
 #include "cohandle/io/mesh_io.h"
 #include "cohandle/model/abstraction.h"
@@ -92,7 +94,7 @@ inline void labels(const std::uint8_t* data, std::size_t size) {
 }
 
 /// The build's plugins, scanned once per process (pipelines are validated against their schemas).
-inline const PluginHost& host(const std::string& plugin_dir) {
+inline PluginHost& host(const std::string& plugin_dir) {
   static std::unique_ptr<PluginHost> h;
   if (!h) {
     PluginHost::Options o;
@@ -166,6 +168,87 @@ inline void model_json(const std::uint8_t* data, std::size_t size) {
   }
 }
 
+/// The editor's API (EditorApi::handle, what `cohandle serve` answers over HTTP) on a small
+/// learned collection made once per process. The first byte chooses the call, the second the
+/// method and whether the body gets the open session's token; the rest is the body. Findings:
+/// handle() throwing, an answer outside 200-599, an /api/ answer that is not JSON, a 5xx answer
+/// (no request may make the server fail), and a refused request (4xx) that changed the
+/// session's model or values.
+inline void editor_api(const std::string& plugin_dir, const std::uint8_t* data, std::size_t size) {
+  struct Setup {
+    std::unique_ptr<EditorApi> api;
+    std::string token;
+  };
+  static Setup setup = [&] {
+    const std::filesystem::path file = scratch() / "editor.yaml";
+    std::ofstream(file.string()) << "version: 1\nname: fuzz-editor\nseed: 1\n"
+                                    "collection: { generate: cars, count: 3, seed: 1, density: 0.5 }\n"
+                                    "stages:\n  segment: { plugin: given-labels }\n  abstract: { plugin: primitive-fit }\n"
+                                    "  cluster: { plugin: constrained-mean-shift }\n  propagate: { plugin: lp }\n"
+                                    "  deform: { plugin: influence }\noutput: { segments: false }\n";
+    PluginHost& plugins = host(plugin_dir);
+    const Pipeline pipeline = load_pipeline(file.string(), {}, plugins);
+    EditorModelOptions model_options;
+    model_options.quiet = true;
+    model_options.threads = 1;
+    EditorApiOptions options;
+    options.max_sessions = 4;
+    options.idle_seconds = 0;
+    options.rate_per_second = 1e12;  // the fuzzer is faster than any client
+    options.rate_burst = 1e12;
+    options.clock = [] { return 0.0; };
+    Setup s;
+    s.api = std::make_unique<EditorApi>(make_editor_model(pipeline, plugins, model_options),
+                                        std::map<std::string, StaticFile>{{"/", {"text/html", "<html></html>"}}}, options);
+    const ApiResponse created = s.api->handle({"POST", "/api/session", ""});
+    s.token = nlohmann::json::parse(created.body).at("session").get<std::string>();
+    s.api->handle({"POST", "/api/open", nlohmann::json{{"session", s.token}, {"shape", 0}}.dump()});
+    return s;
+  }();
+  if (size < 2) return;
+  static const std::vector<std::string> paths = {"/api/edit",        "/api/undo",   "/api/redo",    "/api/state",
+                                                 "/api/reset",       "/api/open",   "/api/constraints", "/api/codeform",
+                                                 "/api/export",      "/api/semantic", "/api/session", "/",
+                                                 "/api/nothing",     "/../etc/passwd"};
+  const std::string path = paths[data[0] % paths.size()];
+  const std::string method = (data[1] & 1) != 0 ? "GET" : "POST";
+  std::string body(reinterpret_cast<const char*>(data) + 2, size - 2);
+  if ((data[1] & 2) != 0) {
+    // Put the open session's token in, so that the call reaches the session.
+    try {
+      nlohmann::json j = nlohmann::json::parse(body);
+      if (j.is_object()) {
+        j["session"] = setup.token;
+        body = j.dump();
+      }
+    } catch (const nlohmann::json::exception&) {
+    }
+  }
+  auto state = [&] {
+    const ApiResponse r = setup.api->handle({"POST", "/api/state", nlohmann::json{{"session", setup.token}}.dump()});
+    if (r.status != 200) return nlohmann::json();
+    nlohmann::json j = nlohmann::json::parse(r.body);
+    return nlohmann::json{{"shape", j.value("shape", -1)}, {"positions", j.value("positions", "")}, {"values", j["values"]}};
+  };
+  const nlohmann::json before = state();
+  ApiResponse answer;
+  try {
+    answer = setup.api->handle({method, path, body});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    finding("EditorApi::handle threw");
+  }
+  if (answer.status < 200 || answer.status > 599) finding("an answer status outside 200-599");
+  if (answer.status >= 500) {
+    std::fprintf(stderr, "%d %s\n", answer.status, answer.body.c_str());
+    finding("a request made the editor answer with a server error");
+  }
+  if (path.rfind("/api/", 0) == 0 && answer.content_type == "application/json" && !nlohmann::json::accept(answer.body)) {
+    finding("an /api/ answer is not JSON");
+  }
+  if (answer.status >= 400 && state() != before) finding("a refused request changed the session");
+}
+
 /// Every target by name, for the fuzz executables and the regression test.
 inline void run_target(const std::string& target, const std::string& plugin_dir, const std::uint8_t* data,
                        std::size_t size) {
@@ -173,13 +256,14 @@ inline void run_target(const std::string& target, const std::string& plugin_dir,
   if (target == "pipeline") return pipeline(plugin_dir, data, size);
   if (target == "sweep") return sweep(plugin_dir, data, size);
   if (target == "model_json") return model_json(data, size);
+  if (target == "editor_api") return editor_api(plugin_dir, data, size);
   return mesh("." + target, data, size);
 }
 
 /// The names of the targets: fuzz/<name>_fuzz, corpora in fuzz/corpus/<name>/.
 inline const std::vector<std::string>& target_names() {
   static const std::vector<std::string> names = {"obj",    "off",      "ply",   "stl",       "gltf",
-                                                 "glb",    "labels",   "pipeline", "sweep", "model_json"};
+                                                 "glb",    "labels",   "pipeline", "sweep", "model_json", "editor_api"};
   return names;
 }
 

@@ -41,6 +41,8 @@ TEST_P(FuzzRegression, replays_every_input_without_a_finding) {
   const std::vector<fs::path> files = inputs_of(target);
   ASSERT_FALSE(files.empty()) << "no seed corpus in fuzz/corpus/" << target;
   if (target == "pipeline" || target == "sweep") cohandle::fuzz::host(COHANDLE_BUILD_PLUGIN_DIR);  // scan before forking
+  // The editor target learns its collection once, here, instead of once in every child.
+  if (target == "editor_api") cohandle::fuzz::editor_api(COHANDLE_BUILD_PLUGIN_DIR, nullptr, 0);
   for (const fs::path& file : files) {
     const std::string bytes = cohandle::test::read_file(file.string());
     const pid_t pid = fork();
