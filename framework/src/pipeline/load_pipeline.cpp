@@ -22,13 +22,16 @@ namespace cohandle {
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"version", "name", "seed", "collection", "stages", "tasks", "output"};
+const std::vector<std::string> kTopKeys = {"version", "name", "seed", "collection", "stages", "semantic", "tasks", "output"};
 const std::vector<std::string> kCollectionKeys = {"generate", "count", "seed", "density", "path", "labels"};
 const std::vector<std::string> kLabelModes = {"auto", "obj-groups", "gltf-nodes", "label-files", "none"};
 const std::vector<std::string> kStageKeys = {"plugin", "params", "time_limit"};
 // Bound on a stage call's time limit: about eleven days.
 constexpr double kMaxTimeLimitSeconds = 1e6;
-const std::vector<std::string> kTaskKinds = {"edit", "alter"};
+const std::vector<std::string> kTaskKinds = {"edit", "alter", "semantic", "co-deform", "style-transfer"};
+const std::vector<std::string> kStyleTransferKeys = {"shape", "target"};
+const std::vector<std::string> kStyleTargetKeys = {"run"};
+const std::vector<std::string> kSemanticTaskKeys = {"shape", "set"};
 const std::vector<std::string> kTaskKeys = {"shape", "handle", "set", "silhouette", "edits"};
 const std::vector<std::string> kEditKeys = {"handle", "set", "silhouette"};
 const std::vector<std::string> kSilhouetteKeys = {"view", "points", "space", "outline", "far_side"};
@@ -90,6 +93,9 @@ class Validator {
       p.stages = stages(root["stages"]);
     }
 
+    // Semantic parameters first: semantic tasks name them.
+    if (root.contains("semantic")) p.semantic = semantic(root["semantic"]);
+    semantic_ = p.semantic;
     if (root.contains("tasks")) p.tasks = tasks(root["tasks"]);
     if (!p.tasks.empty() && root.contains("stages") && root["stages"].is_object()) {
       for (const char* needed : {"cluster", "propagate"}) {
@@ -353,11 +359,23 @@ class Validator {
         continue;
       }
       TaskSpec spec;
-      spec.task.kind = kind == "edit" ? TaskKind::Edit : TaskKind::Alter;
+      spec.task.kind = kind == "edit"        ? TaskKind::Edit
+                       : kind == "alter"     ? TaskKind::Alter
+                       : kind == "semantic"  ? TaskKind::Semantic
+                       : kind == "co-deform" ? TaskKind::CoDeform
+                                             : TaskKind::StyleTransfer;
       spec.task.index = static_cast<int>(i);
       spec.source = task;
       spec.where = tree_.location(task_path);
-      if (task_body(task.begin().value(), task_path, kind, &spec.task)) result.push_back(spec);
+      bool ok = false;
+      if (spec.task.kind == TaskKind::Semantic) {
+        ok = semantic_task_body(task.begin().value(), task_path, &spec);
+      } else if (spec.task.kind == TaskKind::StyleTransfer) {
+        ok = style_transfer_body(task.begin().value(), task_path, &spec);
+      } else {
+        ok = task_body(task.begin().value(), task_path, kind, &spec.task);
+      }
+      if (ok) result.push_back(spec);
     }
     return result;
   }
@@ -365,13 +383,15 @@ class Validator {
   // `{ shape: S, handle: H, set: {...} }`, `{ shape: S, edits: [ { handle, set }, ... ] }`, and
   // for alter also `{ shape: S }`. False when something was reported.
   bool task_body(const nlohmann::json& body, const std::string& path, const std::string& kind, EditTask* task) {
-    const std::string example = kind == "edit" ? "{ shape: car-03, handle: \"wheel-front-left:radial\", set: { r: \"+20%\" } }"
-                                               : "{ shape: car-05 }";
+    const bool edit_kind = kind == "edit" || kind == "co-deform";
+    const std::string example = edit_kind ? "{ shape: car-03, handle: \"wheel-front-left:radial\", set: { r: \"+20%\" } }"
+                                          : "{ shape: car-05 }";
     if (!expect_object(body, path, example)) return false;
     const std::size_t before = tree_.diagnostics().size();
     check_keys(body, path, kTaskKeys);
     if (!body.contains("shape")) {
-      tree_.error(path, "missing 'shape': the id of the model to " + kind + ", e.g. 'shape: car-03'");
+      tree_.error(path, "missing 'shape': the id of the model to " + (kind == "co-deform" ? std::string("edit") : kind) +
+                            ", e.g. 'shape: car-03'");
     } else if (!body["shape"].is_string() || body["shape"].get<std::string>().empty()) {
       tree_.error(detail::join_key(path, "shape"), "expected a model id such as car-03, got " + describe(body["shape"]));
     } else {
@@ -399,7 +419,7 @@ class Validator {
           if (edit_body(list[k], edit_path, &e)) task->edits.push_back(e);
         }
       }
-    } else if (kind == "edit") {
+    } else if (edit_kind) {
       tree_.error(path, "missing the edit: add 'handle: NAME' and 'set: { DOF: VALUE }', or 'edits: [ ... ]'");
     }
     if (kind == "alter") {
@@ -521,6 +541,148 @@ class Validator {
     return tree_.diagnostics().size() == before;
   }
 
+  // `semantic: { NAME: "HANDLE DOF", ... }` (HS19 §3): names bound to handle DOFs.
+  std::vector<SemanticParameter> semantic(const nlohmann::json& s) {
+    std::vector<SemanticParameter> result;
+    if (s.is_null()) return result;
+    if (!expect_object(s, "semantic", "{ front-wheel.radius: \"wheel-front-left:radial r\" }")) return result;
+    static const std::regex name_re("[A-Za-z0-9][A-Za-z0-9._-]*");
+    std::vector<std::string> dofs;
+    for (int k = 0; k < kDofCount; ++k) dofs.push_back(to_string(static_cast<Dof>(k)));
+    for (const auto& [name, value] : s.items()) {
+      const std::string path = detail::join_key("semantic", name);
+      if (!std::regex_match(name, name_re)) {
+        tree_.error(path, "a semantic parameter's name is made of letters, digits, '.', '_' and '-', e.g. "
+                          "'front-wheel.radius'", true);
+        continue;
+      }
+      const std::string example = "e.g. '" + name + ": \"wheel-front-left:radial r\"' (a handle name or glob, a space, a DOF)";
+      if (!value.is_string()) {
+        tree_.error(path, "expected the handle and DOF the parameter is bound to, " + example + ", got " + describe(value));
+        continue;
+      }
+      const std::string text = value.get<std::string>();
+      const auto last = text.find_last_not_of(" \t");
+      const auto space = last == std::string::npos ? std::string::npos : text.find_last_of(" \t", last);
+      const auto handle_end = space == std::string::npos ? std::string::npos : text.find_last_not_of(" \t", space);
+      if (space == std::string::npos || handle_end == std::string::npos) {
+        tree_.error(path, "expected 'HANDLE DOF', " + example + ", got " + describe(value));
+        continue;
+      }
+      const auto handle_begin = text.find_first_not_of(" \t");
+      SemanticParameter parameter;
+      parameter.name = name;
+      parameter.handle = text.substr(handle_begin, handle_end + 1 - handle_begin);
+      parameter.dof = text.substr(space + 1, last - space);
+      parameter.where = tree_.location(path);
+      if (std::find(dofs.begin(), dofs.end(), parameter.dof) == dofs.end()) {
+        tree_.error(path, "unknown DOF '" + parameter.dof + "'" + did_you_mean(parameter.dof, dofs) + "; DOFs: " + join(dofs));
+        continue;
+      }
+      result.push_back(parameter);
+    }
+    std::sort(result.begin(), result.end(),
+              [](const SemanticParameter& a, const SemanticParameter& b) { return a.name < b.name; });
+    return result;
+  }
+
+  // `{ shape: S, set: { NAME: VALUE, ... } }`: semantic parameters changed, as edits of the DOFs
+  // they are bound to, one edit per handle. False when something was reported.
+  bool semantic_task_body(const nlohmann::json& body, const std::string& path, TaskSpec* spec) {
+    if (!expect_object(body, path, "{ shape: scooter-03, set: { front-wheel.radius: \"+34%\" } }")) return false;
+    const std::size_t before = tree_.diagnostics().size();
+    check_keys(body, path, kSemanticTaskKeys);
+    EditTask& task = spec->task;
+    if (!body.contains("shape")) {
+      tree_.error(path, "missing 'shape': the id of the model to edit, e.g. 'shape: scooter-03'");
+    } else if (!body["shape"].is_string() || body["shape"].get<std::string>().empty()) {
+      tree_.error(detail::join_key(path, "shape"), "expected a model id such as scooter-03, got " + describe(body["shape"]));
+    } else {
+      task.shape_id = body["shape"].get<std::string>();
+    }
+    std::vector<std::string> names;
+    for (const SemanticParameter& s : semantic_) names.push_back(s.name);
+    const std::string set_path = detail::join_key(path, "set");
+    if (!body.contains("set")) {
+      tree_.error(path, "missing 'set': semantic parameter -> value, e.g. 'set: { front-wheel.radius: \"+34%\" }'");
+    } else if (!body["set"].is_object() || body["set"].empty()) {
+      tree_.error(set_path, "expected a mapping of semantic parameters to values, e.g. '{ front-wheel.radius: \"+34%\" }', got " +
+                                describe(body["set"]));
+    } else if (semantic_.empty()) {
+      tree_.error(set_path, "the pipeline declares no semantic parameters; add a top-level 'semantic:' mapping, e.g. "
+                            "'semantic: { front-wheel.radius: \"wheel-front-left:radial r\" }'");
+    } else {
+      for (const auto& [name, value] : body["set"].items()) {
+        const std::string value_path = detail::join_key(set_path, name);
+        auto it = std::find_if(semantic_.begin(), semantic_.end(), [&](const SemanticParameter& s) { return s.name == name; });
+        if (it == semantic_.end()) {
+          tree_.error(value_path, "unknown semantic parameter '" + name + "'" + did_you_mean(name, names) +
+                                      "; the pipeline's semantic parameters: " + join(names), true);
+          continue;
+        }
+        DofTarget target;
+        try {
+          target = parse_dof_target(dof_from_string(it->dof), value);
+        } catch (const InputError& e) {
+          tree_.error(value_path, e.message());
+          continue;
+        }
+        spec->semantic.push_back(name);
+        auto edit = std::find_if(task.edits.begin(), task.edits.end(), [&](const Edit& e) { return e.handle == it->handle; });
+        if (edit == task.edits.end()) {
+          Edit e;
+          e.shape_id = task.shape_id;
+          e.handle = it->handle;
+          task.edits.push_back(e);
+          edit = task.edits.end() - 1;
+        }
+        for (const DofTarget& t : edit->targets) {
+          if (t.dof == target.dof) {
+            tree_.error(value_path, "semantic parameter '" + name + "' sets " + it->handle + " " + it->dof +
+                                        ", which another parameter of this task already sets; set one of them");
+          }
+        }
+        edit->targets.push_back(target);
+      }
+    }
+    return tree_.diagnostics().size() == before;
+  }
+
+  // `{ shape: S, target: { run: DIR } }`: DIR (relative to the working directory) is a previous
+  // run's folder, whose handles.json is the target collection's handle model; it is read when the
+  // task runs. False when something was reported.
+  bool style_transfer_body(const nlohmann::json& body, const std::string& path, TaskSpec* spec) {
+    if (!expect_object(body, path, "{ shape: car-03, target: { run: out/other-cars } }")) return false;
+    const std::size_t before = tree_.diagnostics().size();
+    check_keys(body, path, kStyleTransferKeys);
+    if (!body.contains("shape")) {
+      tree_.error(path, "missing 'shape': the id of the model to restyle, e.g. 'shape: car-03'");
+    } else if (!body["shape"].is_string() || body["shape"].get<std::string>().empty()) {
+      tree_.error(detail::join_key(path, "shape"), "expected a model id such as car-03, got " + describe(body["shape"]));
+    } else {
+      spec->task.shape_id = body["shape"].get<std::string>();
+    }
+    const std::string target_path = detail::join_key(path, "target");
+    if (!body.contains("target")) {
+      tree_.error(path, "missing 'target': the collection whose style the model takes, as a previous run's folder, "
+                        "e.g. 'target: { run: out/other-cars }'");
+    } else if (expect_object(body["target"], target_path, "{ run: out/other-cars }")) {
+      const nlohmann::json& target = body["target"];
+      check_keys(target, target_path, kStyleTargetKeys);
+      const std::string run_path = detail::join_key(target_path, "run");
+      if (!target.contains("run")) {
+        tree_.error(target_path, "missing 'run': the folder of a run that learned the target collection's handles "
+                                 "(it holds handles.json)");
+      } else if (!target["run"].is_string() || target["run"].get<std::string>().empty()) {
+        tree_.error(run_path, "expected a run folder, got " + describe(target["run"]));
+      } else {
+        // Read when the task runs: the target's run may come before this one in a script.
+        spec->style_target_run = fs::absolute(target["run"].get<std::string>()).lexically_normal().string();
+      }
+    }
+    return tree_.diagnostics().size() == before;
+  }
+
   void output(const nlohmann::json& o, OutputSpec* spec) {
     if (!expect_object(o, "output", "{ dir: out/run, segments: true, format: obj, cache: off }")) return;
     check_keys(o, "output", kOutputKeys);
@@ -557,6 +719,7 @@ class Validator {
   nlohmann::json seeds_ = resolve_defaults(seed_options_schema());
   nlohmann::json learn_ = resolve_defaults(learn_options_schema());
   nlohmann::json propagation_ = resolve_defaults(propagation_options_schema());
+  std::vector<SemanticParameter> semantic_;
 };
 
 }  // namespace
@@ -613,15 +776,19 @@ nlohmann::json to_json(const Pipeline& p) {
   if (p.stage(StageKind::Propagate) != nullptr) stages["propagation"] = p.propagation;
   nlohmann::json tasks = nlohmann::json::array();
   for (const TaskSpec& t : p.tasks) tasks.push_back(t.source);
+  nlohmann::json semantic = nlohmann::json::object();
+  for (const SemanticParameter& s : p.semantic) semantic[s.name] = s.handle + " " + s.dof;
   nlohmann::json output = {{"dir", p.output.dir}, {"segments", p.output.segments}, {"format", p.output.format}};
   if (!p.output.cache.empty()) output["cache"] = p.output.cache;
-  return nlohmann::json{{"version", p.version},
-                        {"name", p.name},
-                        {"seed", p.seed},
-                        {"collection", collection},
-                        {"stages", stages},
-                        {"tasks", tasks},
-                        {"output", output}};
+  nlohmann::json result = {{"version", p.version},
+                            {"name", p.name},
+                            {"seed", p.seed},
+                            {"collection", collection},
+                            {"stages", stages},
+                            {"tasks", tasks},
+                            {"output", output}};
+  if (!p.semantic.empty()) result["semantic"] = semantic;
+  return result;
 }
 
 }  // namespace cohandle

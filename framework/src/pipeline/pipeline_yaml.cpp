@@ -18,7 +18,7 @@ namespace {
 // Keys a reader expects first, in the order docs/pipelines.md lists them; others follow sorted.
 const std::vector<std::string> kKeyOrder = {
     "version", "name",    "generate", "path",      "labels", "count",  "seed",   "density", "collection", "stages",
-    "segment", "abstract", "cluster", "propagate", "deform", "plugin", "params", "tasks",   "output",     "dir",
+    "segment", "abstract", "cluster", "propagate", "deform", "plugin", "params", "semantic", "tasks",   "output",     "dir",
     "shape",   "handle",   "set",     "silhouette", "view", "points", "space", "outline", "far_side", "edits"};
 
 void emit(YAML::Emitter& out, const nlohmann::json& v) {
@@ -197,6 +197,44 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
          {"description", "YK14 Eq. 6: reconfigure one model toward the collection, with optional user values"},
          {"properties", {{"alter", task_body(false)}}},
          {"required", {"alter"}},
+         {"additionalProperties", false}},
+        {{"type", "object"},
+         {"description", "HS19 §3: change semantic parameters (names of the top-level 'semantic:' mapping), solved as an edit"},
+         {"properties",
+          {{"semantic",
+            {{"type", "object"},
+             {"properties",
+              {{"shape", {{"type", "string"}, {"minLength", 1}, {"description", "id of the model in the collection"}}},
+               {"set", {{"type", "object"},
+                        {"minProperties", 1},
+                        {"description", "semantic parameter -> value (a number, \"+20%\" or \"-0.05\")"},
+                        {"additionalProperties", set["additionalProperties"]}}}}},
+             {"required", {"shape", "set"}},
+             {"additionalProperties", false}}}}},
+         {"required", {"semantic"}},
+         {"additionalProperties", false}},
+        {{"type", "object"},
+         {"description", "YK14 Fig. 17: an edit of one model carried to every model of the collection through the clusters"},
+         {"properties", {{"co-deform", task_body(true)}}},
+         {"required", {"co-deform"}},
+         {"additionalProperties", false}},
+        {{"type", "object"},
+         {"description", "YK14 Eq. 6, Fig. 18: one model deformed toward the statistics of another collection"},
+         {"properties",
+          {{"style-transfer",
+            {{"type", "object"},
+             {"properties",
+              {{"shape", {{"type", "string"}, {"minLength", 1}, {"description", "id of the model in the collection"}}},
+               {"target",
+                {{"type", "object"},
+                 {"properties",
+                  {{"run", {{"type", "string"}, {"minLength", 1},
+                            {"description", "folder of a run that learned the target collection (its handles.json)"}}}}},
+                 {"required", {"run"}},
+                 {"additionalProperties", false}}}}},
+             {"required", {"shape", "target"}},
+             {"additionalProperties", false}}}}},
+         {"required", {"style-transfer"}},
          {"additionalProperties", false}}}}};
   nlohmann::json generate = {
       {"type", "object"},
@@ -228,6 +266,16 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
         {"seed", {{"type", "integer"}, {"minimum", 0}, {"default", 1}}},
         {"collection", {{"oneOf", {generate, folder}}}},
         {"stages", {{"type", "object"}, {"properties", stages}, {"required", {"segment"}}, {"additionalProperties", false}}},
+        {"semantic",
+         {{"type", "object"},
+          {"description", "HS19 §3 semantic parameters: name -> \"HANDLE DOF\" (a handle name or glob, a space, a DOF)"},
+          {"propertyNames", {{"pattern", "^[A-Za-z0-9][A-Za-z0-9._-]*$"}}},
+          {"additionalProperties",
+           {{"type", "string"}, {"pattern", "^\\s*\\S.*\\s(" + [&] {
+              std::string alternatives;
+              for (const std::string& d : dofs) alternatives += (alternatives.empty() ? "" : "|") + d;
+              return alternatives;
+            }() + ")\\s*$"}}}}},
         {"tasks", {{"type", "array"}, {"items", task}, {"description", "edits and alterations run after learning"}}},
         {"output",
          {{"type", "object"},

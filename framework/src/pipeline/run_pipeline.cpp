@@ -44,6 +44,8 @@
 #include "cohandle/stages/deformer.h"
 #include "cohandle/propagate/plan_task.h"
 #include "cohandle/propagate/propagation_options.h"
+#include "cohandle/pipeline/semantic_parameters.h"
+#include "cohandle/propagate/style_transfer.h"
 #include "cohandle/version.h"
 #include "stage_step.h"
 
@@ -594,10 +596,11 @@ class DeformStep {
   }
 
   // Deforms the task's model by `plan` and writes deformed.<format> and deform.json into `folder`.
-  void apply(const TaskSpec& task, int shape, const EditPlan& plan, const StageKey& plan_key, const std::string& folder) {
+  // `name` is the plan's item name ("<task>-<shape>").
+  void apply(const TaskSpec& task, int shape, const EditPlan& plan, const StageKey& plan_key, const std::string& name,
+             const std::string& folder) {
     const auto start = Clock::now();
     const Shape& model_shape = state_.collection.shapes[static_cast<std::size_t>(shape)];
-    const std::string name = std::to_string(task.task.index) + "-" + task.task.shape_id;
     nlohmann::json c = identity_;
     c["inputs"] = {{"plan", input_ref("propagate[" + name + "]", plan_key.key)},
                    {"shape", input_ref(shape_item(model_shape.id), state_.shape_keys[static_cast<std::size_t>(shape)])},
@@ -728,8 +731,29 @@ class DeformStep {
   long long inverted_ = 0;
 };
 
-// propagate: every task against the learned model, one edit plan each (docs/propagation.md);
-// then, with a deform stage, each plan applied to its model.
+// The target collection of a style-transfer task: the handle model of a previous run.
+HandleModel read_style_target(const TaskSpec& task, std::string* sha256) {
+  const fs::path file = fs::path(task.style_target_run) / "handles.json";
+  const std::string where = "tasks[" + std::to_string(task.task.index) + "] (style-transfer on '" + task.task.shape_id + "')";
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    throw InputError(where + ": no handles.json in the target run " + task.style_target_run +
+                         " (a relative path is read from the working directory); run the target collection's pipeline "
+                         "with a cluster stage first",
+                     task.where);
+  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  *sha256 = sha256_hex(text);
+  try {
+    return nlohmann::json::parse(text).get<HandleModel>();
+  } catch (const std::exception& e) {
+    throw InputError(where + ": " + file.string() + " is not a handle model (" + e.what() + ")", task.where);
+  }
+}
+
+// propagate: every task against the learned model, one edit plan per model it changes
+// (docs/propagation.md, docs/applications.md); then, with a deform stage, each plan applied to
+// its model. A co-deform task plans its model and then every other model of the collection.
 void run_tasks(RunState& state, const LearnResult& learned, const StageKey& learn_key, const Segmentation& segmentation) {
   const Pipeline& p = state.pipeline;
   const StageSpec* spec = p.stage(StageKind::Propagate);
@@ -751,58 +775,155 @@ void run_tasks(RunState& state, const LearnResult& learned, const StageKey& lear
   std::vector<std::string> ids;
   for (const Shape& s : state.collection.shapes) ids.push_back(s.id);
   std::vector<double> seconds;
-  std::size_t before = 0, after = 0, after_constrained = 0, converged = 0;
+  std::size_t before = 0, after = 0, after_constrained = 0, converged = 0, plans = 0;
+  std::size_t co_deformed = 0, co_skipped = 0, styled = 0;
+  int style_matched_min = -1;
   Progress progress("propagate", p.tasks.size(), state.quiet, "tasks");
   StageContext context = make_context(state, progress);
-  context.progress = nullptr;  // a task is one solve; the host counts tasks
+  context.progress = nullptr;  // a task is one solve per model; the host counts tasks
   for (const TaskSpec& task : p.tasks) {
-    const std::string name = std::to_string(task.task.index) + "-" + task.task.shape_id;
-    nlohmann::json c = identity;
-    c["task"] = task.source;
-    c["task_index"] = task.task.index;
-    c["inputs"] = {{"learn", input_ref("learn", learn_key.key)}};
-    const StageKey key = record_key(state, "propagate[" + name + "]", std::move(c));
-    record.keys[name] = key.key;
-    auto outcome = get_or_compute<EditPlan>(state, "propagate", key, [&](nlohmann::json&) {
-      if (!propagator) propagator = create_stage<Propagator>(state, *spec, &plugin_name);
+    nlohmann::json task_components = identity;
+    task_components["task"] = task.source;
+    task_components["task_index"] = task.task.index;
+    task_components["inputs"] = {{"learn", input_ref("learn", learn_key.key)}};
+    if (task.task.kind == TaskKind::Semantic) {
+      // What the task's names are bound to is part of what it asks.
+      nlohmann::json bindings = nlohmann::json::object();
+      for (const SemanticParameter& s : p.semantic) {
+        if (std::find(task.semantic.begin(), task.semantic.end(), s.name) != task.semantic.end()) {
+          bindings[s.name] = s.handle + " " + s.dof;
+        }
+      }
+      task_components["semantic"] = bindings;
+    }
+    // A style transfer solves against the target collection's statistics on this collection's handles.
+    HandleModel styled_model;
+    const HandleModel* task_model = &model;
+    nlohmann::json style_summary;
+    if (task.task.kind == TaskKind::StyleTransfer) {
+      std::string target_sha256;
+      const HandleModel target = read_style_target(task, &target_sha256);
+      StyleCorrespondence correspondence;
       try {
-        return plan_task(
-            model, ids, task.task, options, seed,
-            [&](const PropagationProblem& problem) {
-              return plugin_call<PropagationSolution>(
-                  state, *spec, plugin_name, [&] { return propagator->solve(problem, context); }, solution_json,
-                  solution_from_json);
-            },
-            spec->plugin);
+        correspondence = match_style_handles(model, target);
+      } catch (const InputError& e) {
+        rethrow_at(InputError("tasks[" + std::to_string(task.task.index) + "] (style-transfer on '" + task.task.shape_id +
+                              "'): target run " + task.style_target_run + ": " + e.message()),
+                   task);
+      }
+      styled_model = transfer_statistics(model, target, correspondence);
+      task_model = &styled_model;
+      task_components["style_target_sha256"] = target_sha256;
+      style_summary = {{"target_run", task.style_target_run},
+                       {"target_category", target.category},
+                       {"target_handles", target.handles.size()},
+                       {"matched_handles", correspondence.matched},
+                       {"unmatched_handles", correspondence.unmatched}};
+      style_matched_min = style_matched_min < 0 ? correspondence.matched : std::min(style_matched_min, correspondence.matched);
+      ++styled;
+    }
+    // The models the task changes: its own, and for a co-deformation every other one after it.
+    std::vector<EditTask> items = {task.task};
+    if (task.task.kind == TaskKind::CoDeform) {
+      for (const std::string& id : ids) {
+        if (id == task.task.shape_id) continue;
+        EditTask carried = task.task;
+        carried.shape_id = id;
+        for (Edit& e : carried.edits) e.shape_id = id;
+        items.push_back(carried);
+      }
+    }
+    nlohmann::json co_models = nlohmann::json::array(), co_skips = nlohmann::json::array();
+    for (std::size_t item = 0; item < items.size(); ++item) {
+      const EditTask& edit_task = items[item];
+      const bool carried = item > 0;
+      const std::string name = std::to_string(task.task.index) + "-" + edit_task.shape_id;
+      nlohmann::json c = task_components;
+      if (carried) c["carried_to"] = edit_task.shape_id;
+      const StageKey key = record_key(state, "propagate[" + name + "]", std::move(c));
+      std::optional<StepOutcome<EditPlan>> outcome;
+      try {
+        outcome = get_or_compute<EditPlan>(state, "propagate", key, [&](nlohmann::json&) {
+          if (!propagator) propagator = create_stage<Propagator>(state, *spec, &plugin_name);
+          try {
+            return plan_task(
+                *task_model, ids, edit_task, options, seed,
+                [&](const PropagationProblem& problem) {
+                  return plugin_call<PropagationSolution>(
+                      state, *spec, plugin_name, [&] { return propagator->solve(problem, context); }, solution_json,
+                      solution_from_json);
+                },
+                spec->plugin);
+          } catch (const PipelineError&) {
+            throw;
+          } catch (const InputError& e) {
+            rethrow_at(e, task);
+          }
+        });
       } catch (const PipelineError&) {
         throw;
       } catch (const InputError& e) {
-        rethrow_at(e, task);
+        if (!carried) throw;
+        // A model the edit cannot be carried to (it lacks the handle, or the value is not
+        // admissible there) is skipped, and the skip is reported: in the notes, the task's
+        // co_deform.json and the metrics.
+        const std::string note = "tasks[" + std::to_string(task.task.index) + "] (co-deform): model '" +
+                                 edit_task.shape_id + "' skipped: " + e.message();
+        if (!state.quiet) std::fprintf(stderr, "note: %s\n", note.c_str());
+        state.notes.push_back(note);
+        co_skips.push_back({{"shape", edit_task.shape_id}, {"reason", e.message()}});
+        ++co_skipped;
+        continue;
       }
-    });
-    ++record.items;
-    if (outcome.cached) {
-      ++record.loaded;
-      record.loaded_seconds += outcome.computed_seconds;
-    }
-    const EditPlan& plan = outcome.value;
-    // The user is told when an edit was overridden or went beyond the collection's range (YK14 §4.4).
-    if (!state.quiet) {
-      for (const std::string& note : plan.notes) {
-        if (note.find("overridden") != std::string::npos || note.find("beyond its range") != std::string::npos) {
-          std::fprintf(stderr, "note: tasks[%d]: %s\n", task.task.index, note.c_str());
+      record.keys[name] = key.key;
+      ++record.items;
+      if (outcome->cached) {
+        ++record.loaded;
+        record.loaded_seconds += outcome->computed_seconds;
+      }
+      const EditPlan& plan = outcome->value;
+      // The user is told when an edit was overridden or went beyond the collection's range (YK14 §4.4).
+      if (!state.quiet) {
+        for (const std::string& note : plan.notes) {
+          if (note.find("overridden") != std::string::npos || note.find("beyond its range") != std::string::npos) {
+            if (carried) {
+              std::fprintf(stderr, "note: tasks[%d] (%s): %s\n", task.task.index, edit_task.shape_id.c_str(), note.c_str());
+            } else {
+              std::fprintf(stderr, "note: tasks[%d]: %s\n", task.task.index, note.c_str());
+            }
+          }
         }
       }
+      ++plans;
+      seconds.push_back(plan.seconds);
+      before += plan.violations_before.size();
+      after += plan.violations_after.size();
+      for (const SoftConstraintViolation& v : plan.violations_after) after_constrained += v.untouched ? 0 : 1;
+      converged += plan.converged ? 1 : 0;
+      const std::string folder = "edits/" + name;
+      fs::create_directories(state.work_dir / folder);
+      write_text(state.work_dir / folder / "edit_plan.json", nlohmann::json(plan).dump(1) + "\n");
+      if (!style_summary.is_null()) write_text(state.work_dir / folder / "style_transfer.json", style_summary.dump(1) + "\n");
+      if (deform_step) deform_step->apply(task, shape_index(ids, edit_task.shape_id), plan, key, name, folder);
+      if (task.task.kind == TaskKind::CoDeform) {
+        co_models.push_back(edit_task.shape_id);
+        ++co_deformed;
+      }
     }
-    seconds.push_back(plan.seconds);
-    before += plan.violations_before.size();
-    after += plan.violations_after.size();
-    for (const SoftConstraintViolation& v : plan.violations_after) after_constrained += v.untouched ? 0 : 1;
-    converged += plan.converged ? 1 : 0;
-    const std::string folder = "edits/" + name;
-    fs::create_directories(state.work_dir / folder);
-    write_text(state.work_dir / folder / "edit_plan.json", nlohmann::json(plan).dump(1) + "\n");
-    if (deform_step) deform_step->apply(task, shape_index(ids, task.task.shape_id), plan, key, folder);
+    if (task.task.kind == TaskKind::CoDeform) {
+      const nlohmann::json summary = {{"source", task.task.shape_id},
+                                      {"models", co_models},
+                                      {"skipped", co_skips},
+                                      {"folders", [&] {
+                                         nlohmann::json f = nlohmann::json::array();
+                                         for (const auto& m : co_models) {
+                                           f.push_back("edits/" + std::to_string(task.task.index) + "-" + m.get<std::string>());
+                                         }
+                                         return f;
+                                       }()}};
+      write_text(state.work_dir / "edits" / (std::to_string(task.task.index) + "-" + task.task.shape_id) / "co_deform.json",
+                 summary.dump(1) + "\n");
+    }
     progress.advance();
   }
   progress.finish();
@@ -811,11 +932,20 @@ void run_tasks(RunState& state, const LearnResult& learned, const StageKey& lear
   if (deform_step) deform_step->finish();
   state.products.push_back("edits/");
   state.metrics["propagate.tasks"] = p.tasks.size();
+  state.metrics["propagate.plans"] = plans;
   state.metrics["propagate.converged"] = converged;
   state.metrics["propagate.seconds_median"] = median(seconds);
   state.metrics["propagate.violations_before"] = before;
   state.metrics["propagate.violations_after"] = after;
   state.metrics["propagate.violations_after_constrained"] = after_constrained;
+  if (std::any_of(p.tasks.begin(), p.tasks.end(), [](const TaskSpec& t) { return t.task.kind == TaskKind::CoDeform; })) {
+    state.metrics["co_deform.models"] = co_deformed;
+    state.metrics["co_deform.skipped"] = co_skipped;
+  }
+  if (styled > 0) {
+    state.metrics["style_transfer.tasks"] = styled;
+    state.metrics["style_transfer.matched_handles_min"] = style_matched_min;
+  }
 }
 
 void run_stages(RunState& state) {
@@ -828,6 +958,10 @@ void run_stages(RunState& state) {
   if (p.stage(StageKind::Cluster) == nullptr) return;
   const Clustering clustering = run_cluster(state, segmentation, segment_key.key, abstractions, abstract_keys, &cluster_key);
   const LearnResult learned = run_learn(state, segmentation, abstractions, clustering, cluster_key, &learn_key);
+  check_semantic_parameters(p.semantic, learned.model);
+  std::vector<std::string> ids;
+  for (const Shape& s : state.collection.shapes) ids.push_back(s.id);
+  for (const TaskSpec& task : p.tasks) check_semantic_task(task, p.semantic, learned.model, shape_index(ids, task.task.shape_id));
   run_tasks(state, learned, learn_key, segmentation);
 }
 

@@ -53,7 +53,18 @@ std::map<std::string, double> named(const std::map<Dof, double>& values) {
 
 }  // namespace
 
-std::string to_string(TaskKind kind) { return kind == TaskKind::Edit ? "edit" : "alter"; }
+std::string to_string(TaskKind kind) {
+  switch (kind) {
+    case TaskKind::Edit: return "edit";
+    case TaskKind::Alter: return "alter";
+    case TaskKind::Semantic: return "semantic";
+    case TaskKind::CoDeform: return "co-deform";
+    case TaskKind::StyleTransfer: return "style-transfer";
+  }
+  return "edit";
+}
+
+bool is_edit_kind(TaskKind kind) { return kind != TaskKind::Alter && kind != TaskKind::StyleTransfer; }
 
 EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& shape_ids, const EditTask& task,
                    const PropagationOptions& options, unsigned long long seed, const SolveFunction& solve,
@@ -71,7 +82,7 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
       throw InputError(where + ": an edit names model '" + e.shape_id + "'; all edits of a task are on its model");
     }
   }
-  if (task.kind == TaskKind::Edit && task.edits.empty()) throw InputError(where + ": it has no edit");
+  if (is_edit_kind(task.kind) && task.edits.empty()) throw InputError(where + ": it has no edit");
   const HandleConfiguration before = handle_configuration(model, shape);
   if (std::all_of(before.begin(), before.end(), [](const auto& m) { return m.empty(); })) {
     throw InputError(where + ": no learned handle is on model '" + task.shape_id + "'");
@@ -86,7 +97,7 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
   plan.plugin = plugin;
   plan.user_values = resolved.values;
   plan.silhouettes = resolved.silhouettes;
-  if (task.kind == TaskKind::Alter && !resolved.silhouettes.empty()) {
+  if (!is_edit_kind(task.kind) && !resolved.silhouettes.empty()) {
     throw InputError(where + ": a silhouette is a free-form edit of one handle; use it in an 'edit' task");
   }
   plan.notes = resolved.notes;
@@ -96,7 +107,7 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
   std::vector<HandleRole> roles(n, HandleRole::Untouched);
   std::vector<std::string> reasons(n, "not on the model");
   PropagationProblem problem;
-  if (task.kind == TaskKind::Edit) {
+  if (is_edit_kind(task.kind)) {
     RoleSelection selection = select_edit_roles(model, before, shape, resolved.user_handles, seed);
     roles = selection.roles;
     reasons = selection.reasons;
@@ -112,7 +123,9 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
       roles[static_cast<std::size_t>(h)] = user ? HandleRole::UserEdited : HandleRole::SystemSet;
       reasons[static_cast<std::size_t>(h)] = user ? "set by the user" : "in the largest non-adjacent subset (YK14 Eq. 6)";
     }
-    if (resolved.values.empty()) {
+    if (task.kind == TaskKind::StyleTransfer) {
+      plan.notes.push_back("no user values: the model moves toward the statistics of the target collection (style transfer)");
+    } else if (resolved.values.empty()) {
       plan.notes.push_back("no user values: the model moves toward the collection's statistics (style transfer)");
     }
     problem = build_alter_problem(model, before, shape, subset, resolved.values, options);

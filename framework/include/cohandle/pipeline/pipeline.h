@@ -44,6 +44,23 @@ struct TaskSpec {
   EditTask task;          ///< kind, index, model, edits
   nlohmann::json source;  ///< the task as written (`{ edit: { ... } }`), for resolved.yaml
   SourceLocation where;   ///< its place in the pipeline file, for later errors
+  /// A `semantic` task: the semantic parameters it sets, in the order of `set` (names of
+  /// Pipeline::semantic); their edits are task.edits, grouped by handle.
+  std::vector<std::string> semantic;
+  /// A `style-transfer` task: the run folder (absolute) whose handles.json holds the target
+  /// collection's handle model.
+  std::string style_target_run;
+};
+
+/// One entry of the top-level `semantic:` mapping (HS19 §3, docs/pipelines.md): a name a user
+/// edits by, bound to one DOF of a handle. `semantic: { front-wheel.radius: "wheel-front-left:radial r" }`
+/// gives name "front-wheel.radius", handle "wheel-front-left:radial", dof "r". The handle is a
+/// handle name or glob of the learned model; it is checked once the model is learned.
+struct SemanticParameter {
+  std::string name;
+  std::string handle;
+  std::string dof;
+  SourceLocation where;  ///< the binding's place in the pipeline file
 };
 
 struct OutputSpec {
@@ -67,6 +84,8 @@ struct Pipeline {
   /// PropagationOptions keys (stages.propagation), every default filled in; used by the tasks.
   nlohmann::json propagation;
   std::vector<TaskSpec> tasks;  ///< in file order; TaskSpec::task.index is the position
+  /// The semantic parameters (`semantic:`), sorted by name.
+  std::vector<SemanticParameter> semantic;
   OutputSpec output;
 
   /// The plugin stage of `kind`, or nullptr.

@@ -12,7 +12,14 @@ namespace cohandle {
 
 enum class TaskKind {
   Edit,  ///< YK14 Eq. 4: user values, anchors, BFS-selected system handles
-  Alter  ///< YK14 Eq. 6: the largest non-adjacent subset; with no edits, style transfer
+  Alter,  ///< YK14 Eq. 6: the largest non-adjacent subset; with no edits, style transfer
+  /// HS19 §3: semantic parameters changed (edits of the DOFs they are bound to), solved as Edit
+  Semantic,
+  /// YK14 Fig. 17: an edit of one model carried to every model of the collection; each model's
+  /// plan is solved as Edit
+  CoDeform,
+  /// YK14 Eq. 6, Fig. 18: no user values, the statistics of another collection; solved as Alter
+  StyleTransfer
 };
 
 COHANDLE_EXPORT std::string to_string(TaskKind kind);
@@ -23,6 +30,10 @@ struct EditTask {
   std::string shape_id;
   std::vector<Edit> edits;   ///< all on shape_id; may be empty for Alter
 };
+
+/// True for the kinds solved as YK14 Eq. 4 edits (Edit, Semantic, CoDeform); false for the
+/// Eq. 6 kinds (Alter, StyleTransfer).
+COHANDLE_EXPORT bool is_edit_kind(TaskKind kind);
 
 /// The solver: the propagate stage wrapped by the host (call_stage), given a checked problem.
 using SolveFunction = std::function<PropagationSolution(const PropagationProblem&)>;

@@ -1,0 +1,36 @@
+#pragma once
+// style_transfer: a handle model whose statistics come from another collection (YK14 Eq. 6,
+// Fig. 18: a model deformed toward the style of another collection).
+#include <string>
+#include <vector>
+
+#include "cohandle/model/handle_model.h"
+
+namespace cohandle {
+
+/// How the handles of a model's own collection correspond to those of another collection.
+struct StyleCorrespondence {
+  /// Per handle of the own model, the handle of the other collection with the same name
+  /// (the same part and surface role), or -1.
+  std::vector<int> target_of;
+  int matched = 0;                    ///< handles with a counterpart
+  std::vector<std::string> unmatched;  ///< names of the own handles without one, in handle order
+};
+
+/// Matches the handles of `own` to those of `other` by name (Handle::name, the clusters' most
+/// frequent surface name, e.g. "body:+x"). Throws InputError naming both categories and a few
+/// handle names of each when no handle matches (a collection of another category: no matching
+/// clusters).
+COHANDLE_EXPORT StyleCorrespondence match_style_handles(const HandleModel& own, const HandleModel& other);
+
+/// `own` with the statistics of `other`: every matched handle takes the other collection's DOF
+/// statistics (mean, std, state, range) for the DOFs both define, and the conditionals between
+/// two matched handles are replaced by the other collection's (remapped to `own`'s handle
+/// indices); statistics of unmatched handles, and conditionals involving one, stay `own`'s.
+/// Instances, contacts, anchors and shape scales stay `own`'s, so the result describes `own`'s
+/// models with the other collection's style. Lengths are in each model's statistics frame
+/// (docs/learning.md), the same unit-diagonal frame for both collections.
+COHANDLE_EXPORT HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other,
+                                                const StyleCorrespondence& correspondence);
+
+}  // namespace cohandle

@@ -1,0 +1,91 @@
+// A handle model with another collection's statistics, for style transfer (YK14 Eq. 6).
+#include "cohandle/propagate/style_transfer.h"
+
+#include <algorithm>
+#include <map>
+
+#include "cohandle/error.h"
+
+namespace cohandle {
+
+namespace {
+
+std::string first_names(const HandleModel& model, std::size_t at_most) {
+  std::vector<std::string> names;
+  for (const Handle& h : model.handles) {
+    if (std::find(names.begin(), names.end(), h.name) == names.end()) names.push_back(h.name);
+  }
+  std::sort(names.begin(), names.end());
+  std::string text;
+  for (std::size_t i = 0; i < names.size() && i < at_most; ++i) text += (text.empty() ? "" : ", ") + names[i];
+  if (names.size() > at_most) text += ", ...";
+  return text.empty() ? "none" : text;
+}
+
+}  // namespace
+
+StyleCorrespondence match_style_handles(const HandleModel& own, const HandleModel& other) {
+  // Names may repeat (two clusters of one surface name): the first of each name is its counterpart.
+  std::map<std::string, int> by_name;
+  for (std::size_t h = 0; h < other.handles.size(); ++h) by_name.emplace(other.handles[h].name, static_cast<int>(h));
+  StyleCorrespondence c;
+  c.target_of.assign(own.handles.size(), -1);
+  std::map<std::string, bool> used;
+  for (std::size_t h = 0; h < own.handles.size(); ++h) {
+    const std::string& name = own.handles[h].name;
+    auto it = by_name.find(name);
+    if (it == by_name.end() || used[name]) {
+      c.unmatched.push_back(name);
+      continue;
+    }
+    used[name] = true;
+    c.target_of[h] = it->second;
+    ++c.matched;
+  }
+  if (c.matched == 0) {
+    throw InputError("no handle of the target collection (category '" + other.category + "': " + first_names(other, 6) +
+                     ") matches a handle of this collection (category '" + own.category + "': " + first_names(own, 6) +
+                     "); style transfer needs a collection of the same category, whose clusters carry the same "
+                     "part and surface names");
+  }
+  return c;
+}
+
+HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other, const StyleCorrespondence& correspondence) {
+  if (correspondence.target_of.size() != own.handles.size()) {
+    throw InputError("style transfer: the correspondence does not match the handle model");
+  }
+  HandleModel out = own;
+  std::vector<int> own_of(other.handles.size(), -1);
+  for (std::size_t h = 0; h < own.handles.size(); ++h) {
+    const int t = correspondence.target_of[h];
+    if (t < 0) continue;
+    own_of[static_cast<std::size_t>(t)] = static_cast<int>(h);
+    for (DofStatistics& d : out.handles[h].dofs) {
+      for (const DofStatistics& o : other.handles[static_cast<std::size_t>(t)].dofs) {
+        if (o.dof == d.dof) d = o;
+      }
+    }
+  }
+  auto matched = [&](int h) { return correspondence.target_of[static_cast<std::size_t>(h)] >= 0; };
+  std::vector<Conditional> conditionals;
+  for (const Conditional& c : other.conditionals) {
+    const int dependent = own_of[static_cast<std::size_t>(c.dependent_handle)];
+    const int source = own_of[static_cast<std::size_t>(c.source_handle)];
+    if (dependent < 0 || source < 0) continue;
+    Conditional mapped = c;
+    mapped.dependent_handle = dependent;
+    mapped.source_handle = source;
+    conditionals.push_back(mapped);
+  }
+  for (const Conditional& c : own.conditionals) {
+    if (!matched(c.dependent_handle) || !matched(c.source_handle)) conditionals.push_back(c);
+  }
+  out.conditionals = conditionals;
+  // The significance lists index the old conditionals; they describe `own`, not the transfer.
+  out.significant.clear();
+  out.identities.clear();
+  return out;
+}
+
+}  // namespace cohandle
