@@ -1,0 +1,13 @@
+version: 1
+name: p
+collection: { generate: cars, count: 4 }
+stages:
+  segment: { plugin: given-labels }
+  abstract: { plugin: primitive-fit }
+  cluster: { plugin: constrained-mean-shift }
+  propagate: { plugin: lp }
+output: { segments: false }
+semantic:
+  spoiler.height: "spoiler:+y ty"
+tasks:
+  - semantic: { shape: car-01, set: { spoiler.height: "+10%" } }
