@@ -69,13 +69,18 @@ TEST(CoDeform, an_edit_is_carried_to_every_model_of_the_collection) {
     EXPECT_NEAR(plan["user_values"][0]["value"].get<double>(), 1.2 * plan["user_values"][0]["before"].get<double>(), 1e-12);
     EXPECT_TRUE(fs::exists(folder / "deformed.obj")) << id;
     EXPECT_TRUE(fs::exists(folder / "handles.obj")) << id;
-    EXPECT_TRUE(fs::exists(folder / "deform.json")) << id;
+    EXPECT_TRUE(fs::exists(folder / "deformed.glb")) << id;
+    const nlohmann::json figures = read_json(folder / "deform.json");
+    EXPECT_TRUE(figures.contains("contact_gap_change")) << id;
+    EXPECT_GE(figures["symmetry_error_before"].get<double>(), 0.0) << id;
+    EXPECT_TRUE(figures.contains("symmetry_change")) << id;
   }
   const nlohmann::json metrics = read_json(r.out / "results.json")["metrics"];
   EXPECT_EQ(metrics["co_deform.models"], 5);
   EXPECT_EQ(metrics["co_deform.skipped"], 0);
   EXPECT_EQ(metrics["propagate.plans"], 5);
   EXPECT_EQ(metrics["deform.edits"], 5);
+  EXPECT_TRUE(metrics.contains("deform.symmetry_change"));
 }
 
 TEST(CoDeform, models_without_the_handle_are_skipped_and_reported) {

@@ -36,7 +36,7 @@
 #include "cohandle/stages/propagator.h"
 #include "cohandle/stages/segmenter.h"
 #include "cohandle/deform/contact_gap.h"
-#include "cohandle/deform/contact_gap.h"
+#include "cohandle/deform/symmetry_figures.h"
 #include "cohandle/deform/deform_request.h"
 #include "cohandle/deform/moved_abstraction.h"
 #include "cohandle/propagate/handle_configuration.h"
@@ -628,6 +628,8 @@ class DeformStep {
     Mesh deformed = model_shape.mesh;
     deformed.V = to_original(result.V, model_shape.frame);
     write_mesh((state_.work_dir / folder / ("deformed." + state_.pipeline.output.format)).string(), deformed);
+    // The edited model also as glTF binary, for viewers, with its parts as nodes.
+    if (state_.pipeline.output.format != "glb") write_mesh((state_.work_dir / folder / "deformed.glb").string(), deformed);
     // Beside the answer, what it answers: the model before the edit and the handles (the
     // co-constrained volumes) where the edit puts them; co-constrained/ has them before it.
     Mesh original = model_shape.mesh;
@@ -639,6 +641,8 @@ class DeformStep {
     figures.erase("V");
     worst_gap_ = std::max(worst_gap_, add_contact_gap_figures(model_shape.mesh, segmentation_.shapes[index].face_segment,
                                                             segmentation_.segment_names, result.V, figures));
+    worst_symmetry_ = std::max(worst_symmetry_, add_symmetry_figures(model_shape.mesh, segmentation_.shapes[index].face_segment,
+                                                                   segmentation_.symmetric_pairs, result.V, figures));
     write_text(state_.work_dir / folder / "deform.json", figures.dump(1) + "\n");
     deform_seconds_.push_back(result.solve_seconds);
     worst_residual_ = std::max(worst_residual_, result.handle_residual);
@@ -662,6 +666,7 @@ class DeformStep {
     m["deform.salient_distortion"] = deform_seconds_.empty() ? 0.0 : distortion_sum_ / deform_seconds_.size();
     m["deform.inverted_tets"] = inverted_;
     m["deform.contact_gap_change"] = worst_gap_;
+    m["deform.symmetry_change"] = worst_symmetry_;
   }
 
  private:
@@ -727,7 +732,7 @@ class DeformStep {
   std::map<int, std::unique_ptr<DeformSession>> sessions_;  // one per edited model, prepared once
   std::vector<double> deform_seconds_;
   double precompute_seconds_ = 0.0, worst_residual_ = 0.0, worst_volume_change_ = 0.0, distortion_sum_ = 0.0,
-         worst_gap_ = 0.0;
+         worst_gap_ = 0.0, worst_symmetry_ = 0.0;
   long long inverted_ = 0;
 };
 
