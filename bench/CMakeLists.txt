@@ -17,3 +17,8 @@ if(TARGET deformation_bench)
   target_link_libraries(deformation_bench PRIVATE CGAL::CGAL)
   add_dependencies(deformation_bench cohandle_plugin_fem cohandle_plugin_primitive_fit cohandle_plugin_given_labels)
 endif()
+# The editing benchmark runs the analysis, lp and arap plugins on two generated families.
+if(TARGET editing_bench)
+  add_dependencies(editing_bench cohandle_plugin_given_labels cohandle_plugin_primitive_fit cohandle_plugin_constrained_mean_shift
+    cohandle_plugin_lp cohandle_plugin_arap)
+endif()

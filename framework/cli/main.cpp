@@ -22,6 +22,7 @@
 #include "cohandle/cache/explain_runs.h"
 #include "cohandle/cache/stage_cache.h"
 #include "cohandle/error.h"
+#include "cohandle/evaluate/evaluate_edits.h"
 #include "cohandle/generate/generator.h"
 #include "cohandle/learn/handle_report.h"
 #include "cohandle/model/handle_model.h"
@@ -173,6 +174,34 @@ int run(const Settings& s) {
   options.isolate = s.isolate;
   cohandle::RunSummary summary = cohandle::run_pipeline(pipeline, *host, options);
   std::cout << "results in " << summary.out_dir << "\n";
+  return kExitOk;
+}
+
+// cohandle evaluate: the pipeline's edits scored against the generator's rebuilds (docs/applications.md).
+int evaluate(const Settings& s) {
+  auto host = make_host(s);
+  print_warnings(*host);
+  cohandle::Pipeline pipeline = cohandle::load_pipeline(s.pipeline, s.overrides, *host);
+  cohandle::RunOptions options;
+  options.out_dir = s.out;
+  options.threads = s.threads;
+  options.quiet = s.quiet;
+  options.cache_dir = cohandle::resolve_cache_folder(s.cache.empty() ? pipeline.output.cache : s.cache, s.no_cache);
+  const cohandle::Evaluation e = cohandle::evaluate_pipeline(pipeline, *host, options);
+  std::printf("%-12s %-22s %-28s %8s %16s %22s %16s\n", "model", "parameter", "edit", "change", "chamfer_to_truth",
+              "chamfer_no_propagation", "chamfer_unedited");
+  for (const cohandle::EditScore& x : e.edits) {
+    std::printf("%-12s %-22s %-28s %+7.0f%% %16.6f %22.6f %16.6f\n", x.shape.c_str(), x.parameter.c_str(),
+                (x.handle + " " + x.dof).c_str(), 100.0 * x.change, x.chamfer_to_truth, x.chamfer_no_propagation,
+                x.chamfer_unedited);
+  }
+  std::printf("%-12s %-22s %-28s %8s %16.6f %22.6f %16.6f\n", "mean", "", "", "", e.chamfer_to_truth, e.chamfer_no_propagation,
+              e.chamfer_unedited);
+  std::printf("edit.count.%s=%zu\n", e.family.c_str(), e.edits.size());
+  std::printf("edit.chamfer_to_truth.%s=%.6f\n", e.family.c_str(), e.chamfer_to_truth);
+  std::printf("edit.chamfer_no_propagation.%s=%.6f\n", e.family.c_str(), e.chamfer_no_propagation);
+  std::printf("edit.chamfer_unedited.%s=%.6f\n", e.family.c_str(), e.chamfer_unedited);
+  std::printf("results in %s (evaluate.json)\n", e.out_dir.c_str());
   return kExitOk;
 }
 
@@ -439,6 +468,16 @@ int main(int argc, char** argv) {
   add_cache_options(run_cmd, "output.cache of the pipeline, else COHANDLE_CACHE_DIR, else $XDG_CACHE_HOME/cohandle, "
                              "else ~/.cache/cohandle; off: none");
 
+  CLI::App* evaluate_cmd = app.add_subcommand(
+      "evaluate", "score edits of a generated collection against the generator's rebuilds: Chamfer to truth with "
+                  "propagation and without (docs/applications.md)");
+  add_pipeline_options(evaluate_cmd);
+  evaluate_cmd->add_option("--out", s.out, "output folder of the evaluation run (default: output.dir of the pipeline + -evaluate)");
+  evaluate_cmd->add_option("--threads", s.threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  evaluate_cmd->add_flag("--quiet", s.quiet, "no progress output");
+  add_cache_options(evaluate_cmd, "as for run");
+
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "run every point of a sweep file (a grid over a pipeline's keys), each in <out>/<index>-<hash>/ "
                "(docs/ablations.md); exit 4 when a run failed");
@@ -565,6 +604,7 @@ int main(int argc, char** argv) {
     if (check->parsed()) return plugins_check(s);
     if (validate_cmd->parsed()) return validate(s);
     if (run_cmd->parsed()) return run(s);
+    if (evaluate_cmd->parsed()) return evaluate(s);
     if (sweep_cmd->parsed()) return sweep(s, own_executable(argv[0]));
     if (results_cmd->parsed()) return results(s);
     if (report_cmd->parsed()) return report(s, own_executable(argv[0]));

@@ -32,7 +32,7 @@ const std::vector<std::string> kTaskKinds = {"edit", "alter", "semantic", "co-de
 const std::vector<std::string> kStyleTransferKeys = {"shape", "target"};
 const std::vector<std::string> kStyleTargetKeys = {"run"};
 const std::vector<std::string> kSemanticTaskKeys = {"shape", "set"};
-const std::vector<std::string> kTaskKeys = {"shape", "handle", "set", "silhouette", "edits"};
+const std::vector<std::string> kTaskKeys = {"shape", "handle", "set", "silhouette", "edits", "propagate"};
 const std::vector<std::string> kEditKeys = {"handle", "set", "silhouette"};
 const std::vector<std::string> kSilhouetteKeys = {"view", "points", "space", "outline", "far_side"};
 const std::vector<std::string> kOutputKeys = {"dir", "segments", "format", "cache"};
@@ -428,6 +428,16 @@ class Validator {
         const std::string at = body.contains("edits") ? detail::join_index(detail::join_key(path, "edits"), k) : path;
         tree_.error(detail::join_key(at, "silhouette"),
                     "a silhouette is a free-form edit of one handle; use it in an 'edit' task, not in 'alter'", true);
+      }
+    }
+    if (body.contains("propagate")) {
+      const std::string key_path = detail::join_key(path, "propagate");
+      if (kind != "edit" && kind != "co-deform") {
+        tree_.error(key_path, "only 'edit' and 'co-deform' tasks may leave out the propagation", true);
+      } else if (!body["propagate"].is_boolean()) {
+        tree_.error(key_path, "expected true or false, got " + describe(body["propagate"]));
+      } else {
+        task->propagate = body["propagate"].get<bool>();
       }
     }
     for (Edit& e : task->edits) e.shape_id = task->shape_id;

@@ -182,6 +182,8 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
         {"additionalProperties", false}};
     if (edit) {
       body["properties"]["silhouette"] = silhouette;
+      body["properties"]["propagate"] = {{"type", "boolean"}, {"default", true},
+                                         {"description", "false: the no-propagation baseline, only the edited handles move"}};
       body["oneOf"] = {{{"required", {"handle"}}, {"anyOf", values_or_silhouette}}, {{"required", {"edits"}}}};
     }
     return body;

@@ -106,6 +106,38 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
   const std::size_t n = model.handles.size();
   std::vector<HandleRole> roles(n, HandleRole::Untouched);
   std::vector<std::string> reasons(n, "not on the model");
+  if (!task.propagate) {
+    if (!is_edit_kind(task.kind)) throw InputError(where + ": 'propagate: false' is for edit tasks");
+    // The baseline of no propagation: the user's values, nothing else moves.
+    HandleConfiguration after = before;
+    for (const ResolvedDofValue& u : resolved.values) after[static_cast<std::size_t>(u.handle)][u.dof] = u.value;
+    for (std::size_t h = 0; h < n; ++h) {
+      if (before[h].empty()) continue;
+      const bool user = std::find(resolved.user_handles.begin(), resolved.user_handles.end(), static_cast<int>(h)) !=
+                        resolved.user_handles.end();
+      PlannedHandle ph;
+      ph.handle = static_cast<int>(h);
+      ph.name = model.handles[h].name;
+      ph.role = user ? HandleRole::UserEdited : HandleRole::Untouched;
+      ph.reason = user ? "set by the user" : "no propagation (propagate: false): only the edited handles move";
+      ph.before = named(before[h]);
+      ph.values = named(after[h]);
+      plan.handles.push_back(ph);
+      roles[h] = ph.role;
+    }
+    plan.status = "not-propagated";
+    plan.converged = false;
+    plan.notes.push_back("propagate: false: the edited handles alone move (the no-propagation baseline)");
+    plan.violations_before = soft_constraint_violations(model, before, options.soft_sigmas, options.min_sigma);
+    plan.violations_after = soft_constraint_violations(model, after, options.soft_sigmas, options.min_sigma);
+    for (auto* list : {&plan.violations_before, &plan.violations_after}) {
+      for (SoftConstraintViolation& v : *list) {
+        v.untouched = roles[static_cast<std::size_t>(v.dependent_handle)] == HandleRole::Untouched ||
+                      roles[static_cast<std::size_t>(v.source_handle)] == HandleRole::Untouched;
+      }
+    }
+    return plan;
+  }
   PropagationProblem problem;
   if (is_edit_kind(task.kind)) {
     RoleSelection selection = select_edit_roles(model, before, shape, resolved.user_handles, seed);

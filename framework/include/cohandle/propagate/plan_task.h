@@ -29,6 +29,9 @@ struct EditTask {
   int index = 0;             ///< position in the pipeline's `tasks`, for messages and the output folder
   std::string shape_id;
   std::vector<Edit> edits;   ///< all on shape_id; may be empty for Alter
+  /// false (an `edit` with `propagate: false`): the baseline of no propagation, only the
+  /// user-edited handles move; no problem is built or solved, every other handle is untouched.
+  bool propagate = true;
 };
 
 /// True for the kinds solved as YK14 Eq. 4 edits (Edit, Semantic, CoDeform); false for the
@@ -41,7 +44,8 @@ using SolveFunction = std::function<PropagationSolution(const PropagationProblem
 /// Resolves the task's edits, chooses the roles, builds the Eq. 4 or Eq. 6 problem, solves it
 /// with `solve`, and reports every handle of the model with its values before and after, the
 /// provenance of each system-set value, the soft constraints violated before and after, and the
-/// solver's figures. `seed` is the entry seed of segments without edits. `plugin` names the
+/// solver's figures; with `task.propagate` false (edit kinds only) only the user-edited handles
+/// change and the plan's status is "not-propagated". `seed` is the entry seed of segments without edits. `plugin` names the
 /// solver in the plan. Throws InputError (prefixed "tasks[i]") for bad edits or a model not in
 /// `shape_ids`, PluginError naming `plugin` when the solution is malformed (wrong size,
 /// non-finite, fixed values or bounds not respected).

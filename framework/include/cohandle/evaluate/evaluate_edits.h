@@ -1,0 +1,83 @@
+#pragma once
+// evaluate_edits: edits scored against the generator's ground truth (`cohandle evaluate`,
+// docs/applications.md "Accuracy against ground truth").
+//
+// For a generated collection, each evaluation edit changes one family parameter that other
+// parameters are coupled to (a car's wheel radius: its housings follow). On every model the
+// edit is made on the handle DOF that measures the parameter, propagated and deformed; the
+// generator rebuilds the same model with the parameter changed and its coupled parameters at
+// their conditional mean (rebuild_parameters, docs/generator.md). The score is the symmetric
+// Chamfer distance between the deformed model and that rebuild over the rebuild's bounding-box
+// diagonal; the baseline is the same edit with no propagation (only the edited handle moves).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cohandle/model/handle_model.h"
+#include "cohandle/model/mesh.h"
+#include "cohandle/pipeline/pipeline.h"
+#include "cohandle/pipeline/run_pipeline.h"
+
+namespace cohandle {
+
+class PluginHost;
+
+/// One kind of evaluation edit: family parameter `parameter` scaled by (1 + change), made as
+/// the relative edit `change` of DOF `dof` of handle `handle` (a handle name the analysis
+/// learns on the family).
+struct EvaluationEdit {
+  std::string parameter;
+  std::string handle;
+  Dof dof = Dof::R;
+  double change = 0.2;  ///< relative: 0.2 is +20 %
+};
+
+/// The evaluation edits of `family` (cars: the wheel radius; scooters: the front wheel radius).
+/// Throws InputError naming the families that have them for any other family.
+COHANDLE_EXPORT std::vector<EvaluationEdit> evaluation_edits(const std::string& family);
+
+/// The symmetric Chamfer distance between the surfaces of `a` and `b`: `samples` points drawn
+/// by area on each (seeded by `seed`), the mean over a's points of the distance to b's surface
+/// (its nearest triangle) and the other way round, averaged, divided by the bounding-box
+/// diagonal of `b`. Point-to-surface distances, so that identical surfaces score 0 whatever
+/// their tessellations.
+/// Units: fractions of that diagonal. Throws InputError when a mesh has no faces or `samples` < 1.
+COHANDLE_EXPORT double symmetric_chamfer(const Mesh& a, const Mesh& b, int samples, std::uint64_t seed);
+
+struct EditScore {
+  std::string shape;
+  std::string parameter;
+  std::string handle;
+  std::string dof;
+  double change = 0.0;
+  int task = -1;           ///< the propagated edit's task (edits/<task>-<shape>/)
+  int baseline_task = -1;  ///< the no-propagation edit's task
+  double chamfer_to_truth = 0.0;        ///< propagated and deformed vs the rebuild
+  double chamfer_no_propagation = 0.0;  ///< the edited handle alone moved vs the rebuild
+  double chamfer_unedited = 0.0;        ///< the model before the edit vs the rebuild
+};
+
+struct Evaluation {
+  std::string family;
+  std::string out_dir;  ///< the run's folder (evaluate.json is in it)
+  std::string deformer;
+  std::vector<EditScore> edits;
+  double chamfer_to_truth = 0.0;        ///< mean over edits
+  double chamfer_no_propagation = 0.0;  ///< mean over edits
+  double chamfer_unedited = 0.0;        ///< mean over edits
+};
+
+COHANDLE_EXPORT nlohmann::json to_json(const Evaluation& evaluation);
+
+/// Runs `pipeline` (a generated collection with cluster, propagate and deform stages; its own
+/// tasks are replaced) with two tasks per model and evaluation edit, the propagated edit and
+/// its no-propagation baseline, into `options.out_dir` (default: output.dir + "-evaluate"),
+/// scores them (`samples` surface points per mesh) and writes evaluate.json into the run's
+/// folder. Throws InputError for a collection that is not generated, a family without
+/// evaluation edits, missing stages, and whatever run_pipeline throws.
+COHANDLE_EXPORT Evaluation evaluate_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOptions& options,
+                                             int samples = 2000);
+
+}  // namespace cohandle

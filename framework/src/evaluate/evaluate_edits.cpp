@@ -1,0 +1,194 @@
+// Edits scored against the generator's rebuilds (docs/applications.md).
+#include "cohandle/evaluate/evaluate_edits.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "cohandle/core/parallel.h"
+#include "cohandle/error.h"
+#include "cohandle/generate/generator.h"
+#include "cohandle/geometry/sample_surface.h"
+#include "cohandle/io/mesh_io.h"
+#include "cohandle/propagate/dof_value.h"
+#include "../segment/closest_triangle_grid.h"
+
+namespace fs = std::filesystem;
+
+namespace cohandle {
+
+namespace {
+
+// Mean over the samples of `from` of the distance to the surface of `to` (its nearest triangle).
+double directed_mean_distance(const MatrixX3d& from, const Mesh& to, double max_distance) {
+  std::vector<int> faces(static_cast<std::size_t>(to.F.rows()));
+  for (std::size_t f = 0; f < faces.size(); ++f) faces[f] = static_cast<int>(f);
+  const segment_internal::ClosestTriangleGrid grid(to.V, to.F, faces);
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < from.rows(); ++i) sum += grid.closest(from.row(i).transpose(), max_distance).distance;
+  return sum / static_cast<double>(from.rows());
+}
+
+MatrixX3d surface_points(const Mesh& m, int samples, std::uint64_t seed) {
+  std::vector<int> faces(static_cast<std::size_t>(m.F.rows()));
+  for (std::size_t f = 0; f < faces.size(); ++f) faces[f] = static_cast<int>(f);
+  return sample_surface(m.V, m.F, faces, samples, seed).points;
+}
+
+}  // namespace
+
+std::vector<EvaluationEdit> evaluation_edits(const std::string& family) {
+  if (family == "cars") return {{"wheel_radius", "wheel-front-left:radial", Dof::R, 0.2}};
+  if (family == "scooters") return {{"front_wheel_radius", "wheel-front:radial", Dof::R, 0.2}};
+  throw InputError("no evaluation edits are defined for the family '" + family +
+                   "'; cohandle evaluate scores generated collections of: cars, scooters");
+}
+
+double symmetric_chamfer(const Mesh& a, const Mesh& b, int samples, std::uint64_t seed) {
+  if (a.F.rows() == 0 || b.F.rows() == 0) throw InputError("Chamfer distance: a mesh has no faces");
+  if (samples < 1) throw InputError("Chamfer distance: at least one sample per mesh");
+  const MatrixX3d pa = surface_points(a, samples, seed), pb = surface_points(b, samples, seed + 1);
+  const double diagonal = (b.V.colwise().maxCoeff() - b.V.colwise().minCoeff()).norm();
+  if (!(diagonal > 0)) throw InputError("Chamfer distance: the reference mesh has an empty bounding box");
+  // Farther than both boxes together is not a distance two models of one scene have.
+  const double reach = 2.0 * ((a.V.colwise().maxCoeff().cwiseMax(b.V.colwise().maxCoeff())) -
+                              (a.V.colwise().minCoeff().cwiseMin(b.V.colwise().minCoeff())))
+                                 .norm();
+  return 0.5 * (directed_mean_distance(pa, b, reach) + directed_mean_distance(pb, a, reach)) / diagonal;
+}
+
+nlohmann::json to_json(const Evaluation& e) {
+  nlohmann::json edits = nlohmann::json::array();
+  for (const EditScore& s : e.edits) {
+    edits.push_back({{"shape", s.shape},
+                     {"parameter", s.parameter},
+                     {"handle", s.handle},
+                     {"dof", s.dof},
+                     {"change", s.change},
+                     {"task", s.task},
+                     {"baseline_task", s.baseline_task},
+                     {"chamfer_to_truth", s.chamfer_to_truth},
+                     {"chamfer_no_propagation", s.chamfer_no_propagation},
+                     {"chamfer_unedited", s.chamfer_unedited}});
+  }
+  return {{"family", e.family},
+          {"deformer", e.deformer},
+          {"edits", edits},
+          {"metrics",
+           {{"edit.count." + e.family, e.edits.size()},
+            {"edit.chamfer_to_truth." + e.family, e.chamfer_to_truth},
+            {"edit.chamfer_no_propagation." + e.family, e.chamfer_no_propagation},
+            {"edit.chamfer_unedited." + e.family, e.chamfer_unedited}}}};
+}
+
+Evaluation evaluate_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOptions& options, int samples) {
+  const std::string& family = pipeline.collection.generate;
+  if (family.empty()) {
+    throw InputError("cohandle evaluate scores edits against the generator's rebuilds: the collection must be "
+                     "generated ('collection: { generate: cars, count: 20 }')",
+                     {pipeline.file});
+  }
+  const std::vector<EvaluationEdit> kinds = evaluation_edits(family);
+  for (StageKind needed : {StageKind::Cluster, StageKind::Propagate, StageKind::Deform}) {
+    if (pipeline.stage(needed) == nullptr) {
+      throw InputError("cohandle evaluate needs the '" + to_string(needed) + "' stage (edits are learned, propagated "
+                       "and deformed); add stages." + to_string(needed),
+                       {pipeline.file});
+    }
+  }
+  Pipeline p = pipeline;
+  p.tasks.clear();
+  p.output.format = "obj";
+  p.output.segments = false;
+  GenerateOptions generate;
+  generate.family = family;
+  generate.count = pipeline.collection.count;
+  generate.seed = pipeline.collection.seed;
+  generate.density = pipeline.collection.density;
+  generate.threads = 1;
+  // The ids the run gives the models (the generator's), without building them twice.
+  std::vector<std::string> ids;
+  {
+    const std::string prefix = family.substr(0, family.size() - 1) + "-";
+    const std::size_t width = pipeline.collection.count > 100 ? std::to_string(pipeline.collection.count - 1).size() : 2;
+    for (int i = 0; i < pipeline.collection.count; ++i) {
+      std::string n = std::to_string(i);
+      ids.push_back(prefix + std::string(width > n.size() ? width - n.size() : 0, '0') + n);
+    }
+  }
+  Evaluation result;
+  result.family = family;
+  result.deformer = pipeline.stage(StageKind::Deform)->plugin;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    for (const EvaluationEdit& kind : kinds) {
+      DofTarget target;
+      target.dof = kind.dof;
+      target.value = kind.change;
+      target.relative = true;
+      EditScore score;
+      score.shape = ids[i];
+      score.parameter = kind.parameter;
+      score.handle = kind.handle;
+      score.dof = to_string(kind.dof);
+      score.change = kind.change;
+      for (bool propagate : {true, false}) {
+        TaskSpec t;
+        t.task.kind = TaskKind::Edit;
+        t.task.index = static_cast<int>(p.tasks.size());
+        t.task.shape_id = ids[i];
+        t.task.propagate = propagate;
+        Edit e;
+        e.shape_id = ids[i];
+        e.handle = kind.handle;
+        e.targets = {target};
+        t.task.edits = {e};
+        t.source = {{"edit",
+                     {{"shape", ids[i]},
+                      {"handle", kind.handle},
+                      {"set", {{to_string(kind.dof), format_dof_target(target)}}},
+                      {"propagate", propagate}}}};
+        t.where = {pipeline.file, 0, 0};
+        (propagate ? score.task : score.baseline_task) = t.task.index;
+        p.tasks.push_back(t);
+      }
+      result.edits.push_back(score);
+    }
+  }
+  RunOptions run_options = options;
+  if (run_options.out_dir.empty()) run_options.out_dir = pipeline.output.dir + "-evaluate";
+  const RunSummary summary = run_pipeline(p, host, run_options);
+  result.out_dir = summary.out_dir;
+
+  parallel_for(result.edits.size(), options.threads <= 0 ? 0 : options.threads, [&](std::size_t k) {
+    EditScore& s = result.edits[k];
+    const std::size_t index = static_cast<std::size_t>(std::find(ids.begin(), ids.end(), s.shape) - ids.begin());
+    const std::map<std::string, double> original = sample_parameters(family, generate.seed, index);
+    const std::map<std::string, double> rebuilt =
+        rebuild_parameters(family, original, {{s.parameter, original.at(s.parameter) * (1.0 + s.change)}});
+    const Mesh truth = build_model(family, rebuilt, generate.density, nullptr);
+    const fs::path edits = fs::path(summary.out_dir) / "edits";
+    const std::uint64_t seed = pipeline.seed * 1000003ull + k;
+    const fs::path propagated = edits / (std::to_string(s.task) + "-" + s.shape);
+    const fs::path baseline = edits / (std::to_string(s.baseline_task) + "-" + s.shape);
+    s.chamfer_to_truth = symmetric_chamfer(read_mesh((propagated / "deformed.obj").string()), truth, samples, seed);
+    s.chamfer_no_propagation = symmetric_chamfer(read_mesh((baseline / "deformed.obj").string()), truth, samples, seed);
+    s.chamfer_unedited = symmetric_chamfer(read_mesh((propagated / "original.obj").string()), truth, samples, seed);
+  });
+  for (const EditScore& s : result.edits) {
+    result.chamfer_to_truth += s.chamfer_to_truth;
+    result.chamfer_no_propagation += s.chamfer_no_propagation;
+    result.chamfer_unedited += s.chamfer_unedited;
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(result.edits.size()));
+  result.chamfer_to_truth /= n;
+  result.chamfer_no_propagation /= n;
+  result.chamfer_unedited /= n;
+  std::ofstream out(fs::path(summary.out_dir) / "evaluate.json", std::ios::binary);
+  out << to_json(result).dump(1) << "\n";
+  if (!out) throw InputError("cannot write evaluate.json", {summary.out_dir});
+  return result;
+}
+
+}  // namespace cohandle

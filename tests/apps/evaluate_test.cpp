@@ -1,0 +1,79 @@
+// cohandle evaluate: the Chamfer distance it scores with, and a small evaluation end to end.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cohandle/error.h"
+#include "cohandle/evaluate/evaluate_edits.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+using namespace cohandle;
+using cohandle::test::read_file;
+using cohandle::test::run_cohandle;
+using cohandle::test::TempDir;
+using cohandle::test::write_file;
+
+namespace {
+
+// A 1 x 1 square in the plane z = `z`, as two triangles.
+Mesh square(double z) {
+  Mesh m;
+  m.V.resize(4, 3);
+  m.V << 0, 0, z, 1, 0, z, 1, 1, z, 0, 1, z;
+  m.F.resize(2, 3);
+  m.F << 0, 1, 2, 0, 2, 3;
+  return m;
+}
+
+}  // namespace
+
+TEST(Evaluate, the_chamfer_distance_is_zero_for_one_surface_and_the_offset_for_a_moved_one) {
+  EXPECT_NEAR(symmetric_chamfer(square(0), square(0), 500, 1), 0.0, 1e-12);
+  // Retessellated, the same surface is still at distance 0.
+  Mesh split = square(0);
+  split.V.conservativeResize(5, 3);
+  split.V.row(4) << 0.5, 0.5, 0;
+  split.F.resize(4, 3);
+  split.F << 0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4;
+  EXPECT_NEAR(symmetric_chamfer(split, square(0), 500, 2), 0.0, 1e-12);
+  // Every point of either square is 0.1 from the other: 0.1 over the diagonal sqrt(2).
+  EXPECT_NEAR(symmetric_chamfer(square(0.1), square(0), 500, 3), 0.1 / std::sqrt(2.0), 1e-12);
+  EXPECT_THROW(symmetric_chamfer(Mesh{}, square(0), 10, 1), InputError);
+  EXPECT_THROW(evaluation_edits("airplanes"), InputError);
+  EXPECT_EQ(evaluation_edits("cars").at(0).parameter, "wheel_radius");
+}
+
+TEST(Evaluate, a_small_evaluation_scores_every_model_with_and_without_propagation) {
+  TempDir dir;
+  const std::string pipeline = std::string(COHANDLE_SOURCE_DIR) + "/pipelines/evaluate-cars.yaml";
+  auto r = run_cohandle("evaluate --quiet --threads 2 --set collection.count=4 --out '" + (dir / "eval") + "' '" + pipeline + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("edit.chamfer_to_truth.cars="), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("edit.chamfer_no_propagation.cars="), std::string::npos) << r.out;
+  const nlohmann::json e = nlohmann::json::parse(read_file((dir.path() / "eval" / "evaluate.json").string()));
+  EXPECT_EQ(e["family"], "cars");
+  ASSERT_EQ(e["edits"].size(), 4u);
+  for (const auto& x : e["edits"]) {
+    EXPECT_GT(x["chamfer_to_truth"].get<double>(), 0.0);
+    EXPECT_GT(x["chamfer_no_propagation"].get<double>(), 0.0);
+    EXPECT_LT(x["chamfer_to_truth"].get<double>(), 0.1);
+    // The baseline moved the wheel only: its plan says so.
+    const fs::path folder =
+        dir.path() / "eval" / "edits" / (std::to_string(x["baseline_task"].get<int>()) + "-" + x["shape"].get<std::string>());
+    const nlohmann::json plan = nlohmann::json::parse(read_file((folder / "edit_plan.json").string()));
+    EXPECT_EQ(plan["status"], "not-propagated");
+    for (const auto& h : plan["handles"]) {
+      if (h["role"] != "user-edited") {
+        EXPECT_EQ(h["values"], h["before"]) << h["name"];
+      }
+    }
+  }
+  EXPECT_EQ(e["metrics"]["edit.count.cars"], 4);
+  // A folder collection has no ground truth to score against.
+  write_file(dir / "p.yaml", "version: 1\ncollection: { path: . }\nstages:\n  segment: { plugin: given-labels }\n");
+  auto bad = run_cohandle("evaluate --quiet p.yaml", dir.path().string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("the collection must be generated"), std::string::npos) << bad.err;
+}
