@@ -22,4 +22,5 @@ tasks:
   - semantic: { shape: bicycle-02, set: { saddle.height: "+0.05" } }
   - semantic: { shape: bicycle-02, set: { front-wheel.radius: "+10%", frame.length: "+8%" } }
   - co-deform: { shape: bicycle-02, handle: "saddle:+y", set: { ty: "+0.03" } }
+  - reconstruct: { shape: bicycle-02, segment: saddle }
 output: { segments: false }

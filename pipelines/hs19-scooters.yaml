@@ -25,4 +25,6 @@ tasks:
   - semantic: { shape: scooter-03, set: { body.length: "+15%" } }
   - semantic: { shape: scooter-03, set: { front-wheel.radius: "+34%", seat.length: "+11%", body.length: "+15%" } }
   - co-deform: { shape: scooter-03, handle: "wheel-front:radial", set: { r: "+20%" } }
+  # HS19 §3: the seat of scooter-05 replaced by the most similar seat of the collection
+  - reconstruct: { shape: scooter-05, segment: seat }
 output: { segments: false }

@@ -248,12 +248,13 @@ TEST(PipelineTasks, the_schema_describes_tasks_and_the_propagation_options) {
   const nlohmann::json schema = nlohmann::json::parse(r.out);
   const nlohmann::json& tasks = schema["properties"]["tasks"];
   EXPECT_FALSE(tasks.contains("maxItems"));
-  ASSERT_EQ(tasks["items"]["oneOf"].size(), 5u);
+  ASSERT_EQ(tasks["items"]["oneOf"].size(), 6u);
   EXPECT_TRUE(tasks["items"]["oneOf"][0]["properties"].contains("edit"));
   EXPECT_TRUE(tasks["items"]["oneOf"][1]["properties"].contains("alter"));
   EXPECT_TRUE(tasks["items"]["oneOf"][2]["properties"].contains("semantic"));
   EXPECT_TRUE(tasks["items"]["oneOf"][3]["properties"].contains("co-deform"));
   EXPECT_TRUE(tasks["items"]["oneOf"][4]["properties"].contains("style-transfer"));
+  EXPECT_TRUE(tasks["items"]["oneOf"][5]["properties"].contains("reconstruct"));
   const nlohmann::json& edit = tasks["items"]["oneOf"][0]["properties"]["edit"];
   EXPECT_EQ(edit["properties"]["silhouette"]["properties"]["view"]["enum"], (nlohmann::json{"side", "top", "front"}));
   EXPECT_EQ(edit["properties"]["silhouette"]["required"], (nlohmann::json{"view", "points"}));

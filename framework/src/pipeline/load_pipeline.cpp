@@ -28,7 +28,8 @@ const std::vector<std::string> kLabelModes = {"auto", "obj-groups", "gltf-nodes"
 const std::vector<std::string> kStageKeys = {"plugin", "params", "time_limit"};
 // Bound on a stage call's time limit: about eleven days.
 constexpr double kMaxTimeLimitSeconds = 1e6;
-const std::vector<std::string> kTaskKinds = {"edit", "alter", "semantic", "co-deform", "style-transfer"};
+const std::vector<std::string> kTaskKinds = {"edit", "alter", "semantic", "co-deform", "style-transfer", "reconstruct"};
+const std::vector<std::string> kReconstructKeys = {"shape", "segment"};
 const std::vector<std::string> kStyleTransferKeys = {"shape", "target"};
 const std::vector<std::string> kStyleTargetKeys = {"run"};
 const std::vector<std::string> kSemanticTaskKeys = {"shape", "set"};
@@ -363,6 +364,7 @@ class Validator {
                        : kind == "alter"     ? TaskKind::Alter
                        : kind == "semantic"  ? TaskKind::Semantic
                        : kind == "co-deform" ? TaskKind::CoDeform
+                       : kind == "reconstruct" ? TaskKind::Reconstruct
                                              : TaskKind::StyleTransfer;
       spec.task.index = static_cast<int>(i);
       spec.source = task;
@@ -372,6 +374,8 @@ class Validator {
         ok = semantic_task_body(task.begin().value(), task_path, &spec);
       } else if (spec.task.kind == TaskKind::StyleTransfer) {
         ok = style_transfer_body(task.begin().value(), task_path, &spec);
+      } else if (spec.task.kind == TaskKind::Reconstruct) {
+        ok = reconstruct_body(task.begin().value(), task_path, &spec);
       } else {
         ok = task_body(task.begin().value(), task_path, kind, &spec.task);
       }
@@ -689,6 +693,29 @@ class Validator {
         // Read when the task runs: the target's run may come before this one in a script.
         spec->style_target_run = fs::absolute(target["run"].get<std::string>()).lexically_normal().string();
       }
+    }
+    return tree_.diagnostics().size() == before;
+  }
+
+  // `{ shape: S, segment: NAME }`: the component of S to replace. False when something was reported.
+  bool reconstruct_body(const nlohmann::json& body, const std::string& path, TaskSpec* spec) {
+    if (!expect_object(body, path, "{ shape: car-03, segment: wheel-front-left }")) return false;
+    const std::size_t before = tree_.diagnostics().size();
+    check_keys(body, path, kReconstructKeys);
+    if (!body.contains("shape")) {
+      tree_.error(path, "missing 'shape': the id of the model whose component is replaced, e.g. 'shape: car-03'");
+    } else if (!body["shape"].is_string() || body["shape"].get<std::string>().empty()) {
+      tree_.error(detail::join_key(path, "shape"), "expected a model id such as car-03, got " + describe(body["shape"]));
+    } else {
+      spec->task.shape_id = body["shape"].get<std::string>();
+    }
+    if (!body.contains("segment")) {
+      tree_.error(path, "missing 'segment': the component to replace, a segment name of segmentation.json, e.g. "
+                        "'segment: wheel-front-left'");
+    } else if (!body["segment"].is_string() || body["segment"].get<std::string>().empty()) {
+      tree_.error(detail::join_key(path, "segment"), "expected a segment name, got " + describe(body["segment"]));
+    } else {
+      spec->reconstruct_segment = body["segment"].get<std::string>();
     }
     return tree_.diagnostics().size() == before;
   }

@@ -237,6 +237,18 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
              {"required", {"shape", "target"}},
              {"additionalProperties", false}}}}},
          {"required", {"style-transfer"}},
+         {"additionalProperties", false}},
+        {{"type", "object"},
+         {"description", "HS19 §3: a component of one model replaced by the most similar of the collection, aligned"},
+         {"properties",
+          {{"reconstruct",
+            {{"type", "object"},
+             {"properties",
+              {{"shape", {{"type", "string"}, {"minLength", 1}, {"description", "id of the model in the collection"}}},
+               {"segment", {{"type", "string"}, {"minLength", 1}, {"description", "the component: a segment name"}}}}},
+             {"required", {"shape", "segment"}},
+             {"additionalProperties", false}}}}},
+         {"required", {"reconstruct"}},
          {"additionalProperties", false}}}}};
   nlohmann::json generate = {
       {"type", "object"},

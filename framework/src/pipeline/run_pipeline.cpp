@@ -46,6 +46,8 @@
 #include "cohandle/propagate/propagation_options.h"
 #include "cohandle/pipeline/semantic_parameters.h"
 #include "cohandle/propagate/style_transfer.h"
+#include "cohandle/params/resolve_params.h"
+#include "cohandle/segment/replace_component.h"
 #include "cohandle/version.h"
 #include "stage_step.h"
 
@@ -756,6 +758,55 @@ HandleModel read_style_target(const TaskSpec& task, std::string* sha256) {
   }
 }
 
+// reconstruct (HS19 §3): the task's component replaced by the most similar one of the collection;
+// writes the new model, the model before, and reconstruct.json into the task's folder.
+nlohmann::json run_reconstruct(RunState& state, const TaskSpec& task, const Segmentation& segmentation,
+                               const std::vector<std::string>& ids) {
+  const std::string where = "tasks[" + std::to_string(task.task.index) + "] (reconstruct on '" + task.task.shape_id + "')";
+  const auto& names = segmentation.segment_names;
+  const auto it = std::find(names.begin(), names.end(), task.reconstruct_segment);
+  if (it == names.end()) {
+    rethrow_at(InputError(where + ": unknown segment '" + task.reconstruct_segment + "'" +
+                          did_you_mean(task.reconstruct_segment, names) + "; segments: " + [&] {
+                            std::string list;
+                            for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+                            return list;
+                          }()),
+               task);
+  }
+  const int shape = shape_index(ids, task.task.shape_id);
+  ComponentReplacement r;
+  try {
+    r = replace_component(state.collection, segmentation, shape, static_cast<int>(it - names.begin()));
+  } catch (const InputError& e) {
+    rethrow_at(InputError(where + ": " + e.message()), task);
+  }
+  const Shape& model_shape = state.collection.shapes[static_cast<std::size_t>(shape)];
+  const std::string folder = "edits/" + std::to_string(task.task.index) + "-" + task.task.shape_id;
+  fs::create_directories(state.work_dir / folder);
+  Mesh rebuilt = r.model;
+  rebuilt.V = to_original(r.model.V, model_shape.frame);
+  const std::string& format = state.pipeline.output.format;
+  write_mesh((state.work_dir / folder / ("reconstructed." + format)).string(), rebuilt);
+  if (format != "glb") write_mesh((state.work_dir / folder / "reconstructed.glb").string(), rebuilt);
+  Mesh original = model_shape.mesh;
+  original.V = to_original(model_shape.mesh.V, model_shape.frame);
+  write_mesh((state.work_dir / folder / ("original." + format)).string(), original);
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const ComponentCandidate& c : r.candidates) candidates.push_back({{"shape", c.shape_id}, {"distance", c.distance}});
+  const nlohmann::json summary = {{"shape", r.shape_id},
+                                  {"segment", r.segment},
+                                  {"donor", r.donor},
+                                  {"distance", r.distance},
+                                  {"scale", r.scale},
+                                  {"translation", {r.translation.x(), r.translation.y(), r.translation.z()}},
+                                  {"candidates", candidates},
+                                  {"vertices", r.model.V.rows()},
+                                  {"faces", r.model.F.rows()}};
+  write_text(state.work_dir / folder / "reconstruct.json", summary.dump(1) + "\n");
+  return summary;
+}
+
 // propagate: every task against the learned model, one edit plan per model it changes
 // (docs/propagation.md, docs/applications.md); then, with a deform stage, each plan applied to
 // its model. A co-deform task plans its model and then every other model of the collection.
@@ -786,7 +837,16 @@ void run_tasks(RunState& state, const LearnResult& learned, const StageKey& lear
   Progress progress("propagate", p.tasks.size(), state.quiet, "tasks");
   StageContext context = make_context(state, progress);
   context.progress = nullptr;  // a task is one solve per model; the host counts tasks
+  std::size_t reconstructed = 0;
+  double reconstruct_distance = 0.0;
   for (const TaskSpec& task : p.tasks) {
+    if (task.task.kind == TaskKind::Reconstruct) {
+      const nlohmann::json r = run_reconstruct(state, task, segmentation, ids);
+      ++reconstructed;
+      reconstruct_distance = std::max(reconstruct_distance, r.at("distance").get<double>());
+      progress.advance();
+      continue;
+    }
     nlohmann::json task_components = identity;
     task_components["task"] = task.source;
     task_components["task_index"] = task.task.index;
@@ -946,6 +1006,10 @@ void run_tasks(RunState& state, const LearnResult& learned, const StageKey& lear
   if (std::any_of(p.tasks.begin(), p.tasks.end(), [](const TaskSpec& t) { return t.task.kind == TaskKind::CoDeform; })) {
     state.metrics["co_deform.models"] = co_deformed;
     state.metrics["co_deform.skipped"] = co_skipped;
+  }
+  if (reconstructed > 0) {
+    state.metrics["reconstruct.tasks"] = reconstructed;
+    state.metrics["reconstruct.distance_max"] = reconstruct_distance;
   }
   if (styled > 0) {
     state.metrics["style_transfer.tasks"] = styled;

@@ -60,11 +60,14 @@ std::string to_string(TaskKind kind) {
     case TaskKind::Semantic: return "semantic";
     case TaskKind::CoDeform: return "co-deform";
     case TaskKind::StyleTransfer: return "style-transfer";
+    case TaskKind::Reconstruct: return "reconstruct";
   }
   return "edit";
 }
 
-bool is_edit_kind(TaskKind kind) { return kind != TaskKind::Alter && kind != TaskKind::StyleTransfer; }
+bool is_edit_kind(TaskKind kind) {
+  return kind == TaskKind::Edit || kind == TaskKind::Semantic || kind == TaskKind::CoDeform;
+}
 
 EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& shape_ids, const EditTask& task,
                    const PropagationOptions& options, unsigned long long seed, const SolveFunction& solve,

@@ -50,6 +50,8 @@ struct TaskSpec {
   /// A `style-transfer` task: the run folder (absolute) whose handles.json holds the target
   /// collection's handle model.
   std::string style_target_run;
+  /// A `reconstruct` task: the segment (component) of its model to replace.
+  std::string reconstruct_segment;
 };
 
 /// One entry of the top-level `semantic:` mapping (HS19 §3, docs/pipelines.md): a name a user

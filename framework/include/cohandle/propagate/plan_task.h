@@ -19,7 +19,9 @@ enum class TaskKind {
   /// plan is solved as Edit
   CoDeform,
   /// YK14 Eq. 6, Fig. 18: no user values, the statistics of another collection; solved as Alter
-  StyleTransfer
+  StyleTransfer,
+  /// HS19 §3: a component replaced by the most similar of the collection; no propagation
+  Reconstruct
 };
 
 COHANDLE_EXPORT std::string to_string(TaskKind kind);
