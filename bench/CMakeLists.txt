@@ -20,5 +20,5 @@ endif()
 # The editing benchmark runs the analysis, lp and arap plugins on two generated families.
 if(TARGET editing_bench)
   add_dependencies(editing_bench cohandle_plugin_given_labels cohandle_plugin_primitive_fit cohandle_plugin_constrained_mean_shift
-    cohandle_plugin_lp cohandle_plugin_arap)
+    cohandle_plugin_lp cohandle_plugin_arap cohandle_plugin_influence)
 endif()

@@ -1,7 +1,9 @@
 // Editing accuracy against ground truth (docs/applications.md): pipelines/evaluate-cars.yaml and
 // evaluate-scooters.yaml through evaluate_pipeline (20 edits each), the propagated edits and the
 // no-propagation baseline scored by the symmetric Chamfer distance to the generator's rebuilds.
-// Prints a table, then edit.chamfer_to_truth.<family>= and edit.chamfer_no_propagation.<family>=.
+// Each family also with the influence deformer and with 'constraints: on'. Prints a table, then
+// edit.chamfer_to_truth.<family>= and edit.chamfer_no_propagation.<family>= (the shipped
+// pipelines: arap, constraints: ranges) and the same per <family>.<deformer>.<constraints>.
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -19,28 +21,46 @@ int main() {
   host_options.search_path = cohandle::plugin_search_path({});
   cohandle::PluginHost host(host_options);
   const fs::path out = fs::temp_directory_path() / ("cohandle-editing-bench-" + std::to_string(::getpid()));
-  std::vector<cohandle::Evaluation> results;
+  struct Variant {
+    std::string family, deformer, constraints;
+    cohandle::Evaluation evaluation;
+  };
+  // The shipped pipelines first (arap, constraints: ranges), then each deformer and constraint mode.
+  std::vector<Variant> variants;
   for (const char* family : {"cars", "scooters"}) {
-    const std::string file = std::string(COHANDLE_SOURCE_DIR) + "/pipelines/evaluate-" + family + ".yaml";
-    const cohandle::Pipeline pipeline = cohandle::load_pipeline(file, {}, host);
+    for (const char* deformer : {"arap", "influence"}) {
+      for (const char* constraints : {"ranges", "on"}) variants.push_back({family, deformer, constraints, {}});
+    }
+  }
+  for (Variant& v : variants) {
+    const std::string file = std::string(COHANDLE_SOURCE_DIR) + "/pipelines/evaluate-" + v.family + ".yaml";
+    const cohandle::Pipeline pipeline = cohandle::load_pipeline(
+        file, {"stages.deform.plugin=" + v.deformer, "stages.propagation.constraints=" + v.constraints}, host);
     cohandle::RunOptions options;
     options.quiet = true;
-    options.out_dir = (out / family).string();
-    results.push_back(cohandle::evaluate_pipeline(pipeline, host, options));
+    options.out_dir = (out / (v.family + "-" + v.deformer + "-" + v.constraints)).string();
+    v.evaluation = cohandle::evaluate_pipeline(pipeline, host, options);
   }
   std::error_code ec;
   fs::remove_all(out, ec);
-  std::printf("%-10s %-9s %6s %18s %24s %18s %12s\n", "family", "deformer", "edits", "chamfer_to_truth",
-              "chamfer_no_propagation", "chamfer_unedited", "ratio");
-  for (const auto& r : results) {
-    std::printf("%-10s %-9s %6zu %18.6f %24.6f %18.6f %12.3f\n", r.family.c_str(), r.deformer.c_str(), r.edits.size(),
-                r.chamfer_to_truth, r.chamfer_no_propagation, r.chamfer_unedited,
+  std::printf("%-10s %-10s %-12s %6s %18s %24s %18s %8s\n", "family", "deformer", "constraints", "edits",
+              "chamfer_to_truth", "chamfer_no_propagation", "chamfer_unedited", "ratio");
+  for (const Variant& v : variants) {
+    const cohandle::Evaluation& r = v.evaluation;
+    std::printf("%-10s %-10s %-12s %6zu %18.6f %24.6f %18.6f %8.3f\n", v.family.c_str(), v.deformer.c_str(),
+                v.constraints.c_str(), r.edits.size(), r.chamfer_to_truth, r.chamfer_no_propagation, r.chamfer_unedited,
                 r.chamfer_to_truth / r.chamfer_no_propagation);
   }
-  for (const auto& r : results) {
-    std::printf("edit.chamfer_to_truth.%s=%.6f\n", r.family.c_str(), r.chamfer_to_truth);
-    std::printf("edit.chamfer_no_propagation.%s=%.6f\n", r.family.c_str(), r.chamfer_no_propagation);
-    std::printf("edit.chamfer_unedited.%s=%.6f\n", r.family.c_str(), r.chamfer_unedited);
+  for (const Variant& v : variants) {
+    const cohandle::Evaluation& r = v.evaluation;
+    if (v.deformer == "arap" && v.constraints == "ranges") {  // the shipped pipelines: the headline figures
+      std::printf("edit.chamfer_to_truth.%s=%.6f\n", r.family.c_str(), r.chamfer_to_truth);
+      std::printf("edit.chamfer_no_propagation.%s=%.6f\n", r.family.c_str(), r.chamfer_no_propagation);
+      std::printf("edit.chamfer_unedited.%s=%.6f\n", r.family.c_str(), r.chamfer_unedited);
+    }
+    const std::string variant = r.family + "." + v.deformer + "." + v.constraints;
+    std::printf("edit.chamfer_to_truth.%s=%.6f\n", variant.c_str(), r.chamfer_to_truth);
+    std::printf("edit.chamfer_no_propagation.%s=%.6f\n", variant.c_str(), r.chamfer_no_propagation);
   }
   return 0;
 }
