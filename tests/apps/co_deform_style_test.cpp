@@ -166,6 +166,14 @@ TEST(StyleTransfer, a_target_of_another_category_or_no_run_is_an_error) {
   RunResult missing = run(dir, pipeline("  - style-transfer: { shape: car-02, target: { run: nowhere } }\n"));
   EXPECT_EQ(missing.result.exit_code, 2);
   EXPECT_NE(missing.result.err.find("no handles.json in the target run"), std::string::npos) << missing.result.err;
+  write_file(dir / "a.yaml", pipeline("  - alter: { shape: car-02, propagate: false }\n  - edit: { shape: car-02, handle: \"body:+x\", "
+                                      "set: { sx: 0.3 }, propagate: 1 }\n"));
+  auto a = run_cohandle("validate a.yaml", dir.path().string());
+  EXPECT_EQ(a.exit_code, 2);
+  EXPECT_NE(a.err.find("tasks[0].alter.propagate: only 'edit' and 'co-deform' tasks may leave out the propagation"),
+            std::string::npos)
+      << a.err;
+  EXPECT_NE(a.err.find("tasks[1].edit.propagate: expected true or false, got 1"), std::string::npos) << a.err;
   write_file(dir / "v.yaml", pipeline("  - style-transfer: { shape: car-02, target: { rn: x } }\n"));
   auto v = run_cohandle("validate v.yaml", dir.path().string());
   EXPECT_EQ(v.exit_code, 2);
