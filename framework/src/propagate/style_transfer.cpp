@@ -22,6 +22,10 @@ std::string first_names(const HandleModel& model, std::size_t at_most) {
   return text.empty() ? "none" : text;
 }
 
+// Angles measure how a collection's surface frames are set up (a convention of its abstraction:
+// one collection's +x face may be rotated by +90 degrees where another's is by -90), not its style.
+bool is_rotation(Dof d) { return d == Dof::Rx || d == Dof::Ry || d == Dof::Rz; }
+
 }  // namespace
 
 StyleCorrespondence match_style_handles(const HandleModel& own, const HandleModel& other) {
@@ -62,6 +66,7 @@ HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other
     if (t < 0) continue;
     own_of[static_cast<std::size_t>(t)] = static_cast<int>(h);
     for (DofStatistics& d : out.handles[h].dofs) {
+      if (is_rotation(d.dof)) continue;
       for (const DofStatistics& o : other.handles[static_cast<std::size_t>(t)].dofs) {
         if (o.dof == d.dof) d = o;
       }
@@ -72,14 +77,17 @@ HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other
   for (const Conditional& c : other.conditionals) {
     const int dependent = own_of[static_cast<std::size_t>(c.dependent_handle)];
     const int source = own_of[static_cast<std::size_t>(c.source_handle)];
-    if (dependent < 0 || source < 0) continue;
+    if (dependent < 0 || source < 0 || is_rotation(c.dependent_dof) || is_rotation(c.source_dof)) continue;
     Conditional mapped = c;
     mapped.dependent_handle = dependent;
     mapped.source_handle = source;
     conditionals.push_back(mapped);
   }
   for (const Conditional& c : own.conditionals) {
-    if (!matched(c.dependent_handle) || !matched(c.source_handle)) conditionals.push_back(c);
+    if (!matched(c.dependent_handle) || !matched(c.source_handle) || is_rotation(c.dependent_dof) ||
+        is_rotation(c.source_dof)) {
+      conditionals.push_back(c);
+    }
   }
   out.conditionals = conditionals;
   // The significance lists index the old conditionals; they describe `own`, not the transfer.

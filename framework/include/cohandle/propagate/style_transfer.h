@@ -24,9 +24,11 @@ struct StyleCorrespondence {
 COHANDLE_EXPORT StyleCorrespondence match_style_handles(const HandleModel& own, const HandleModel& other);
 
 /// `own` with the statistics of `other`: every matched handle takes the other collection's DOF
-/// statistics (mean, std, state, range) for the DOFs both define, and the conditionals between
-/// two matched handles are replaced by the other collection's (remapped to `own`'s handle
-/// indices); statistics of unmatched handles, and conditionals involving one, stay `own`'s.
+/// statistics (mean, std, state, range) for the translation, scale, radius and length DOFs both
+/// define, and the conditionals between two of those DOFs of matched handles are replaced by the
+/// other collection's (remapped to `own`'s handle indices). Rotations keep `own`'s statistics and
+/// conditionals: their values depend on how each collection's surface frames are set up, not on
+/// its style. Statistics of unmatched handles, and conditionals involving one, stay `own`'s.
 /// Instances, contacts, anchors and shape scales stay `own`'s, so the result describes `own`'s
 /// models with the other collection's style. Lengths are in each model's statistics frame
 /// (docs/learning.md), the same unit-diagonal frame for both collections.
