@@ -57,6 +57,7 @@ int main() {
       std::printf("edit.chamfer_to_truth.%s=%.6f\n", r.family.c_str(), r.chamfer_to_truth);
       std::printf("edit.chamfer_no_propagation.%s=%.6f\n", r.family.c_str(), r.chamfer_no_propagation);
       std::printf("edit.chamfer_unedited.%s=%.6f\n", r.family.c_str(), r.chamfer_unedited);
+      std::printf("edit.co_deform.chamfer_to_truth.%s=%.6f\n", r.family.c_str(), r.co_deform_chamfer_to_truth);
     }
     const std::string variant = r.family + "." + v.deformer + "." + v.constraints;
     std::printf("edit.chamfer_to_truth.%s=%.6f\n", variant.c_str(), r.chamfer_to_truth);

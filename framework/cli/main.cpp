@@ -201,6 +201,8 @@ int evaluate(const Settings& s) {
   std::printf("edit.chamfer_to_truth.%s=%.6f\n", e.family.c_str(), e.chamfer_to_truth);
   std::printf("edit.chamfer_no_propagation.%s=%.6f\n", e.family.c_str(), e.chamfer_no_propagation);
   std::printf("edit.chamfer_unedited.%s=%.6f\n", e.family.c_str(), e.chamfer_unedited);
+  std::printf("edit.co_deform.models.%s=%zu\n", e.family.c_str(), e.co_deform.size());
+  std::printf("edit.co_deform.chamfer_to_truth.%s=%.6f\n", e.family.c_str(), e.co_deform_chamfer_to_truth);
   std::printf("results in %s (evaluate.json)\n", e.out_dir.c_str());
   return kExitOk;
 }

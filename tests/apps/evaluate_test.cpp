@@ -71,6 +71,10 @@ TEST(Evaluate, a_small_evaluation_scores_every_model_with_and_without_propagatio
     }
   }
   EXPECT_EQ(e["metrics"]["edit.count.cars"], 4);
+  // The co-deformation from the first model reaches every model, each scored.
+  ASSERT_EQ(e["co_deform"].size(), 4u);
+  for (const auto& x : e["co_deform"]) EXPECT_GT(x["chamfer_to_truth"].get<double>(), 0.0);
+  EXPECT_NE(r.out.find("edit.co_deform.chamfer_to_truth.cars="), std::string::npos) << r.out;
   // A folder collection has no ground truth to score against.
   write_file(dir / "p.yaml", "version: 1\ncollection: { path: . }\nstages:\n  segment: { plugin: given-labels }\n");
   auto bad = run_cohandle("evaluate --quiet p.yaml", dir.path().string());

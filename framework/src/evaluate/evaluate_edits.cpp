@@ -73,14 +73,22 @@ nlohmann::json to_json(const Evaluation& e) {
                      {"chamfer_no_propagation", s.chamfer_no_propagation},
                      {"chamfer_unedited", s.chamfer_unedited}});
   }
+  nlohmann::json co = nlohmann::json::array();
+  for (const EditScore& s : e.co_deform) {
+    co.push_back({{"shape", s.shape}, {"task", s.task}, {"chamfer_to_truth", s.chamfer_to_truth},
+                  {"chamfer_unedited", s.chamfer_unedited}});
+  }
   return {{"family", e.family},
           {"deformer", e.deformer},
           {"edits", edits},
+          {"co_deform", co},
           {"metrics",
            {{"edit.count." + e.family, e.edits.size()},
             {"edit.chamfer_to_truth." + e.family, e.chamfer_to_truth},
             {"edit.chamfer_no_propagation." + e.family, e.chamfer_no_propagation},
-            {"edit.chamfer_unedited." + e.family, e.chamfer_unedited}}}};
+            {"edit.chamfer_unedited." + e.family, e.chamfer_unedited},
+            {"edit.co_deform.models." + e.family, e.co_deform.size()},
+            {"edit.co_deform.chamfer_to_truth." + e.family, e.co_deform_chamfer_to_truth}}}};
 }
 
 Evaluation evaluate_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOptions& options, int samples) {
@@ -156,6 +164,29 @@ Evaluation evaluate_pipeline(const Pipeline& pipeline, PluginHost& host, const R
       result.edits.push_back(score);
     }
   }
+  // The co-deformation: the first edit kind on the first model, carried to every model.
+  const int co_task = static_cast<int>(p.tasks.size());
+  {
+    TaskSpec t;
+    t.task.kind = TaskKind::CoDeform;
+    t.task.index = co_task;
+    t.task.shape_id = ids.front();
+    DofTarget target;
+    target.dof = kinds.front().dof;
+    target.value = kinds.front().change;
+    target.relative = true;
+    Edit e;
+    e.shape_id = ids.front();
+    e.handle = kinds.front().handle;
+    e.targets = {target};
+    t.task.edits = {e};
+    t.source = {{"co-deform",
+                 {{"shape", ids.front()},
+                  {"handle", kinds.front().handle},
+                  {"set", {{to_string(target.dof), format_dof_target(target)}}}}}};
+    t.where = {pipeline.file, 0, 0};
+    p.tasks.push_back(t);
+  }
   RunOptions run_options = options;
   if (run_options.out_dir.empty()) run_options.out_dir = pipeline.output.dir + "-evaluate";
   const RunSummary summary = run_pipeline(p, host, run_options);
@@ -176,6 +207,33 @@ Evaluation evaluate_pipeline(const Pipeline& pipeline, PluginHost& host, const R
     s.chamfer_no_propagation = symmetric_chamfer(read_mesh((baseline / "deformed.obj").string()), truth, samples, seed);
     s.chamfer_unedited = symmetric_chamfer(read_mesh((propagated / "original.obj").string()), truth, samples, seed);
   });
+  // The co-deformed models: those with a folder (co_deform.json lists the skipped ones).
+  for (const std::string& id : ids) {
+    const fs::path folder = fs::path(summary.out_dir) / "edits" / (std::to_string(co_task) + "-" + id);
+    if (!fs::exists(folder / "deformed.obj")) continue;
+    EditScore score;
+    score.shape = id;
+    score.parameter = kinds.front().parameter;
+    score.handle = kinds.front().handle;
+    score.dof = to_string(kinds.front().dof);
+    score.change = kinds.front().change;
+    score.task = co_task;
+    result.co_deform.push_back(score);
+  }
+  parallel_for(result.co_deform.size(), options.threads <= 0 ? 0 : options.threads, [&](std::size_t k) {
+    EditScore& s = result.co_deform[k];
+    const std::size_t index = static_cast<std::size_t>(std::find(ids.begin(), ids.end(), s.shape) - ids.begin());
+    const std::map<std::string, double> original = sample_parameters(family, generate.seed, index);
+    const Mesh truth = build_model(
+        family, rebuild_parameters(family, original, {{s.parameter, original.at(s.parameter) * (1.0 + s.change)}}),
+        generate.density, nullptr);
+    const fs::path folder = fs::path(summary.out_dir) / "edits" / (std::to_string(co_task) + "-" + s.shape);
+    const std::uint64_t seed = pipeline.seed * 1000003ull + 500009ull + k;
+    s.chamfer_to_truth = symmetric_chamfer(read_mesh((folder / "deformed.obj").string()), truth, samples, seed);
+    s.chamfer_unedited = symmetric_chamfer(read_mesh((folder / "original.obj").string()), truth, samples, seed);
+  });
+  for (const EditScore& s : result.co_deform) result.co_deform_chamfer_to_truth += s.chamfer_to_truth;
+  result.co_deform_chamfer_to_truth /= std::max<double>(1.0, static_cast<double>(result.co_deform.size()));
   for (const EditScore& s : result.edits) {
     result.chamfer_to_truth += s.chamfer_to_truth;
     result.chamfer_no_propagation += s.chamfer_no_propagation;

@@ -67,13 +67,17 @@ struct Evaluation {
   double chamfer_to_truth = 0.0;        ///< mean over edits
   double chamfer_no_propagation = 0.0;  ///< mean over edits
   double chamfer_unedited = 0.0;        ///< mean over edits
+  /// The first evaluation edit as one co-deformation from the first model, carried to every
+  /// model: per model scored like the edits (the models it skipped are not scored).
+  std::vector<EditScore> co_deform;
+  double co_deform_chamfer_to_truth = 0.0;  ///< mean over the co-deformed models
 };
 
 COHANDLE_EXPORT nlohmann::json to_json(const Evaluation& evaluation);
 
 /// Runs `pipeline` (a generated collection with cluster, propagate and deform stages; its own
 /// tasks are replaced) with two tasks per model and evaluation edit, the propagated edit and
-/// its no-propagation baseline, into `options.out_dir` (default: output.dir + "-evaluate"),
+/// its no-propagation baseline, and one co-deformation of the first edit from the first model, into `options.out_dir` (default: output.dir + "-evaluate"),
 /// scores them (`samples` surface points per mesh) and writes evaluate.json into the run's
 /// folder. Throws InputError for a collection that is not generated, a family without
 /// evaluation edits, missing stages, and whatever run_pipeline throws.
