@@ -1,6 +1,7 @@
 // Semantic parameters (HS19 §3): the `semantic:` bindings and `semantic` tasks, checked when the
 // pipeline loads and against the learned model, and run end to end as edits of the bound DOFs.
 #include <filesystem>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -88,6 +89,7 @@ TEST(Semantic, bindings_and_tasks_load_as_edits_of_the_bound_dofs) {
       pipeline(kBindings, "  - semantic: { shape: car-03, set: { front-wheel.radius: \"+34%\", body.length: \"+15%\", body.width: 0.3 } }\n");
   ASSERT_EQ(load_errors(yaml, &p), "");
   ASSERT_EQ(p.semantic.size(), 3u);
+  static_assert(std::is_same_v<Pipeline::SemanticParameter, SemanticParameter>);
   // Sorted by name.
   EXPECT_EQ(p.semantic[0].name, "body.length");
   EXPECT_EQ(p.semantic[0].handle, "body:+x");

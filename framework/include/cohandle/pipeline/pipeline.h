@@ -86,6 +86,8 @@ struct Pipeline {
   /// PropagationOptions keys (stages.propagation), every default filled in; used by the tasks.
   nlohmann::json propagation;
   std::vector<TaskSpec> tasks;  ///< in file order; TaskSpec::task.index is the position
+  /// Also spelled Pipeline::SemanticParameter.
+  using SemanticParameter = cohandle::SemanticParameter;
   /// The semantic parameters (`semantic:`), sorted by name.
   std::vector<SemanticParameter> semantic;
   OutputSpec output;
