@@ -18,6 +18,8 @@ stages:
   cluster:   { plugin: constrained-mean-shift }
   propagate: { plugin: lp }
   deform:    { plugin: influence }
+semantic:
+  front-wheel.radius: "wheel-front-left:radial r"
 output: { segments: false }
 YAML
 "$cohandle" serve "$out/editor.yaml" --port 0 --quiet --no-cache >"$out/serve.log" 2>&1 &

@@ -194,6 +194,18 @@ TEST(EditorApi, semantic_parameters_name_their_handles) {
   EXPECT_TRUE(j.at("parameters")[1].at("handles").empty());
 }
 
+TEST(EditorApi, the_pipelines_semantic_parameters_are_served) {
+  EditorApi api(editor_model(), page());
+  const nlohmann::json j = json_of(api.handle({"GET", "/api/semantic", ""}));
+  ASSERT_EQ(j.at("parameters").size(), 1u);
+  const nlohmann::json& p = j.at("parameters")[0];
+  EXPECT_EQ(p.at("name"), "front-wheel.radius");
+  EXPECT_EQ(p.at("handle"), "wheel-front-left:radial");
+  EXPECT_EQ(p.at("dof"), "r");
+  ASSERT_EQ(p.at("handles").size(), 1u);
+  EXPECT_EQ(editor_model()->analysis.model.handles.at(p.at("handles")[0].get<std::size_t>()).name, "wheel-front-left:radial");
+}
+
 TEST(EditorApi, export_gives_the_deformed_model_as_obj_and_glb) {
   EditorApi api(editor_model(), page());
   const std::string s = new_session(api);

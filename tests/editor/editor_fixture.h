@@ -21,6 +21,8 @@ stages:
   cluster:   { plugin: constrained-mean-shift }
   propagate: { plugin: lp }
   deform:    { plugin: influence }
+semantic:
+  front-wheel.radius: "wheel-front-left:radial r"
 output: { segments: false }
 )";
 

@@ -235,6 +235,25 @@ try {
   const stateAfterSafety = await (await page.request.post(api('/api/state'), { data: { session } })).json();
   check(JSON.stringify(stateAfterSafety.values) === valuesBefore, 'none of them changed the session');
 
+  // A semantic parameter of the pipeline (HS19): its slider edits the DOF it is bound to.
+  const semantic = page.locator('#semantic .semantic-row[data-name="front-wheel.radius"] input');
+  check((await semantic.count()) === 1, 'the pipeline\'s semantic parameter front-wheel.radius has a slider');
+  if ((await semantic.count()) === 1) {
+    const wheel = model.handles.find((h) => h.name === 'wheel-front-left:radial');
+    const rBefore = wheel ? wheel.dofs.find((d) => d.dof === 'r').value : NaN;
+    await semantic.evaluate((e) => {
+      e.value = '0.5';
+      e.dispatchEvent(new Event('input', { bubbles: true }));
+      e.dispatchEvent(new Event('change', { bubbles: true }));
+    });
+    await idle(page);
+    const set = await page.evaluate(() => window.cohandleEditor.update.values);
+    const entry = wheel && set.find((v) => v.handle === wheel.index);
+    check(!!entry && entry.values.r > rBefore,
+          `moving the front-wheel.radius slider set wheel-front-left:radial r from ${rBefore.toPrecision(4)} to ` +
+          `${entry ? entry.values.r.toPrecision(4) : '?'}`);
+  }
+
   // Co-deformation: the edit drives every other model.
   await page.click('#codeform');
   await page.waitForFunction((n) => document.querySelectorAll('#co-grid .co-card').length === n && !window.cohandleEditor.busy,

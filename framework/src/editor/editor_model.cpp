@@ -67,6 +67,9 @@ std::shared_ptr<const EditorModel> make_editor_model(const Pipeline& pipeline, P
   run_pipeline(analysis_only, host, run);
 
   model->pipeline_name = pipeline.name;
+  for (const SemanticParameter& p : pipeline.semantic) {
+    model->semantic.push_back({{"name", p.name}, {"handle", p.handle}, {"dof", p.dof}});
+  }
   for (const Shape& s : model->analysis.collection.shapes) model->shape_ids.push_back(s.id);
   model->propagate_plugin = propagate.plugin;
   model->deform_plugin = deform.plugin;

@@ -53,7 +53,21 @@ std::map<std::string, double> named(const std::map<Dof, double>& values) {
 
 }  // namespace
 
-std::string to_string(TaskKind kind) { return kind == TaskKind::Edit ? "edit" : "alter"; }
+std::string to_string(TaskKind kind) {
+  switch (kind) {
+    case TaskKind::Edit: return "edit";
+    case TaskKind::Alter: return "alter";
+    case TaskKind::Semantic: return "semantic";
+    case TaskKind::CoDeform: return "co-deform";
+    case TaskKind::StyleTransfer: return "style-transfer";
+    case TaskKind::Reconstruct: return "reconstruct";
+  }
+  return "edit";
+}
+
+bool is_edit_kind(TaskKind kind) {
+  return kind == TaskKind::Edit || kind == TaskKind::Semantic || kind == TaskKind::CoDeform;
+}
 
 EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& shape_ids, const EditTask& task,
                    const PropagationOptions& options, unsigned long long seed, const SolveFunction& solve,
@@ -71,7 +85,7 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
       throw InputError(where + ": an edit names model '" + e.shape_id + "'; all edits of a task are on its model");
     }
   }
-  if (task.kind == TaskKind::Edit && task.edits.empty()) throw InputError(where + ": it has no edit");
+  if (is_edit_kind(task.kind) && task.edits.empty()) throw InputError(where + ": it has no edit");
   const HandleConfiguration before = handle_configuration(model, shape);
   if (std::all_of(before.begin(), before.end(), [](const auto& m) { return m.empty(); })) {
     throw InputError(where + ": no learned handle is on model '" + task.shape_id + "'");
@@ -86,7 +100,7 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
   plan.plugin = plugin;
   plan.user_values = resolved.values;
   plan.silhouettes = resolved.silhouettes;
-  if (task.kind == TaskKind::Alter && !resolved.silhouettes.empty()) {
+  if (!is_edit_kind(task.kind) && !resolved.silhouettes.empty()) {
     throw InputError(where + ": a silhouette is a free-form edit of one handle; use it in an 'edit' task");
   }
   plan.notes = resolved.notes;
@@ -95,8 +109,40 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
   const std::size_t n = model.handles.size();
   std::vector<HandleRole> roles(n, HandleRole::Untouched);
   std::vector<std::string> reasons(n, "not on the model");
+  if (!task.propagate) {
+    if (!is_edit_kind(task.kind)) throw InputError(where + ": 'propagate: false' is for edit tasks");
+    // The baseline of no propagation: the user's values, nothing else moves.
+    HandleConfiguration after = before;
+    for (const ResolvedDofValue& u : resolved.values) after[static_cast<std::size_t>(u.handle)][u.dof] = u.value;
+    for (std::size_t h = 0; h < n; ++h) {
+      if (before[h].empty()) continue;
+      const bool user = std::find(resolved.user_handles.begin(), resolved.user_handles.end(), static_cast<int>(h)) !=
+                        resolved.user_handles.end();
+      PlannedHandle ph;
+      ph.handle = static_cast<int>(h);
+      ph.name = model.handles[h].name;
+      ph.role = user ? HandleRole::UserEdited : HandleRole::Untouched;
+      ph.reason = user ? "set by the user" : "no propagation (propagate: false): only the edited handles move";
+      ph.before = named(before[h]);
+      ph.values = named(after[h]);
+      plan.handles.push_back(ph);
+      roles[h] = ph.role;
+    }
+    plan.status = "not-propagated";
+    plan.converged = false;
+    plan.notes.push_back("propagate: false: the edited handles alone move (the no-propagation baseline)");
+    plan.violations_before = soft_constraint_violations(model, before, options.soft_sigmas, options.min_sigma);
+    plan.violations_after = soft_constraint_violations(model, after, options.soft_sigmas, options.min_sigma);
+    for (auto* list : {&plan.violations_before, &plan.violations_after}) {
+      for (SoftConstraintViolation& v : *list) {
+        v.untouched = roles[static_cast<std::size_t>(v.dependent_handle)] == HandleRole::Untouched ||
+                      roles[static_cast<std::size_t>(v.source_handle)] == HandleRole::Untouched;
+      }
+    }
+    return plan;
+  }
   PropagationProblem problem;
-  if (task.kind == TaskKind::Edit) {
+  if (is_edit_kind(task.kind)) {
     RoleSelection selection = select_edit_roles(model, before, shape, resolved.user_handles, seed);
     roles = selection.roles;
     reasons = selection.reasons;
@@ -112,7 +158,9 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
       roles[static_cast<std::size_t>(h)] = user ? HandleRole::UserEdited : HandleRole::SystemSet;
       reasons[static_cast<std::size_t>(h)] = user ? "set by the user" : "in the largest non-adjacent subset (YK14 Eq. 6)";
     }
-    if (resolved.values.empty()) {
+    if (task.kind == TaskKind::StyleTransfer) {
+      plan.notes.push_back("no user values: the model moves toward the statistics of the target collection (style transfer)");
+    } else if (resolved.values.empty()) {
       plan.notes.push_back("no user values: the model moves toward the collection's statistics (style transfer)");
     }
     problem = build_alter_problem(model, before, shape, subset, resolved.values, options);
