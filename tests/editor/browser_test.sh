@@ -7,21 +7,7 @@ set -euo pipefail
 cohandle="$1" node="$2" node_modules="$3" source="$4" out="$5"
 rm -rf "$out"
 mkdir -p "$out"
-cat >"$out/editor.yaml" <<'YAML'
-version: 1
-name: editor-browser
-seed: 1
-collection: { generate: cars, count: 4, seed: 1 }
-stages:
-  segment:   { plugin: given-labels }
-  abstract:  { plugin: primitive-fit }
-  cluster:   { plugin: constrained-mean-shift }
-  propagate: { plugin: lp }
-  deform:    { plugin: influence }
-semantic:
-  front-wheel.radius: "wheel-front-left:radial r"
-output: { segments: false }
-YAML
+cp "$source/tests/editor/editor.yaml" "$out/editor.yaml"
 "$cohandle" serve "$out/editor.yaml" --port 0 --quiet --no-cache >"$out/serve.log" 2>&1 &
 server=$!
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true' EXIT

@@ -11,20 +11,8 @@
 
 namespace cohandle::test {
 
-inline const std::string kEditorPipeline = R"(version: 1
-name: editor-test
-seed: 1
-collection: { generate: cars, count: 4, seed: 1 }
-stages:
-  segment:   { plugin: given-labels }
-  abstract:  { plugin: primitive-fit }
-  cluster:   { plugin: constrained-mean-shift }
-  propagate: { plugin: lp }
-  deform:    { plugin: influence }
-semantic:
-  front-wheel.radius: "wheel-front-left:radial r"
-output: { segments: false }
-)";
+/// The pipeline text of tests/editor/editor.yaml, which the browser test runs too.
+inline const std::string kEditorPipeline = read_file(COHANDLE_SOURCE_DIR "/tests/editor/editor.yaml");
 
 inline PluginHost& editor_host() {
   static PluginHost host([] {

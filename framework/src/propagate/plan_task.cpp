@@ -51,6 +51,20 @@ std::map<std::string, double> named(const std::map<Dof, double>& values) {
   return out;
 }
 
+// The soft constraints `before` and `after` violate, each marked untouched when one of its two
+// handles is left as it is.
+void record_violations(const HandleModel& model, const HandleConfiguration& before, const HandleConfiguration& after,
+                       const std::vector<HandleRole>& roles, const PropagationOptions& options, EditPlan* plan) {
+  plan->violations_before = soft_constraint_violations(model, before, options.soft_sigmas, options.min_sigma);
+  plan->violations_after = soft_constraint_violations(model, after, options.soft_sigmas, options.min_sigma);
+  for (auto* list : {&plan->violations_before, &plan->violations_after}) {
+    for (SoftConstraintViolation& v : *list) {
+      v.untouched = roles[static_cast<std::size_t>(v.dependent_handle)] == HandleRole::Untouched ||
+                    roles[static_cast<std::size_t>(v.source_handle)] == HandleRole::Untouched;
+    }
+  }
+}
+
 }  // namespace
 
 std::string to_string(TaskKind kind) {
@@ -131,14 +145,7 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
     plan.status = "not-propagated";
     plan.converged = false;
     plan.notes.push_back("propagate: false: the edited handles alone move (the no-propagation baseline)");
-    plan.violations_before = soft_constraint_violations(model, before, options.soft_sigmas, options.min_sigma);
-    plan.violations_after = soft_constraint_violations(model, after, options.soft_sigmas, options.min_sigma);
-    for (auto* list : {&plan.violations_before, &plan.violations_after}) {
-      for (SoftConstraintViolation& v : *list) {
-        v.untouched = roles[static_cast<std::size_t>(v.dependent_handle)] == HandleRole::Untouched ||
-                      roles[static_cast<std::size_t>(v.source_handle)] == HandleRole::Untouched;
-      }
-    }
+    record_violations(model, before, after, roles, options, &plan);
     return plan;
   }
   PropagationProblem problem;
@@ -186,14 +193,7 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
     const PropagationVariable& v = problem.variables[i];
     after[static_cast<std::size_t>(v.handle)][v.dof] = solution.values[i];
   }
-  plan.violations_before = soft_constraint_violations(model, before, options.soft_sigmas, options.min_sigma);
-  plan.violations_after = soft_constraint_violations(model, after, options.soft_sigmas, options.min_sigma);
-  for (auto* list : {&plan.violations_before, &plan.violations_after}) {
-    for (SoftConstraintViolation& v : *list) {
-      v.untouched = roles[static_cast<std::size_t>(v.dependent_handle)] == HandleRole::Untouched ||
-                    roles[static_cast<std::size_t>(v.source_handle)] == HandleRole::Untouched;
-    }
-  }
+  record_violations(model, before, after, roles, options, &plan);
 
   for (std::size_t h = 0; h < n; ++h) {
     if (before[h].empty()) continue;
