@@ -7,13 +7,15 @@ COHANDLE_BUILD="${COHANDLE_BUILD:-$COHANDLE_ROOT/build}"
 
 # The Debian 12 packages the build needs (jq: scripts/sdk-check reads JSON output with it;
 # nodejs, npm and chromium: the report bundle and its browser test, docs/report.md; libssl-dev:
-# SHA-256 for the stage cache).
+# SHA-256 for the stage cache; libnanoflann-dev: the k-d tree of mean shift; libopenmpi-dev and
+# openmpi-bin: cohandle run --mpi, docs/cluster.md).
 COHANDLE_PACKAGES=(
   cmake ninja-build g++ pkg-config ccache
   libeigen3-dev libcgal-dev libceres-dev libtet1.5-dev libsuitesparse-dev libyaml-cpp-dev
   libboost-dev libboost-filesystem-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev
-  libnlopt-dev libsuitesparse-dev libglpk-dev libssl-dev jq
+  libnlopt-dev libsuitesparse-dev libglpk-dev libssl-dev jq libnanoflann-dev
+  libopenmpi-dev openmpi-bin
   nodejs chromium
 )
 # The report's browser code (web/) is bundled with npm packages, and its test drives Chromium.

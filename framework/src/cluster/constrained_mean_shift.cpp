@@ -5,11 +5,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
 #include "cohandle/cluster/clustering_from_labels.h"
 #include "cohandle/core/parallel.h"
+#include "feature_index.h"
 
 namespace cohandle {
 
@@ -63,24 +65,54 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
   Eigen::MatrixXd end(n, X.cols());
   std::vector<int> iterations(static_cast<std::size_t>(n), 0);
   std::vector<char> converged(static_cast<std::size_t>(n), 0);
+  // With the index, a step measures only the candidates within the radius and the members of
+  // the groups they touch; without it, every point. Both visit N(x) in ascending order with the
+  // same arithmetic, so the shifts are identical.
+  std::unique_ptr<cluster_internal::FeatureIndex> index;
+  if (options.spatial_index) index = std::make_unique<cluster_internal::FeatureIndex>(X);
   parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t start) {
     Eigen::VectorXd x = X.row(static_cast<Eigen::Index>(start)).transpose();
     std::vector<char> in_group(members.size());
-    std::vector<int> neighbourhood;
+    std::vector<int> neighbourhood, candidates, touched;
+    std::vector<std::pair<unsigned, double>> scratch;
     std::vector<double> d2(static_cast<std::size_t>(n));
     for (int it = 1; it <= options.max_iterations; ++it) {
-      std::fill(in_group.begin(), in_group.end(), 0);
-      for (Eigen::Index j = 0; j < n; ++j) {
-        d2[static_cast<std::size_t>(j)] = (X.row(j).transpose() - x).squaredNorm();
-        if (d2[static_cast<std::size_t>(j)] <= radius * radius) in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])] = 1;
-      }
-      // N(x) grows to every member of a touched group (YK14 §4.2).
       neighbourhood.clear();
       double nearest = std::numeric_limits<double>::infinity();
-      for (Eigen::Index j = 0; j < n; ++j) {
-        if (in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])]) {
-          neighbourhood.push_back(static_cast<int>(j));
+      if (index) {
+        index->candidates(x, radius, &scratch, &candidates);
+        touched.clear();
+        for (int j : candidates) {
+          const double d = (X.row(j).transpose() - x).squaredNorm();
+          const int g = group_of[static_cast<std::size_t>(j)];
+          if (d <= radius * radius && !in_group[static_cast<std::size_t>(g)]) {
+            in_group[static_cast<std::size_t>(g)] = 1;
+            touched.push_back(g);
+          }
+        }
+        // N(x) grows to every member of a touched group (YK14 §4.2).
+        for (int g : touched) {
+          const std::vector<int>& m = members[static_cast<std::size_t>(g)];
+          neighbourhood.insert(neighbourhood.end(), m.begin(), m.end());
+          in_group[static_cast<std::size_t>(g)] = 0;
+        }
+        std::sort(neighbourhood.begin(), neighbourhood.end());
+        for (int j : neighbourhood) {
+          d2[static_cast<std::size_t>(j)] = (X.row(j).transpose() - x).squaredNorm();
           nearest = std::min(nearest, d2[static_cast<std::size_t>(j)]);
+        }
+      } else {
+        std::fill(in_group.begin(), in_group.end(), 0);
+        for (Eigen::Index j = 0; j < n; ++j) {
+          d2[static_cast<std::size_t>(j)] = (X.row(j).transpose() - x).squaredNorm();
+          if (d2[static_cast<std::size_t>(j)] <= radius * radius) in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])] = 1;
+        }
+        // N(x) grows to every member of a touched group (YK14 §4.2).
+        for (Eigen::Index j = 0; j < n; ++j) {
+          if (in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])]) {
+            neighbourhood.push_back(static_cast<int>(j));
+            nearest = std::min(nearest, d2[static_cast<std::size_t>(j)]);
+          }
         }
       }
       iterations[start] = it;
@@ -108,7 +140,7 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
     end.row(static_cast<Eigen::Index>(start)) = x.transpose();
   });
 
-  label_modes(std::move(end), merge, group, &result);
+  label_modes(std::move(end), merge, group, &result, options.spatial_index);
   result.max_iterations_used = *std::max_element(iterations.begin(), iterations.end());
   result.converged = std::all_of(converged.begin(), converged.end(), [](char v) { return v != 0; });
   return result;

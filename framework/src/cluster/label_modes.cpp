@@ -3,6 +3,7 @@
 
 #include "cohandle/cluster/constrained_mean_shift.h"
 #include "cohandle/cluster/clustering_from_labels.h"
+#include "feature_index.h"
 
 namespace cohandle {
 
@@ -18,16 +19,32 @@ int find_root(std::vector<int>& parent, int x) {
 
 }  // namespace
 
-void label_modes(Eigen::MatrixXd end, double merge_radius, const std::vector<int>& group, MeanShiftResult* result) {
+void label_modes(Eigen::MatrixXd end, double merge_radius, const std::vector<int>& group, MeanShiftResult* result,
+                 bool spatial_index) {
   const Eigen::Index n = end.rows();
   std::vector<int> parent(static_cast<std::size_t>(n));
   std::iota(parent.begin(), parent.end(), 0);
-  for (Eigen::Index a = 0; a < n; ++a) {
-    for (Eigen::Index b = a + 1; b < n; ++b) {
-      if ((end.row(a) - end.row(b)).norm() < merge_radius) {
-        const int ra = find_root(parent, static_cast<int>(a)), rb = find_root(parent, static_cast<int>(b));
-        if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+  // A component's root is its smallest index whatever the order of the joins, so the pairs may
+  // come from the index or from the full double loop.
+  auto join = [&](Eigen::Index a, Eigen::Index b) {
+    if ((end.row(a) - end.row(b)).norm() < merge_radius) {
+      const int ra = find_root(parent, static_cast<int>(a)), rb = find_root(parent, static_cast<int>(b));
+      if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+    }
+  };
+  if (spatial_index && n > 0) {
+    const cluster_internal::FeatureIndex index(end);
+    std::vector<std::pair<unsigned, double>> scratch;
+    std::vector<int> candidates;
+    for (Eigen::Index a = 0; a < n; ++a) {
+      index.candidates(end.row(a).transpose(), merge_radius, &scratch, &candidates);
+      for (int b : candidates) {
+        if (b > a) join(a, b);
       }
+    }
+  } else {
+    for (Eigen::Index a = 0; a < n; ++a) {
+      for (Eigen::Index b = a + 1; b < n; ++b) join(a, b);
     }
   }
   std::vector<int> raw(static_cast<std::size_t>(n));

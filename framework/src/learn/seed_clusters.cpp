@@ -26,7 +26,20 @@ struct AlignedSurface {
   SurfaceTriangles triangles;          // empty when the surface lists no usable faces
   std::vector<Eigen::Vector3d> points;  // uniform samples, or the surface's own samples
   double area = 0.0;
+  Eigen::AlignedBox3d box;  // holds the points and the triangles' corners (empty when neither)
 };
+
+// The box around what Eq. 1 measures of a surface: its points and, when it has them, its triangles.
+Eigen::AlignedBox3d surface_box(const AlignedSurface& s) {
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& p : s.points) box.extend(p);
+  for (std::size_t k = 0; k < s.triangles.a.size(); ++k) {
+    box.extend(s.triangles.a[k]);
+    box.extend(s.triangles.b[k]);
+    box.extend(s.triangles.c[k]);
+  }
+  return box;
+}
 
 // The bounding box of an abstraction's volume (or of its surfaces' samples when the volume is
 // empty), as the offset and per-axis scale that map it onto the unit cube. A flat axis keeps
@@ -94,13 +107,50 @@ double distance_to_surface(const Eigen::Vector3d& p, const AlignedSurface& s) {
 }
 
 // YK14 Eq. 1: the mean closest-point distance from I to J plus that from J to I.
-double eq1_distance(const AlignedSurface& I, const AlignedSurface& J) {
-  if (I.points.empty() || J.points.empty()) return std::numeric_limits<double>::infinity();
+double eq1_full(const AlignedSurface& I, const AlignedSurface& J) {
   double from_i = 0.0, from_j = 0.0;
   for (const Eigen::Vector3d& p : I.points) from_i += distance_to_surface(p, J);
   for (const Eigen::Vector3d& p : J.points) from_j += distance_to_surface(p, I);
   return from_i / static_cast<double>(I.points.size()) + from_j / static_cast<double>(J.points.size());
 }
+
+// Each point's distance to the other surface's box: no closer than that to the surface itself.
+// suffix[k] is the sum over points k.. (suffix[size] = 0).
+void box_bounds(const AlignedSurface& from, const Eigen::AlignedBox3d& box, std::vector<double>* suffix) {
+  suffix->assign(from.points.size() + 1, 0.0);
+  for (std::size_t k = from.points.size(); k-- > 0;) {
+    (*suffix)[k] = (*suffix)[k + 1] + std::sqrt(box.squaredExteriorDistance(from.points[k]));
+  }
+}
+
+// Eq. 1 for a pair that may join only when D_IJ <= give_up: infinity as soon as a lower bound of
+// D_IJ passes give_up (the distances to the boxes for the points not yet measured), else the
+// value eq1_full computes, added in the same order.
+double eq1_distance(const AlignedSurface& I, const AlignedSurface& J, double give_up) {
+  if (I.points.empty() || J.points.empty()) return std::numeric_limits<double>::infinity();
+  if (!std::isfinite(give_up)) return eq1_full(I, J);
+  const double ni = static_cast<double>(I.points.size()), nj = static_cast<double>(J.points.size());
+  thread_local std::vector<double> bound_i, bound_j;
+  box_bounds(I, J.box, &bound_i);
+  box_bounds(J, I.box, &bound_j);
+  if (bound_i[0] / ni + bound_j[0] / nj > give_up) return std::numeric_limits<double>::infinity();
+  double from_i = 0.0, from_j = 0.0;
+  for (std::size_t k = 0; k < I.points.size(); ++k) {
+    from_i += distance_to_surface(I.points[k], J);
+    if ((from_i + bound_i[k + 1]) / ni + bound_j[0] / nj > give_up) return std::numeric_limits<double>::infinity();
+  }
+  const double mean_i = from_i / ni;
+  for (std::size_t k = 0; k < J.points.size(); ++k) {
+    from_j += distance_to_surface(J.points[k], I);
+    if (mean_i + (from_j + bound_j[k + 1]) / nj > give_up) return std::numeric_limits<double>::infinity();
+  }
+  return mean_i + from_j / nj;
+}
+
+// A pair whose Eq. 1 lower bound exceeds its threshold by this relative margin (plus an absolute
+// one far above the rounding of the sums) is certainly not joined; the bounds give up only beyond it.
+constexpr double kBoundMargin = 1e-9;
+constexpr double kBoundSlack = 1e-10;
 
 int find_root(std::vector<int>& parent, int x) {
   while (parent[static_cast<std::size_t>(x)] != x) {
@@ -183,55 +233,73 @@ std::vector<int> seed_clusters(const std::vector<Abstraction>& abstractions, con
     segment_name_of[i] = segment_of(abstractions, surfaces[i]).segment;
   }
 
-  std::vector<std::pair<int, int>> pairs;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (segment_name_of[i] == segment_name_of[j] && abstraction_of[i] != abstraction_of[j]) {
-        pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
-      }
-    }
-  }
-  // D_IJ relative to its threshold; a join is allowed when <= 1.
-  std::vector<double> ratio(pairs.size());
-  parallel_for(pairs.size(), threads, [&](std::size_t p) {
-    const AlignedSurface& I = aligned[static_cast<std::size_t>(pairs[p].first)];
-    const AlignedSurface& J = aligned[static_cast<std::size_t>(pairs[p].second)];
-    const double threshold = options.distance_factor * std::sqrt(2.0 * I.area + 2.0 * J.area);  // YK14 §4.2
-    const double d = eq1_distance(I, J);
-    ratio[p] = threshold > 0.0 ? d / threshold : std::numeric_limits<double>::infinity();
-  });
-
-  // Joins are made closest first, and a join that would put two surfaces of one abstraction in
-  // one seed is refused: a box's +x and -x faces can both be near the same face of a thin
-  // box, but a seed must hold at most one surface of each abstraction. Within a pair of
-  // abstractions this makes the joins a greedy one-to-one matching on D_IJ.
-  std::vector<std::size_t> order;
-  for (std::size_t p = 0; p < pairs.size(); ++p) {
-    if (ratio[p] <= 1.0) order.push_back(p);
-  }
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return std::tie(ratio[a], pairs[a]) < std::tie(ratio[b], pairs[b]);
-  });
+  // Candidate pairs: surfaces of equivalent segments in different abstractions. Every closest-
+  // point distance from I to J is at least the gap between their boxes, so D_IJ >= 2 * gap; a
+  // pair whose bound is past its threshold cannot join and is not measured. Only pairs that can
+  // join (D_IJ <= threshold) are kept, so memory follows the joins, not all pairs.
+  for (std::size_t i = 0; i < n; ++i) aligned[i].box = surface_box(aligned[i]);
+  std::map<int, std::vector<int>> by_segment_name;
+  for (std::size_t i = 0; i < n; ++i) by_segment_name[segment_name_of[i]].push_back(static_cast<int>(i));
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   std::vector<std::vector<int>> members_abstractions(n);
   for (std::size_t i = 0; i < n; ++i) members_abstractions[i] = {abstraction_of[i]};
-  for (std::size_t p : order) {
-    int a = find_root(parent, pairs[p].first), b = find_root(parent, pairs[p].second);
-    if (a == b) continue;
-    std::vector<int>& A = members_abstractions[static_cast<std::size_t>(a)];
-    std::vector<int>& B = members_abstractions[static_cast<std::size_t>(b)];
-    std::vector<int> both;
-    std::set_intersection(A.begin(), A.end(), B.begin(), B.end(), std::back_inserter(both));
-    if (!both.empty()) continue;
-    if (b < a) std::swap(a, b);
-    std::vector<int> merged;
-    std::merge(members_abstractions[static_cast<std::size_t>(a)].begin(), members_abstractions[static_cast<std::size_t>(a)].end(),
-               members_abstractions[static_cast<std::size_t>(b)].begin(), members_abstractions[static_cast<std::size_t>(b)].end(),
-               std::back_inserter(merged));
-    members_abstractions[static_cast<std::size_t>(a)] = std::move(merged);
-    members_abstractions[static_cast<std::size_t>(b)].clear();
-    parent[static_cast<std::size_t>(b)] = a;
+  // Surfaces of different segment names never pair, so each name is joined on its own: the
+  // joins are the same as over one list of every pair, and only one name's pairs are held.
+  for (const auto& [name, list] : by_segment_name) {
+    (void)name;
+    std::vector<std::vector<std::pair<int, double>>> joins_of(list.size());  // per i: (j > i, ratio <= 1)
+    parallel_for(list.size(), threads, [&](std::size_t k) {
+      const auto i = static_cast<std::size_t>(list[k]);
+      const AlignedSurface& I = aligned[i];
+      for (std::size_t l = k + 1; l < list.size(); ++l) {
+        const int j = list[l];
+        if (abstraction_of[i] == abstraction_of[static_cast<std::size_t>(j)]) continue;
+        const AlignedSurface& J = aligned[static_cast<std::size_t>(j)];
+        const double threshold = options.distance_factor * std::sqrt(2.0 * I.area + 2.0 * J.area);  // YK14 §4.2
+        if (!(threshold > 0.0)) continue;  // ratio infinity
+        const double give_up =
+            options.bounds ? threshold * (1.0 + kBoundMargin) + kBoundSlack : std::numeric_limits<double>::infinity();
+        if (options.bounds && !I.box.isEmpty() && !J.box.isEmpty() &&
+            2.0 * std::sqrt(I.box.squaredExteriorDistance(J.box)) > give_up) {
+          continue;
+        }
+        const double ratio = eq1_distance(I, J, give_up) / threshold;
+        if (ratio <= 1.0) joins_of[k].emplace_back(j, ratio);
+      }
+    });
+    struct Join {
+      double ratio;
+      std::pair<int, int> pair;
+    };
+    std::vector<Join> joins;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      for (const auto& [j, r] : joins_of[k]) joins.push_back({r, {list[k], j}});
+      std::vector<std::pair<int, double>>().swap(joins_of[k]);
+    }
+    // Joins are made closest first, and a join that would put two surfaces of one abstraction in
+    // one seed is refused: a box's +x and -x faces can both be near the same face of a thin
+    // box, but a seed must hold at most one surface of each abstraction. Within a pair of
+    // abstractions this makes the joins a greedy one-to-one matching on D_IJ.
+    std::sort(joins.begin(), joins.end(),
+              [](const Join& x, const Join& y) { return std::tie(x.ratio, x.pair) < std::tie(y.ratio, y.pair); });
+    for (const Join& join : joins) {
+      int a = find_root(parent, join.pair.first), b = find_root(parent, join.pair.second);
+      if (a == b) continue;
+      std::vector<int>& A = members_abstractions[static_cast<std::size_t>(a)];
+      std::vector<int>& B = members_abstractions[static_cast<std::size_t>(b)];
+      std::vector<int> both;
+      std::set_intersection(A.begin(), A.end(), B.begin(), B.end(), std::back_inserter(both));
+      if (!both.empty()) continue;
+      if (b < a) std::swap(a, b);
+      std::vector<int> merged;
+      std::merge(members_abstractions[static_cast<std::size_t>(a)].begin(), members_abstractions[static_cast<std::size_t>(a)].end(),
+                 members_abstractions[static_cast<std::size_t>(b)].begin(), members_abstractions[static_cast<std::size_t>(b)].end(),
+                 std::back_inserter(merged));
+      members_abstractions[static_cast<std::size_t>(a)] = std::move(merged);
+      members_abstractions[static_cast<std::size_t>(b)].clear();
+      parent[static_cast<std::size_t>(b)] = a;
+    }
   }
 
   std::vector<int> seed(n, -1);

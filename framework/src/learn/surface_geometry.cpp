@@ -150,10 +150,30 @@ double distance_to_triangles(const Eigen::Vector3d& p, const SurfaceTriangles& t
   if (triangles.nodes.empty()) return best2;
   // Branch and bound: a box farther than the best distance so far cannot hold a closer point;
   // the nearer child is searched first so that the bound tightens early.
-  std::vector<int> stack = {0};
-  while (!stack.empty()) {
-    const TriangleNode& node = triangles.nodes[static_cast<std::size_t>(stack.back())];
-    stack.pop_back();
+  // The stack lives on the call's frame (this runs for every sample of every pair of seed
+  // surfaces); a hierarchy deeper than it holds spills into a vector.
+  constexpr std::size_t kInline = 64;
+  int inline_stack[kInline];
+  std::size_t top = 0;
+  std::vector<int> spill;
+  auto push = [&](int node) {
+    if (top < kInline) {
+      inline_stack[top++] = node;
+    } else {
+      spill.push_back(node);
+    }
+  };
+  auto pop = [&]() {
+    if (!spill.empty()) {
+      const int node = spill.back();
+      spill.pop_back();
+      return node;
+    }
+    return inline_stack[--top];
+  };
+  push(0);
+  while (top > 0 || !spill.empty()) {
+    const TriangleNode& node = triangles.nodes[static_cast<std::size_t>(pop())];
     if (node.box.squaredExteriorDistance(p) >= best2) continue;
     if (node.left < 0) {
       for (int i = node.begin; i < node.end; ++i) {
@@ -165,8 +185,8 @@ double distance_to_triangles(const Eigen::Vector3d& p, const SurfaceTriangles& t
     const TriangleNode& l = triangles.nodes[static_cast<std::size_t>(node.left)];
     const TriangleNode& r = triangles.nodes[static_cast<std::size_t>(node.right)];
     const bool left_first = l.box.squaredExteriorDistance(p) <= r.box.squaredExteriorDistance(p);
-    stack.push_back(left_first ? node.right : node.left);
-    stack.push_back(left_first ? node.left : node.right);
+    push(left_first ? node.right : node.left);
+    push(left_first ? node.left : node.right);
   }
   return std::sqrt(best2);
 }

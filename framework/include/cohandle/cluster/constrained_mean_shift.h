@@ -16,6 +16,9 @@ struct COHANDLE_EXPORT MeanShiftOptions {
   int max_iterations = 100;           ///< shifts per starting point; >= 1
   double tolerance = 1e-6;            ///< a start has converged when its shift is shorter; feature units; > 0
   double merge_radius = 0.0;          ///< converged points closer than this are one mode; 0 = h / 2; >= 0
+  /// Find neighbourhoods and mode merges through a k-d tree instead of measuring every pair.
+  /// The result is the same either way (false is the check the tests make).
+  bool spatial_index = true;
   /// False, naming the option, its value and the bound, when an option is out of range.
   bool is_valid(std::string* why) const;
 };
@@ -42,8 +45,10 @@ COHANDLE_EXPORT MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X,
 /// The clusters of mean-shift end points (#points x d): points within `merge_radius` of each
 /// other share a mode, transitively; then every must-link group (`group[i]` >= 0 ties points of
 /// one id together) joins the modes its members reached. Fills result->label (compact ids in order
-/// of first appearance), cluster_count, modes (mean end point per cluster) and end_points.
+/// of first appearance), cluster_count, modes (mean end point per cluster) and end_points. With
+/// `spatial_index` the close pairs come from a k-d tree, without it from every pair; the labels
+/// are the same.
 COHANDLE_EXPORT void label_modes(Eigen::MatrixXd end, double merge_radius, const std::vector<int>& group,
-                                 MeanShiftResult* result);
+                                 MeanShiftResult* result, bool spatial_index = true);
 
 }  // namespace cohandle

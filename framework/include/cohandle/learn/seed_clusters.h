@@ -16,6 +16,10 @@ struct COHANDLE_EXPORT SeedOptions {
   double distance_factor = 0.1;   ///< YK14 Eq. 1 rule: D_IJ <= factor * sqrt(2 Area(I) + 2 Area(J)); > 0
   int samples_per_surface = 128;  ///< points sampled uniformly (by area) on each surface for D_IJ; >= 8
   int curvature_bins = 16;        ///< bins of the normal-curvature histogram (YK14: 16); >= 3
+  /// Skip pairs that provably cannot join (their boxes' gap, partial Eq. 1 sums past the
+  /// threshold). The seeds are the same either way; false measures every pair (the check the
+  /// tests make).
+  bool bounds = true;
   bool is_valid(std::string* why) const;
 };
 
