@@ -11,6 +11,13 @@ option(COHANDLE_BUILD_TESTS "Build the GoogleTest suites" ${COHANDLE_TOP_LEVEL})
 option(COHANDLE_BUILD_BENCHMARKS "Build the benchmarks in bench/" ${COHANDLE_TOP_LEVEL})
 option(COHANDLE_BUILD_EXAMPLES "Build the examples" ${COHANDLE_TOP_LEVEL})
 option(COHANDLE_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
+# cohandle run/sweep --mpi (docs/cluster.md): on when an MPI (Debian: libopenmpi-dev) is found.
+find_package(MPI QUIET COMPONENTS CXX)
+option(COHANDLE_WITH_MPI "Build cohandle run/sweep --mpi (needs MPI, e.g. libopenmpi-dev)" ${MPI_CXX_FOUND})
+if(COHANDLE_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  find_program(COHANDLE_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

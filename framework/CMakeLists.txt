@@ -39,6 +39,11 @@ file(GLOB COHANDLE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli
 target_sources(cohandle_cli PRIVATE ${COHANDLE_CLI_SOURCES})
 set_target_properties(cohandle_cli PROPERTIES OUTPUT_NAME cohandle)
 target_link_libraries(cohandle_cli PRIVATE cohandle::core CLI11::CLI11 yaml-cpp)
+# Only the command links MPI: the library and the plugins stay free of it (docs/cluster.md).
+if(COHANDLE_WITH_MPI)
+  target_link_libraries(cohandle_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(cohandle_cli PRIVATE COHANDLE_HAVE_MPI=1)
+endif()
 
 # The SDK: the headers a stage plugin is written against, and the only ones installed. The rest
 # of include/cohandle (the pipeline, the plugin host, the learning code, the algorithm cores the

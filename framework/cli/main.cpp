@@ -36,6 +36,8 @@
 #include "cohandle/sweep/sweep_results.h"
 #include "cohandle/propagate/edit_plan_report.h"
 #include "cohandle/version.h"
+#include "cohandle/pipeline/shards.h"
+#include "scale_out.h"
 
 namespace {
 
@@ -74,6 +76,10 @@ struct Settings {
   std::string other;        ///< explain: the second run
   std::string max_size;     ///< cache prune --max-size
   bool isolate = false;     ///< run/sweep --isolate
+  std::string shard;        ///< run/sweep --shard i/N
+  bool mpi = false;         ///< run/sweep --mpi
+  cohandle::cli::SlurmOptions slurm;  ///< run/sweep --emit-slurm DIR and its options
+  bool no_report = false;   ///< --emit-slurm: the final job writes no report
 };
 
 std::unique_ptr<cohandle::PluginHost> make_host(const Settings& s) {
@@ -161,7 +167,58 @@ int validate(const Settings& s) {
   return kExitOk;
 }
 
-int run(const Settings& s) {
+// The command and the options every process of a sharded run or sweep shares.
+cohandle::cli::Command base_command(const Settings& s, const std::string& executable) {
+  cohandle::cli::Command c = {executable};
+  for (const std::string& p : s.plugin_paths) {
+    c.push_back("--plugin-path");
+    c.push_back(std::filesystem::absolute(p).lexically_normal().string());
+  }
+  return c;
+}
+
+void add_run_options(const Settings& s, cohandle::cli::Command* c) {
+  if (s.slurm.threads > 0) {
+    c->push_back("--threads");
+    c->push_back(std::to_string(s.slurm.threads));
+  }
+  if (s.isolate) c->push_back("--isolate");
+  c->push_back("--quiet");
+}
+
+// cohandle run ... --emit-slurm DIR: the array of shards and the final run, against the run's cache.
+int emit_run_slurm(const Settings& s, const cohandle::Pipeline& pipeline, const cohandle::RunOptions& options,
+                   const std::string& executable) {
+  if (options.cache_dir.empty()) {
+    throw cohandle::InputError("--emit-slurm: the shards hand their results to the final job through the stage "
+                               "cache, and this run has none: give --cache DIR on a file system every node shares");
+  }
+  const std::string pipeline_file = std::filesystem::absolute(s.pipeline).lexically_normal().string();
+  const std::string cache = std::filesystem::absolute(options.cache_dir).lexically_normal().string();
+  const std::string out =
+      std::filesystem::absolute(options.out_dir.empty() ? pipeline.output.dir : options.out_dir).lexically_normal().string();
+  cohandle::cli::Command run = base_command(s, executable);
+  run.insert(run.end(), {"run", pipeline_file});
+  for (const std::string& o : s.overrides) run.insert(run.end(), {"--set", o});
+  run.insert(run.end(), {"--cache", cache});
+  add_run_options(s, &run);
+  cohandle::cli::Command final_run = run;
+  final_run.insert(final_run.end(), {"--out", out});
+  std::vector<cohandle::cli::Command> steps = {final_run};
+  if (!s.no_report) {
+    cohandle::cli::Command report = base_command(s, executable);
+    report.insert(report.end(), {"report", out});
+    steps.push_back(report);
+  }
+  const int shards = s.slurm.shards > 0 ? s.slurm.shards : 8;
+  for (const std::string& f : cohandle::cli::write_slurm_scripts(s.slurm, pipeline.name, run, steps, shards)) {
+    std::cout << "wrote " << f << "\n";
+  }
+  std::cout << "submit with: bash " << std::filesystem::absolute(s.slurm.dir).lexically_normal().string() << "/submit.sh\n";
+  return kExitOk;
+}
+
+int run(const Settings& s, const std::string& executable) {
   auto host = make_host(s);
   print_warnings(*host);
   cohandle::Pipeline pipeline = cohandle::load_pipeline(s.pipeline, s.overrides, *host);
@@ -171,6 +228,14 @@ int run(const Settings& s) {
   options.quiet = s.quiet;
   options.cache_dir = cohandle::resolve_cache_folder(s.cache.empty() ? pipeline.output.cache : s.cache, s.no_cache);
   options.isolate = s.isolate;
+  if (!s.slurm.dir.empty()) return emit_run_slurm(s, pipeline, options, executable);
+  if (s.mpi) return cohandle::cli::run_mpi(pipeline, *host, options, nullptr, nullptr);
+  if (!s.shard.empty()) {
+    const cohandle::ShardSummary shard =
+        cohandle::run_shard(pipeline, *host, options, cohandle::parse_shard(s.shard));
+    std::cout << cohandle::format_shard_summary(shard) << "\n";
+    return kExitOk;
+  }
   cohandle::RunSummary summary = cohandle::run_pipeline(pipeline, *host, options);
   std::cout << "results in " << summary.out_dir << "\n";
   return kExitOk;
@@ -182,6 +247,39 @@ std::string own_executable(const char* argv0) {
   std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) return self.string();
   return std::filesystem::absolute(argv0).string();
+}
+
+// cohandle sweep FILE --emit-slurm DIR: an array task per shard of the runs, then the sweep with
+// --resume (it keeps every complete run and writes sweep.json) and its report.
+int emit_sweep_slurm(const Settings& s, const cohandle::Sweep& sw, const cohandle::SweepOptions& options,
+                     const std::string& executable) {
+  const std::string file = std::filesystem::absolute(s.pipeline).lexically_normal().string();
+  const std::string out = std::filesystem::absolute(options.out_dir.empty() ? std::filesystem::current_path() / "runs" / sw.name
+                                                                            : std::filesystem::path(options.out_dir))
+                              .lexically_normal()
+                              .string();
+  cohandle::cli::Command shard = base_command(s, executable);
+  shard.insert(shard.end(), {"sweep", file, "--out", out, "--jobs", std::to_string(options.jobs)});
+  if (options.no_cache) {
+    shard.push_back("--no-cache");
+  } else if (!options.cache_dir.empty()) {
+    shard.insert(shard.end(), {"--cache", std::filesystem::absolute(options.cache_dir).lexically_normal().string()});
+  }
+  add_run_options(s, &shard);
+  cohandle::cli::Command final_sweep = shard;
+  final_sweep.push_back("--resume");
+  std::vector<cohandle::cli::Command> steps = {final_sweep};
+  if (!s.no_report) {
+    cohandle::cli::Command report = base_command(s, executable);
+    report.insert(report.end(), {"report", out});
+    steps.push_back(report);
+  }
+  const int shards = s.slurm.shards > 0 ? s.slurm.shards : static_cast<int>(std::max<std::size_t>(1, sw.runs.size()));
+  for (const std::string& f : cohandle::cli::write_slurm_scripts(s.slurm, sw.name, shard, steps, shards)) {
+    std::cout << "wrote " << f << "\n";
+  }
+  std::cout << "submit with: bash " << std::filesystem::absolute(s.slurm.dir).lexically_normal().string() << "/submit.sh\n";
+  return kExitOk;
 }
 
 int sweep(const Settings& s, const std::string& executable) {
@@ -221,6 +319,13 @@ int sweep(const Settings& s, const std::string& executable) {
   } else if (const char* env = std::getenv("COHANDLE_CACHE_DIR"); env != nullptr && *env != '\0') {
     options.no_cache = std::string(env) == "off";
     if (!options.no_cache) options.cache_dir = env;
+  }
+  if (!s.slurm.dir.empty()) return emit_sweep_slurm(s, sw, options, executable);
+  if (s.mpi) return cohandle::cli::sweep_mpi(sw, options, nullptr, nullptr);
+  if (!s.shard.empty()) {
+    const cohandle::ShardSpec shard = cohandle::parse_shard(s.shard);
+    options.shard_index = shard.index;
+    options.shard_count = shard.count;
   }
   cohandle::SweepSummary summary = cohandle::run_sweep(sw, options);
   std::cout << cohandle::format_sweep_summary(summary);
@@ -438,6 +543,27 @@ int main(int argc, char** argv) {
   };
   add_cache_options(run_cmd, "output.cache of the pipeline, else COHANDLE_CACHE_DIR, else $XDG_CACHE_HOME/cohandle, "
                              "else ~/.cache/cohandle; off: none");
+  // Scale-out (docs/cluster.md): shards, MPI ranks, Slurm scripts.
+  auto add_scale_options = [&s](CLI::App* cmd, const std::string& what, const std::string& default_shards) {
+    CLI::Option* shard = cmd->add_option("--shard", s.shard, "run only shard i of N (0 <= i < N) of " + what +
+                                                                 " into the shared cache; rerunning a finished shard does nothing");
+    CLI::Option* mpi = cmd->add_flag("--mpi", s.mpi, "under mpirun: each rank runs its shard of " + what +
+                                                         ", then rank 0 the rest (needs a cache every rank shares)");
+    CLI::Option* emit = cmd->add_option("--emit-slurm", s.slurm.dir,
+                                        "write DIR/shards.sbatch (a job array of shards), DIR/final.sbatch (the rest and "
+                                        "the report, after every shard) and DIR/submit.sh instead of running");
+    shard->excludes(mpi);
+    emit->excludes(shard)->excludes(mpi);
+    cmd->add_option("--shards", s.slurm.shards, "with --emit-slurm: array tasks (default: " + default_shards + ")")
+        ->check(CLI::Range(1, 100000));
+    cmd->add_option("--partition", s.slurm.partition, "with --emit-slurm: the Slurm partition (default: the cluster's)");
+    cmd->add_option("--time", s.slurm.time, "with --emit-slurm: time limit of each task and of the final job")
+        ->default_val("01:00:00");
+    cmd->add_option("--array-throttle", s.slurm.throttle, "with --emit-slurm: at most this many tasks at once (0: no limit)")
+        ->check(CLI::Range(0, 100000));
+    cmd->add_flag("--no-report", s.no_report, "with --emit-slurm: the final job writes no HTML report");
+  };
+  add_scale_options(run_cmd, "the per-shape stages", "8");
 
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "run every point of a sweep file (a grid over a pipeline's keys), each in <out>/<index>-<hash>/ "
@@ -458,6 +584,7 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--quiet", s.quiet, "no progress output");
   sweep_cmd->add_flag("--isolate", s.isolate, "pass --isolate to every run (docs/reliability.md)");
   add_cache_options(sweep_cmd, "shared by the runs: COHANDLE_CACHE_DIR, else <out>/cache");
+  add_scale_options(sweep_cmd, "the runs (runs i, i + N, ...)", "one per run");
 
   CLI::App* results_cmd = app.add_subcommand(
       "results", "tabulate a sweep's runs (or one run): swept values, status, metrics, stage timings");
@@ -564,8 +691,16 @@ int main(int argc, char** argv) {
     if (inspect->parsed()) return plugins_inspect(s);
     if (check->parsed()) return plugins_check(s);
     if (validate_cmd->parsed()) return validate(s);
-    if (run_cmd->parsed()) return run(s);
-    if (sweep_cmd->parsed()) return sweep(s, own_executable(argv[0]));
+    if (run_cmd->parsed()) {
+      s.slurm.threads = s.threads;
+      s.slurm.report = !s.no_report;
+      return run(s, own_executable(argv[0]));
+    }
+    if (sweep_cmd->parsed()) {
+      s.slurm.threads = s.threads;
+      s.slurm.report = !s.no_report;
+      return sweep(s, own_executable(argv[0]));
+    }
     if (results_cmd->parsed()) return results(s);
     if (report_cmd->parsed()) return report(s, own_executable(argv[0]));
     if (explain_cmd->parsed()) return explain(s);

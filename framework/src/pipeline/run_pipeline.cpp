@@ -1,4 +1,5 @@
 #include "cohandle/pipeline/run_pipeline.h"
+#include "cohandle/pipeline/shards.h"
 
 #include <algorithm>
 #include <chrono>
@@ -273,7 +274,7 @@ double median(std::vector<double> v) {
 
 // ---- the stages ----
 
-Segmentation run_segment(RunState& state, StageKey* key_out) {
+StageKey segment_key(RunState& state) {
   const Pipeline& p = state.pipeline;
   const Collection& collection = state.collection;
   const StageSpec& spec = *p.stage(StageKind::Segment);
@@ -286,11 +287,14 @@ Segmentation run_segment(RunState& state, StageKey* key_out) {
     shapes.push_back(input_ref(shape_item(collection.shapes[i].id), state.shape_keys[i]));
   }
   c["inputs"] = {{"shapes", shapes}};
-  const StageKey key = record_key(state, "segment", std::move(c));
-  *key_out = key;
+  return record_key(state, "segment", std::move(c));
+}
 
-  StageRecord record("segment", spec.plugin);
-  auto outcome = get_or_compute<Segmentation>(state, "segment", key, [&](nlohmann::json&) {
+// The segmentation of `key`, loaded from the cache or computed (and stored).
+StepOutcome<Segmentation> segment_outcome(RunState& state, const StageKey& key) {
+  const Collection& collection = state.collection;
+  const StageSpec& spec = *state.pipeline.stage(StageKind::Segment);
+  return get_or_compute<Segmentation>(state, "segment", key, [&](nlohmann::json&) {
     std::string plugin_name;
     auto segmenter = create_stage<Segmenter>(state, spec, &plugin_name);
     Progress progress("segment", collection.shapes.size(), state.quiet);
@@ -300,6 +304,16 @@ Segmentation run_segment(RunState& state, StageKey* key_out) {
     check_segmentation(s, collection, plugin_name);
     return s;
   });
+}
+
+Segmentation run_segment(RunState& state, StageKey* key_out) {
+  const Pipeline& p = state.pipeline;
+  const Collection& collection = state.collection;
+  const StageSpec& spec = *p.stage(StageKind::Segment);
+  const StageKey key = segment_key(state);
+  *key_out = key;
+  StageRecord record("segment", spec.plugin);
+  auto outcome = segment_outcome(state, key);
   record_step(state, record, key, outcome);
   const Segmentation& segmentation = outcome.value;
   segmentation_metrics(collection, segmentation, state.metrics);
@@ -323,15 +337,14 @@ std::string shape_segmentation_sha256(const Segmentation& s, std::size_t shape) 
   return h.hex();
 }
 
-// abstract: one shape at a time, in parallel; each shape is its own cache entry.
-std::vector<Abstraction> run_abstract(RunState& state, const Segmentation& segmentation, std::vector<std::string>* keys) {
+// The abstract key of every shape, in collection order.
+std::vector<StageKey> abstract_keys(RunState& state, const Segmentation& segmentation) {
   const Pipeline& p = state.pipeline;
   const Collection& collection = state.collection;
   const StageSpec& spec = *p.stage(StageKind::Abstract);
   const std::size_t n = collection.shapes.size();
   const nlohmann::json identity = plugin_components(state, spec);
   std::vector<StageKey> shape_keys;
-  StageRecord record("abstract", spec.plugin);
   for (std::size_t i = 0; i < n; ++i) {
     nlohmann::json c = identity;
     c["seed"] = p.seed;
@@ -340,34 +353,59 @@ std::vector<Abstraction> run_abstract(RunState& state, const Segmentation& segme
                    {"segmentation", input_ref("segment", shape_segmentation_sha256(segmentation, i))}};
     const std::string item = "abstract[" + collection.shapes[i].id + "]";
     shape_keys.push_back(record_key(state, item, std::move(c)));
-    record.keys[collection.shapes[i].id] = shape_keys.back().key;
-    keys->push_back(shape_keys.back().key);
   }
+  return shape_keys;
+}
+
+// The abstractions of the shapes `which` (indices into the collection), loaded or computed in
+// parallel; outcomes[k] belongs to which[k].
+std::vector<StepOutcome<Abstraction>> abstract_shapes(RunState& state, const Segmentation& segmentation,
+                                                      const std::vector<StageKey>& shape_keys,
+                                                      const std::vector<std::size_t>& which) {
+  const Collection& collection = state.collection;
+  const StageSpec& spec = *state.pipeline.stage(StageKind::Abstract);
   // The plugin is loaded only when a shape is not in the cache.
   std::once_flag created;
   std::shared_ptr<Abstractor> abstractor;
   std::string plugin_name = spec.plugin;
-  std::vector<Abstraction> abstractions(n);
-  std::vector<StepOutcome<Abstraction>> outcomes(n);
-  {
-    Progress progress("abstract", n, state.quiet);
-    StageContext context;
-    context.threads = 1;  // the host already runs shapes in parallel
-    context.seed = p.seed;
-    // Isolated calls fork, which only the main thread may do: then one shape at a time.
-    parallel_for(n, state.isolate ? 1 : state.threads, [&](std::size_t i) {
-      outcomes[i] = get_or_compute<Abstraction>(state, "abstract", shape_keys[i], [&](nlohmann::json&) {
-        std::call_once(created, [&] { abstractor = create_stage<Abstractor>(state, spec, &plugin_name); });
-        Abstraction a = plugin_call<Abstraction>(state, spec, plugin_name, [&] {
-          return abstractor->abstract(collection.shapes[i], segmentation.shapes[i], segmentation.segment_names, context);
-        });
-        check_abstraction(a, collection.shapes[i], segmentation.segment_names.size(), plugin_name);
-        return a;
+  std::vector<StepOutcome<Abstraction>> outcomes(which.size());
+  Progress progress("abstract", which.size(), state.quiet);
+  StageContext context;
+  context.threads = 1;  // the host already runs shapes in parallel
+  context.seed = state.pipeline.seed;
+  // Isolated calls fork, which only the main thread may do: then one shape at a time.
+  parallel_for(which.size(), state.isolate ? 1 : state.threads, [&](std::size_t k) {
+    const std::size_t i = which[k];
+    outcomes[k] = get_or_compute<Abstraction>(state, "abstract", shape_keys[i], [&](nlohmann::json&) {
+      std::call_once(created, [&] { abstractor = create_stage<Abstractor>(state, spec, &plugin_name); });
+      Abstraction a = plugin_call<Abstraction>(state, spec, plugin_name, [&] {
+        return abstractor->abstract(collection.shapes[i], segmentation.shapes[i], segmentation.segment_names, context);
       });
-      abstractions[i] = std::move(outcomes[i].value);
-      progress.advance();
+      check_abstraction(a, collection.shapes[i], segmentation.segment_names.size(), plugin_name);
+      return a;
     });
+    progress.advance();
+  });
+  progress.finish();
+  return outcomes;
+}
+
+// abstract: one shape at a time, in parallel; each shape is its own cache entry.
+std::vector<Abstraction> run_abstract(RunState& state, const Segmentation& segmentation, std::vector<std::string>* keys) {
+  const Collection& collection = state.collection;
+  const StageSpec& spec = *state.pipeline.stage(StageKind::Abstract);
+  const std::size_t n = collection.shapes.size();
+  StageRecord record("abstract", spec.plugin);
+  const std::vector<StageKey> shape_keys = abstract_keys(state, segmentation);
+  for (std::size_t i = 0; i < n; ++i) {
+    record.keys[collection.shapes[i].id] = shape_keys[i].key;
+    keys->push_back(shape_keys[i].key);
   }
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  std::vector<StepOutcome<Abstraction>> outcomes = abstract_shapes(state, segmentation, shape_keys, all);
+  std::vector<Abstraction> abstractions(n);
+  for (std::size_t i = 0; i < n; ++i) abstractions[i] = std::move(outcomes[i].value);
   record.items = n;
   for (const auto& o : outcomes) {
     record.loaded += o.cached ? 1 : 0;
@@ -831,7 +869,80 @@ void run_stages(RunState& state) {
   run_tasks(state, learned, learn_key, segmentation);
 }
 
+// The shapes of shard `shard`, balanced by faces, in collection order.
+std::vector<std::size_t> shard_shapes(const Collection& collection, const ShardSpec& shard) {
+  std::vector<std::size_t> faces;
+  for (const Shape& s : collection.shapes) faces.push_back(static_cast<std::size_t>(s.mesh.F.rows()));
+  const std::vector<int> of = assign_shards(faces, shard.count);
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < of.size(); ++i) {
+    if (of[i] == shard.index) mine.push_back(i);
+  }
+  return mine;
+}
+
 }  // namespace
+
+ShardSummary run_shard(const Pipeline& pipeline, PluginHost& host, const RunOptions& options, const ShardSpec& shard) {
+  if (options.cache_dir.empty()) {
+    throw InputError("a shard stores its results in the stage cache, and this run has none: give --cache DIR (a "
+                     "folder every shard and the final run share; docs/cluster.md)");
+  }
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
+    throw InputError("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                     ": expected 0 <= i < N");
+  }
+  const auto start = Clock::now();
+  const int threads = resolve_threads(options.threads);
+  ShardSummary summary;
+  summary.shard = shard;
+  nlohmann::json metrics = nlohmann::json::object();
+  nlohmann::json stage_results = nlohmann::json::array();
+  Collection collection = load_collection(pipeline.collection, threads, options.quiet);
+  check_task_shapes(pipeline, collection);
+  StageCache cache(fs::absolute(options.cache_dir).lexically_normal().string());
+  RunState state{pipeline, host, collection, threads, options.quiet, metrics, stage_results,
+                 fs::path(), {}, nullptr, nlohmann::json::array(), {}, {}, {}, options.isolate};
+  state.cache = &cache;
+  state.shape_keys.resize(collection.shapes.size());
+  parallel_for(collection.shapes.size(), threads,
+               [&](std::size_t i) { state.shape_keys[i] = shape_sha256(collection.shapes[i]); });
+  const std::vector<std::size_t> mine = shard_shapes(collection, shard);
+  summary.shapes = mine.size();
+  for (std::size_t i : mine) summary.shape_ids.push_back(collection.shapes[i].id);
+
+  const StageKey seg_key = segment_key(state);
+  const StepOutcome<Segmentation> segmentation = segment_outcome(state, seg_key);
+  summary.segment_cached = segmentation.cached;
+  if (pipeline.stage(StageKind::Abstract) == nullptr) {
+    summary.seconds = seconds_since(start);
+    return summary;
+  }
+  const std::vector<StageKey> keys = abstract_keys(state, segmentation.value);
+  // The marker: this shard's shapes, by their abstract keys, are all in the cache.
+  nlohmann::json c = {{"stage", "shard"}, {"index", shard.index}, {"count", shard.count},
+                      {"inputs", {{"segment", input_ref("segment", seg_key.key)}}}};
+  nlohmann::json shapes = nlohmann::json::array();
+  for (std::size_t i : mine) shapes.push_back(input_ref("abstract[" + collection.shapes[i].id + "]", keys[i].key));
+  c["inputs"]["abstract"] = shapes;
+  const StageKey marker = make_stage_key(std::move(c));
+  if (cache.get("shard", marker.key)) {
+    summary.already_complete = true;
+    summary.seconds = seconds_since(start);
+    return summary;
+  }
+  const std::vector<StepOutcome<Abstraction>> outcomes = abstract_shapes(state, segmentation.value, keys, mine);
+  for (const auto& o : outcomes) (o.cached ? summary.loaded : summary.computed) += 1;
+  CacheEntry entry;
+  entry.stage = "shard";
+  entry.key = marker;
+  entry.payloads = {{"shapes.json", nlohmann::json(summary.shape_ids).dump() + "\n"}};
+  entry.seconds = seconds_since(start);
+  cache.put(std::move(entry));
+  summary.seconds = seconds_since(start);
+  return summary;
+}
+
 RunSummary run_pipeline(const Pipeline& pipeline, PluginHost& host, const RunOptions& options) {
   const int threads = resolve_threads(options.threads);
   const fs::path final_dir = fs::absolute(options.out_dir.empty() ? pipeline.output.dir : options.out_dir).lexically_normal();

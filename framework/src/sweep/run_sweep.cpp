@@ -115,8 +115,17 @@ class SweepRunner {
     unsigned hw = std::thread::hardware_concurrency();
     threads_ = options_.threads > 0 ? options_.threads : std::max(1, static_cast<int>(hw == 0 ? 1 : hw) / options_.jobs);
     states_.resize(sweep_.runs.size());
-    if (options_.resume) {
+    const bool sharded = options_.shard_count > 1;
+    if (sharded) {
       for (std::size_t i = 0; i < sweep_.runs.size(); ++i) {
+        if (static_cast<int>(i % static_cast<std::size_t>(options_.shard_count)) != options_.shard_index) {
+          states_[i].status = "other-shard";
+        }
+      }
+    }
+    if (options_.resume || sharded) {
+      for (std::size_t i = 0; i < sweep_.runs.size(); ++i) {
+        if (states_[i].status == "other-shard") continue;
         const SweepRun& r = sweep_.runs[i];
         if (!has_complete_result((out_ / r.folder).string(), r.pipeline_hash)) continue;
         nlohmann::json point = nlohmann::json::parse(read_text(out_ / r.folder / "point.json"), nullptr, false);
@@ -181,8 +190,8 @@ class SweepRunner {
 
     SweepSummary summary;
     summary.out_dir = out_.string();
-    summary.runs = static_cast<int>(states_.size());
     for (const RunState& st : states_) {
+      summary.runs += st.status == "other-shard" ? 0 : 1;
       summary.ok += st.status == "ok" ? 1 : 0;
       summary.reused += st.reused ? 1 : 0;
       summary.failed += st.status == "failed" ? 1 : 0;
@@ -195,6 +204,10 @@ class SweepRunner {
 
  private:
   void check_options() const {
+    if (options_.shard_count < 1 || options_.shard_index < 0 || options_.shard_index >= options_.shard_count) {
+      throw InputError("--shard " + std::to_string(options_.shard_index) + "/" + std::to_string(options_.shard_count) +
+                       ": expected i/N with 0 <= i < N");
+    }
     if (options_.jobs < 1 || options_.jobs > 1024) {
       throw InputError("--jobs must be in [1, 1024], got " + std::to_string(options_.jobs));
     }
@@ -210,7 +223,7 @@ class SweepRunner {
       if (!fs::is_directory(out_, ec)) {
         throw InputError("the sweep's output path exists and is not a folder; choose another --out", {out_.string()});
       }
-      if (!fs::is_empty(out_, ec) && !fs::exists(out_ / "sweep.json", ec)) {
+      if (!fs::is_empty(out_, ec) && !fs::exists(out_ / "sweep.json", ec) && !has_shard_status(out_)) {
         throw InputError("the folder exists and is not a sweep's folder (no sweep.json); choose another --out or "
                          "remove it", {out_.string()});
       }
@@ -364,6 +377,10 @@ class SweepRunner {
     j["threads"] = threads_;
     j["seconds"] = seconds_;
     nlohmann::json counts = {{"ok", 0}, {"failed", 0}, {"not-run", 0}, {"pending", 0}, {"running", 0}, {"reused", 0}};
+    if (options_.shard_count > 1) {
+      counts["other-shard"] = 0;
+      j["shard"] = {{"index", options_.shard_index}, {"count", options_.shard_count}};
+    }
     for (std::size_t i = 0; i < states_.size(); ++i) {
       const RunState& st = states_[i];
       nlohmann::json& run = j["runs"][i];
@@ -378,7 +395,25 @@ class SweepRunner {
     return j;
   }
 
-  void write_sweep_json() const { write_atomically(out_ / "sweep.json", sweep_json().dump(2) + "\n"); }
+  void write_sweep_json() const {
+    if (options_.shard_count > 1) {
+      const std::string name = "shard-" + std::to_string(options_.shard_index) + "-of-" +
+                               std::to_string(options_.shard_count) + ".json";
+      write_atomically(out_ / name, sweep_json().dump(2) + "\n");
+      return;
+    }
+    write_atomically(out_ / "sweep.json", sweep_json().dump(2) + "\n");
+  }
+
+  // A shard of this sweep has written its status here (shard-<i>-of-<N>.json).
+  static bool has_shard_status(const fs::path& folder) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(folder, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("shard-", 0) == 0 && name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0) return true;
+    }
+    return false;
+  }
 
   SweepStatus status(Clock::time_point start) const {
     SweepStatus s;

@@ -29,6 +29,13 @@ struct SweepOptions {
   std::string cache_dir;
   bool no_cache = false;   ///< the runs use no cache (each passed --no-cache)
   bool isolate = false;    ///< each run gets --isolate
+  /// Shard `shard_index` of `shard_count` (docs/cluster.md): only the runs whose index modulo
+  /// shard_count is shard_index, with `resume` implied (a finished shard does nothing on
+  /// rerun); the shard's status goes to <out>/shard-<i>-of-<N>.json, not sweep.json, so that
+  /// shards sharing the folder never overwrite each other. A final sweep with --resume then
+  /// keeps every complete run and writes sweep.json. shard_count 1: the whole sweep.
+  int shard_index = 0;
+  int shard_count = 1;
 };
 
 struct SweepSummary {

@@ -1,0 +1,260 @@
+#include "scale_out.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <sys/stat.h>
+
+#ifdef COHANDLE_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "cohandle/error.h"
+#include "cohandle/pipeline/shards.h"
+#include "cohandle/plugin/plugin_host.h"
+
+namespace fs = std::filesystem;
+
+namespace cohandle::cli {
+
+namespace {
+
+void write_script(const fs::path& path, const std::string& text) {
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) throw InputError("cannot write the Slurm script (folder not writable?)", {path.string()});
+  }
+  ::chmod(path.c_str(), 0755);
+}
+
+std::string join(const Command& command) {
+  std::string line;
+  for (const std::string& a : command) line += (line.empty() ? "" : " ") + shell_quote(a);
+  return line;
+}
+
+std::string sbatch_header(const SlurmOptions& o, const std::string& job, const std::string& log) {
+  std::string h = "#!/bin/bash\n";
+  h += "#SBATCH --job-name=" + job + "\n";
+  if (!o.partition.empty()) h += "#SBATCH --partition=" + o.partition + "\n";
+  h += "#SBATCH --time=" + o.time + "\n";
+  h += "#SBATCH --ntasks=1\n";
+  if (o.threads > 0) h += "#SBATCH --cpus-per-task=" + std::to_string(o.threads) + "\n";
+  h += "#SBATCH --output=" + log + "\n";
+  return h;
+}
+
+// A job name Slurm and a shell both take: letters, digits, - _ . only.
+std::string job_name(const std::string& name) {
+  std::string out;
+  for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  return out.empty() ? "cohandle" : out;
+}
+
+#ifdef COHANDLE_HAVE_MPI
+// MPI_Init once; MPI_Finalize when the command ends.
+struct MpiSession {
+  MpiSession(int* argc, char*** argv) {
+    MPI_Init(argc, argv);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
+  ~MpiSession() { MPI_Finalize(); }
+  // The smallest `value` over the ranks.
+  int min_over_ranks(int value) const {
+    int out = value;
+    MPI_Allreduce(&value, &out, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    return out;
+  }
+  int broadcast_from_root(int value) const {
+    MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    return value;
+  }
+  int rank = 0, size = 1;
+};
+
+// The exit code an exception stands for (as the command's main does), with its message printed.
+int report_error(int rank) {
+  try {
+    throw;
+  } catch (const InputError& e) {
+    std::cerr << "rank " << rank << ": " << e.what() << "\n";
+    return 2;
+  } catch (const PluginError& e) {
+    std::cerr << "rank " << rank << ": error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "rank " << rank << ": internal error: " << e.what() << "\n";
+    return 1;
+  }
+}
+#endif
+
+}  // namespace
+
+std::string shell_quote(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::vector<std::string> write_slurm_scripts(const SlurmOptions& o, const std::string& name, const Command& shard_command,
+                                             const std::vector<Command>& final_steps, int shards) {
+  if (shards < 1) throw InputError("--shards must be >= 1, got " + std::to_string(shards));
+  if (o.throttle < 0) throw InputError("--array-throttle must be >= 0, got " + std::to_string(o.throttle));
+  if (o.time.empty() || o.time.find_first_of(" \t\n'\"") != std::string::npos) {
+    throw InputError("--time '" + o.time + "' is not a Slurm time (e.g. 01:30:00 or 2-00:00:00)");
+  }
+  if (o.partition.find_first_of(" \t\n'\"") != std::string::npos) {
+    throw InputError("--partition '" + o.partition + "' is not a partition name");
+  }
+  const fs::path dir = fs::absolute(o.dir).lexically_normal();
+  std::error_code ec;
+  fs::create_directories(dir / "logs", ec);
+  if (ec) throw InputError("cannot create the Slurm script folder: " + ec.message(), {dir.string()});
+  const std::string job = job_name(name);
+  const std::string count = std::to_string(shards);
+
+  std::string array = sbatch_header(o, job + "-shards", (dir / "logs" / "shard-%a.log").string());
+  array += "#SBATCH --array=0-" + std::to_string(shards - 1) + (o.throttle > 0 ? "%" + std::to_string(o.throttle) : "") + "\n";
+  array += "# One shard of the per-shape work per array task, into the shared stage cache (docs/cluster.md).\n";
+  array += "# A task that dies leaves the cache consistent: resubmitting redoes only unfinished shapes.\n";
+  array += "set -euo pipefail\n";
+  array += "cd " + shell_quote(fs::current_path().string()) + "\n";
+  array += "shard=\"${SLURM_ARRAY_TASK_ID:?run this script with sbatch, or set SLURM_ARRAY_TASK_ID}\"\n";
+  array += "exec " + join(shard_command) + " --shard \"${shard}/" + count + "\"\n";
+
+  std::string final = sbatch_header(o, job + "-final", (dir / "logs" / "final.log").string());
+  final += "# After every shard: the collection-wide stages (everything per shape is cached) and the report.\n";
+  final += "set -euo pipefail\n";
+  final += "cd " + shell_quote(fs::current_path().string()) + "\n";
+  for (const Command& step : final_steps) final += join(step) + "\n";
+
+  std::string submit = "#!/bin/bash\n";
+  submit += "# Submits the shards of " + name + " as a job array and the final job after all of them succeed.\n";
+  submit += "set -euo pipefail\n";
+  submit += "here=\"$(cd \"$(dirname \"$0\")\" && pwd)\"\n";
+  submit += "array=\"$(sbatch --parsable \"$here/shards.sbatch\")\"\n";
+  submit += "array=\"${array%%;*}\"\n";
+  submit += "final=\"$(sbatch --parsable --dependency=afterok:\"$array\" \"$here/final.sbatch\")\"\n";
+  submit += "echo \"submitted shards as job $array (" + count + " tasks) and the final job as ${final%%;*}\"\n";
+
+  write_script(dir / "shards.sbatch", array);
+  write_script(dir / "final.sbatch", final);
+  write_script(dir / "submit.sh", submit);
+  return {(dir / "shards.sbatch").string(), (dir / "final.sbatch").string(), (dir / "submit.sh").string()};
+}
+
+bool have_mpi() {
+#ifdef COHANDLE_HAVE_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+int threads_per_rank(int threads) {
+  if (threads > 0) return threads;
+  int local = 1;
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"}) {
+    if (const char* v = std::getenv(name); v != nullptr && std::atoi(v) > 0) {
+      local = std::atoi(v);
+      break;
+    }
+  }
+  const unsigned hw = std::thread::hardware_concurrency();
+  return std::max(1, static_cast<int>(hw == 0 ? 1 : hw) / local);
+}
+
+int run_mpi(const Pipeline& pipeline, PluginHost& host, RunOptions options, int* argc, char*** argv) {
+#ifdef COHANDLE_HAVE_MPI
+  if (options.cache_dir.empty()) {
+    throw InputError("--mpi gathers the ranks' results through the stage cache, and this run has none: give --cache "
+                     "DIR, a folder every rank can read and write (docs/cluster.md)");
+  }
+  MpiSession mpi(argc, argv);
+  options.threads = threads_per_rank(options.threads);
+  int code = 0;
+  try {
+    const ShardSummary summary = run_shard(pipeline, host, options, ShardSpec{mpi.rank, mpi.size});
+    if (!options.quiet) std::cerr << "rank " << mpi.rank << ": " << format_shard_summary(summary) << "\n";
+  } catch (...) {
+    code = report_error(mpi.rank);
+  }
+  // Every rank learns whether all shards finished; a failed one leaves the cache consistent.
+  if (mpi.min_over_ranks(code == 0 ? 1 : 0) == 0) {
+    if (mpi.rank == 0) {
+      std::cerr << "error: a rank failed; the shapes the ranks finished are cached, so running again redoes only "
+                   "the rest\n";
+    }
+    return mpi.broadcast_from_root(code != 0 ? code : 1);
+  }
+  if (mpi.rank == 0) {
+    try {
+      RunOptions final_options = options;
+      RunSummary summary = run_pipeline(pipeline, host, final_options);
+      std::cout << "results in " << summary.out_dir << "\n";
+    } catch (...) {
+      code = report_error(0);
+    }
+  }
+  return mpi.broadcast_from_root(code);
+#else
+  (void)pipeline;
+  (void)host;
+  (void)options;
+  (void)argc;
+  (void)argv;
+  throw InputError("--mpi: this cohandle was built without MPI (configure with -DCOHANDLE_WITH_MPI=ON and the "
+                   "libopenmpi-dev package); --shard i/N or --emit-slurm split the work without it");
+#endif
+}
+
+int sweep_mpi(const Sweep& sweep, SweepOptions options, int* argc, char*** argv) {
+#ifdef COHANDLE_HAVE_MPI
+  MpiSession mpi(argc, argv);
+  if (options.threads <= 0) options.threads = std::max(1, threads_per_rank(0) / std::max(1, options.jobs));
+  int code = 0;
+  try {
+    SweepOptions mine = options;
+    mine.shard_index = mpi.rank;
+    mine.shard_count = mpi.size;
+    mine.quiet = true;
+    const SweepSummary summary = run_sweep(sweep, mine);
+    if (!options.quiet) {
+      std::cerr << "rank " << mpi.rank << ": " << summary.runs << " runs, " << summary.ok << " ok, " << summary.failed
+                << " failed\n";
+    }
+  } catch (...) {
+    code = report_error(mpi.rank);
+  }
+  if (mpi.min_over_ranks(code == 0 ? 1 : 0) == 0) return mpi.broadcast_from_root(code != 0 ? code : 1);
+  if (mpi.rank == 0) {
+    try {
+      SweepOptions all = options;
+      all.resume = true;  // every complete run is kept; runs that failed on a rank are tried again
+      const SweepSummary summary = run_sweep(sweep, all);
+      std::cout << format_sweep_summary(summary);
+      code = summary.failed > 0 ? 4 : 0;
+    } catch (...) {
+      code = report_error(0);
+    }
+  }
+  return mpi.broadcast_from_root(code);
+#else
+  (void)sweep;
+  (void)options;
+  (void)argc;
+  (void)argv;
+  throw InputError("--mpi: this cohandle was built without MPI (configure with -DCOHANDLE_WITH_MPI=ON and the "
+                   "libopenmpi-dev package); --shard i/N or --emit-slurm split the work without it");
+#endif
+}
+
+}  // namespace cohandle::cli

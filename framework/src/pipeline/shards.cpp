@@ -1,0 +1,62 @@
+#include "cohandle/pipeline/shards.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+
+#include "cohandle/error.h"
+
+namespace cohandle {
+
+ShardSpec parse_shard(const std::string& text, const std::string& option) {
+  auto fail = [&]() -> ShardSpec {
+    throw InputError(option + " " + text + ": expected i/N with 0 <= i < N (e.g. " + option +
+                     " 0/4 for the first of four shards)");
+  };
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 >= text.size()) return fail();
+  const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+  if (a.find_first_not_of("0123456789") != std::string::npos || b.find_first_not_of("0123456789") != std::string::npos ||
+      a.size() > 9 || b.size() > 9) {
+    return fail();
+  }
+  ShardSpec s;
+  s.index = std::stoi(a);
+  s.count = std::stoi(b);
+  if (s.count < 1 || s.index >= s.count) return fail();
+  return s;
+}
+
+std::vector<int> assign_shards(const std::vector<std::size_t>& sizes, int count) {
+  if (count < 1) throw InputError("shards: count = " + std::to_string(count) + " must be >= 1");
+  std::vector<std::size_t> order(sizes.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sizes[a] > sizes[b]; });
+  std::vector<unsigned long long> load(static_cast<std::size_t>(count), 0);
+  std::vector<std::size_t> items(static_cast<std::size_t>(count), 0);
+  std::vector<int> shard(sizes.size(), 0);
+  for (std::size_t i : order) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < load.size(); ++k) {
+      // The emptiest shard; among equals the one with fewer items, then the lower index.
+      if (load[k] < load[best] || (load[k] == load[best] && items[k] < items[best])) best = k;
+    }
+    shard[i] = static_cast<int>(best);
+    load[best] += sizes[i];
+    ++items[best];
+  }
+  return shard;
+}
+
+std::string format_shard_summary(const ShardSummary& s) {
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.1f", s.seconds);
+  std::string text = "shard " + std::to_string(s.shard.index) + "/" + std::to_string(s.shard.count) + ": " +
+                     std::to_string(s.shapes) + " shapes";
+  if (s.already_complete) return text + ", already complete (nothing to do), " + seconds + " s";
+  text += " (" + std::to_string(s.computed) + " computed, " + std::to_string(s.loaded) + " cached), segmentation " +
+          (s.segment_cached ? "cached" : "computed") + ", " + seconds + " s";
+  return text;
+}
+
+}  // namespace cohandle
