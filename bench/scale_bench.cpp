@@ -104,7 +104,7 @@ int run_one(int models) {
                                                                        cohandle::LearnOptions(), threads);
     if (learned.model.handles.empty()) std::fprintf(stderr, "no handles learned\n");
   });
-  std::fprintf(stderr, "%d models: %zu surfaces, %d seeds, %d clusters\n", models, input.surfaces.size(), input.seed_count,
+  std::fprintf(stderr, "\n%d models: %zu surfaces, %d seeds, %d clusters\n", models, input.surfaces.size(), input.seed_count,
                clustering.cluster_count);
   return 0;
 }
@@ -150,6 +150,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "the run of %d models failed\n", n);
       return 1;
     }
+    // Each count as it is measured, so that a long run shows its progress.
+    std::fprintf(stderr, "measured %d models: %.2f s, peak %.1f MB\n", n, m.total_seconds, m.total_peak_mb);
     rows.push_back(m);
   }
   std::printf("%-8s", "models");
