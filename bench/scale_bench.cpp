@@ -122,6 +122,7 @@ bool measure(const char* self, int models, Measured* out) {
   char name[64];
   double s = 0.0, mb = 0.0;
   while (std::fscanf(pipe, "%63s %lf %lf", name, &s, &mb) == 3) {
+    std::fprintf(stderr, "  %d models, %s: %.2f s, peak %.1f MB\n", models, name, s, mb);
     out->seconds[name] = s;
     out->peak_mb[name] = mb;
     out->total_seconds += s;
