@@ -126,7 +126,9 @@ class HausdorffMeanShift : public cohandle::Clusterer {
     std::vector<int> label(n), subcluster(n);
     int next_label = 0, next_subcluster = 0;
     std::size_t done = 0;
-    for (const auto& [segment, members] : components) {
+    for (const auto& component : components) {
+      // A named reference, not a structured binding: C++17 lambdas cannot capture bindings.
+      const std::vector<std::size_t>& members = component.second;
       const std::size_t m = members.size();
       Eigen::MatrixXd h = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
       cohandle::parallel_for(m, context.threads, [&](std::size_t a) {
