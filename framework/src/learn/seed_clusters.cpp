@@ -246,8 +246,9 @@ std::vector<int> seed_clusters(const std::vector<Abstraction>& abstractions, con
   for (std::size_t i = 0; i < n; ++i) members_abstractions[i] = {abstraction_of[i]};
   // Surfaces of different segment names never pair, so each name is joined on its own: the
   // joins are the same as over one list of every pair, and only one name's pairs are held.
-  for (const auto& [name, list] : by_segment_name) {
-    (void)name;
+  for (const auto& named : by_segment_name) {
+    // A named reference, not a structured binding: C++17 lambdas cannot capture bindings.
+    const std::vector<int>& list = named.second;
     std::vector<std::vector<std::pair<int, double>>> joins_of(list.size());  // per i: (j > i, ratio <= 1)
     parallel_for(list.size(), threads, [&](std::size_t k) {
       const auto i = static_cast<std::size_t>(list[k]);
