@@ -626,7 +626,10 @@ class Validator {
       tree_.error(set_path, "the pipeline declares no semantic parameters; add a top-level 'semantic:' mapping, e.g. "
                             "'semantic: { front-wheel.radius: \"wheel-front-left:radial r\" }'");
     } else {
-      for (const auto& [name, value] : body["set"].items()) {
+      for (const auto& item : body["set"].items()) {
+        // Named copies, not structured bindings: C++17 lambdas cannot capture bindings.
+        const std::string name = item.key();
+        const auto& value = item.value();
         const std::string value_path = detail::join_key(set_path, name);
         auto it = std::find_if(semantic_.begin(), semantic_.end(), [&](const SemanticParameter& s) { return s.name == name; });
         if (it == semantic_.end()) {
