@@ -13,52 +13,21 @@
 //
 //   node editor_test.mjs [--node-modules DIR] [--chromium PATH] URL OUT
 import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
-import { createRequire } from 'node:module';
-import { fileURLToPath } from 'node:url';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const argv = process.argv.slice(2);
-let nodeModules = path.join(here, '..', 'node_modules');
-let chromiumPath = '/usr/bin/chromium';
-const rest = [];
-for (let i = 0; i < argv.length; i++) {
-  if (argv[i] === '--node-modules') nodeModules = argv[++i];
-  else if (argv[i] === '--chromium') chromiumPath = argv[++i];
-  else rest.push(argv[i]);
-}
-if (rest.length !== 2) {
-  console.error('usage: node editor_test.mjs [--node-modules DIR] [--chromium PATH] URL OUT');
-  process.exit(2);
-}
-const [url, out] = rest;
+import { check, finish, launch, parseArgs } from './harness.mjs';
+
+const args = parseArgs('node editor_test.mjs [--node-modules DIR] [--chromium PATH] URL OUT', (rest) => rest.length === 2);
+const [url, out] = args.rest;
 fs.mkdirSync(out, { recursive: true });
-const require = createRequire(path.join(path.resolve(nodeModules), 'noop.js'));
-const { chromium } = require('playwright-core');
-
-let passed = 0, failed = 0;
-function check(ok, what) {
-  if (ok) passed++;
-  else failed++;
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-}
 
 const idle = (page) => page.waitForFunction(() => window.cohandleEditor && !window.cohandleEditor.busy, null, { timeout: 30000 });
 const positions = (page) => page.evaluate(() => window.cohandleEditor.positions());
 const same = (a, b) => a.length === b.length && a.every((x, i) => x === b[i]);
 const differ = (a, b) => a.length === b.length && a.some((x, i) => Math.abs(x - b[i]) > 1e-7);
 
-const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'cohandle-chromium-'));
-const context = await chromium.launchPersistentContext(userDataDir, {
-  executablePath: chromiumPath,
-  headless: true,
-  acceptDownloads: true,
-  viewport: { width: 1440, height: 900 },
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync',
-         '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-});
+const browser = await launch(args, { acceptDownloads: true, viewport: { width: 1440, height: 900 } });
+const context = browser.context;
 try {
   const page = await context.newPage();
   const errors = [];
@@ -291,8 +260,6 @@ try {
   check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
   await page.close();
 } finally {
-  await context.close();
-  fs.rmSync(userDataDir, { recursive: true, force: true });
+  await browser.close();
 }
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed ? 1 : 0);
+finish();

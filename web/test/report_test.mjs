@@ -9,39 +9,14 @@
 //   node report_test.mjs [--node-modules DIR] [--chromium PATH] REPORT.html:SHOT.png:MIN_PLOTS:MIN_VIEWS ...
 //
 // Exit 0 when every report passes; prints one line per check and "N passed, N failed" last.
-import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
-import { createRequire } from 'node:module';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { pathToFileURL } from 'node:url';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const argv = process.argv.slice(2);
-let nodeModules = path.join(here, '..', 'node_modules');
-let chromiumPath = '/usr/bin/chromium';
-const reports = [];
-for (let i = 0; i < argv.length; i++) {
-  if (argv[i] === '--node-modules') nodeModules = argv[++i];
-  else if (argv[i] === '--chromium') chromiumPath = argv[++i];
-  else reports.push(argv[i]);
-}
-if (!reports.length) {
-  console.error('usage: node report_test.mjs [--node-modules DIR] [--chromium PATH] REPORT.html:SHOT.png:MIN_PLOTS:MIN_VIEWS ...');
-  process.exit(2);
-}
-if (!fs.existsSync(chromiumPath)) {
-  console.error(`no Chromium at ${chromiumPath}: apt-get install chromium (scripts/lib.sh does)`);
-  process.exit(2);
-}
-const require = createRequire(path.join(path.resolve(nodeModules), 'noop.js'));
-const { chromium } = require('playwright-core');
+import { check, finish, launch, parseArgs } from './harness.mjs';
 
-let passed = 0, failed = 0;
-function check(ok, what) {
-  if (ok) passed++;
-  else failed++;
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-}
+const args = parseArgs('node report_test.mjs [--node-modules DIR] [--chromium PATH] REPORT.html:SHOT.png:MIN_PLOTS:MIN_VIEWS ...',
+                       (rest) => rest.length > 0);
+const reports = args.rest;
 
 // Pixels of a canvas that differ from its background (the first pixel's colour for a WebGL view,
 // transparent or white for a plot), counted in the page.
@@ -71,16 +46,8 @@ async function drawnPixels(page, selector, index) {
   }, { selector, index });
 }
 
-const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'cohandle-chromium-'));
-const context = await chromium.launchPersistentContext(userDataDir, {
-  executablePath: chromiumPath,
-  headless: true,
-  viewport: { width: 1280, height: 900 },
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync',
-         // WebGL without a GPU: ANGLE on SwiftShader, the software renderer Chromium ships.
-         '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-});
+const browser = await launch(args, { viewport: { width: 1280, height: 900 } });
+const context = browser.context;
 try {
   for (const spec of reports) {
     const [file, shot, minPlotsText, minViewsText] = spec.split(':');
@@ -146,8 +113,6 @@ try {
     await page.close();
   }
 } finally {
-  await context.close();
-  fs.rmSync(userDataDir, { recursive: true, force: true });
+  await browser.close();
 }
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed ? 1 : 0);
+finish();
