@@ -8,6 +8,7 @@
 
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
+#include "support/plugin_stages.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -19,16 +20,7 @@ using cohandle::test::write_file;
 
 namespace {
 
-
-
-PluginHost& host() {
-  static PluginHost h([] {
-    PluginHost::Options o;
-    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
-    return o;
-  }());
-  return h;
-}
+PluginHost& host() { return cohandle::test::build_plugin_host(); }
 
 // Five generated cars through the shipped analysis stages and the test propagator; `semantic`
 // and `tasks` are the sections' bodies.

@@ -7,6 +7,7 @@
 #include "cohandle/editor/editor_model.h"
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
+#include "support/plugin_stages.h"
 #include "support/test_support.h"
 
 namespace cohandle::test {
@@ -14,14 +15,7 @@ namespace cohandle::test {
 /// The pipeline text of tests/editor/editor.yaml, which the browser test runs too.
 inline const std::string kEditorPipeline = read_file(COHANDLE_SOURCE_DIR "/tests/editor/editor.yaml");
 
-inline PluginHost& editor_host() {
-  static PluginHost host([] {
-    PluginHost::Options o;
-    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
-    return o;
-  }());
-  return host;
-}
+inline PluginHost& editor_host() { return build_plugin_host(); }
 
 inline std::shared_ptr<const EditorModel> editor_model() {
   static std::shared_ptr<const EditorModel> model = [] {

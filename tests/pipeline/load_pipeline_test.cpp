@@ -2,6 +2,7 @@
 
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
+#include "support/plugin_stages.h"
 #include "support/test_support.h"
 
 using namespace cohandle;
@@ -10,14 +11,7 @@ using cohandle::test::write_file;
 
 namespace {
 
-PluginHost& host() {
-  static PluginHost h([] {
-    PluginHost::Options o;
-    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
-    return o;
-  }());
-  return h;
-}
+PluginHost& host() { return cohandle::test::build_plugin_host(); }
 
 // Loads `yaml` from a file in a temp folder and returns the error text ("" when it loads).
 std::string load_errors(const std::string& yaml, const std::vector<std::string>& overrides = {},

@@ -3,6 +3,7 @@
 #include "cohandle/pipeline/diagnostics.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/sweep/sweep.h"
+#include "support/plugin_stages.h"
 #include "support/test_support.h"
 
 using namespace cohandle;
@@ -11,14 +12,7 @@ using cohandle::test::write_file;
 
 namespace {
 
-PluginHost& host() {
-  static PluginHost h([] {
-    PluginHost::Options o;
-    o.search_path = {COHANDLE_BUILD_PLUGIN_DIR};
-    return o;
-  }());
-  return h;
-}
+PluginHost& host() { return cohandle::test::build_plugin_host(); }
 
 const char* kPipeline =
     "version: 1\n"
