@@ -1,6 +1,7 @@
 // The fem deformer (YK14 §5), loaded from the build's plugin folder, on hand-made box volumes.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -128,6 +129,36 @@ SurfaceTarget translate(int surface, const Eigen::Vector3d& t, HandleRole role =
 }
 
 SurfaceTarget anchor(int surface) { return translate(surface, Eigen::Vector3d::Zero(), HandleRole::Anchored); }
+
+// A box segment "housing" whose volume has the given corners (box_mesh's order: corner c is on the
+// + side of local axis k when bit k of c is set) with its six faces as surfaces (box_mesh's parts),
+// and as original mesh the six faces as n x n grids, each moved `offset` outward along its normal.
+Fixture parallelepiped_fixture(const std::array<Eigen::Vector3d, 8>& corners, int n, double offset) {
+  Fixture fx;
+  fx.shape.id = "car";
+  fx.names = {"housing"};
+  fx.abstraction.shape_id = "car";
+  fx.abstraction.segments.push_back(box_abstraction(0, "housing", Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()));
+  Mesh& volume = fx.abstraction.segments[0].volume;
+  for (int c = 0; c < 8; ++c) volume.V.row(c) = corners[static_cast<std::size_t>(c)].transpose();
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      const auto corner = [&](int sj, int sk) {
+        return corners[static_cast<std::size_t>(((side == 0 ? 1 : 0) << i) | (sj << j) | (sk << k))];
+      };
+      Eigen::Vector3d u = corner(1, 0) - corner(0, 0), w = corner(0, 1) - corner(0, 0);
+      if (side == 1) std::swap(u, w);
+      Mesh face = grid(corner(0, 0), u, w, n, n);
+      const Eigen::RowVector3d out = u.cross(w).normalized().transpose() * offset;
+      face.V.rowwise() += out;
+      append(fx.shape.mesh, face);
+    }
+  }
+  fx.segmentation.shape_id = "car";
+  fx.segmentation.face_segment.assign(static_cast<std::size_t>(fx.shape.mesh.F.rows()), 0);
+  return fx;
+}
 
 std::unique_ptr<DeformSession> prepare(const Fixture& fx, const nlohmann::json& params = nlohmann::json::object(),
                                        int threads = 1) {
@@ -385,3 +416,66 @@ TEST(Fem, vulnerability_material_distorts_salient_regions_less_than_homogeneous)
       << with_homogeneous.salient_distortion;
   EXPECT_EQ(with_vulnerability.inverted_tets, 0);
 }
+
+// Two housing boxes primitive-fit gave generated cars (seed 1; corners in box_mesh's order). Their
+// faces are not axis-aligned, so each face's corners are coplanar only up to rounding, and
+// TetGen's meshes of them have flat tetrahedra (normalised volume 0 to 1e-18) on their faces:
+// exactly flat ones have NaN element stiffnesses, nearly flat ones entries of 1e15 (against
+// about 1e-3) and negative eigenvalues. They are now left out of the meshes.
+// Shape 'car-06', segment 'housing-back-right', density 1 (pipelines/demo.yaml's collection).
+const std::array<Eigen::Vector3d, 8> kDemoCar06Housing = {
+    Eigen::Vector3d(-0.12999219218762459, -0.086857659496138051, -0.33227726589382683),
+    Eigen::Vector3d(-0.12791555033861907, -0.088922381805841805, -0.18422518883110672),
+    Eigen::Vector3d(-0.12866324445289087, -0.012700929161110035, -0.33126172251180031),
+    Eigen::Vector3d(-0.12658660260388532, -0.014765651470813788, -0.18320964544908017),
+    Eigen::Vector3d(-0.18535333602269438, -0.085876365151719869, -0.33148706172551612),
+    Eigen::Vector3d(-0.18327669417368883, -0.087941087461423623, -0.18343498466279595),
+    Eigen::Vector3d(-0.18402438828796064, -0.011719634816691867, -0.33047151834348953),
+    Eigen::Vector3d(-0.18194774643895512, -0.01378435712639562, -0.18241944128076942)};
+// Shape 'car-00', segment 'housing-front-right', density 25 (the editor bench's collection).
+const std::array<Eigen::Vector3d, 8> kDensity25Car00Housing = {
+    Eigen::Vector3d(-0.1407384450657051, -0.050155580704037465, 0.19151385698006715),
+    Eigen::Vector3d(-0.14172989964244051, -0.050541325506865832, 0.35405218244992864),
+    Eigen::Vector3d(-0.14372141431767146, 0.031484869259483274, 0.19168941496415728),
+    Eigen::Vector3d(-0.14471286889440688, 0.031099124456654907, 0.35422774043401878),
+    Eigen::Vector3d(-0.19576176205067941, -0.052165284258001425, 0.19117345509643052),
+    Eigen::Vector3d(-0.19675321662741482, -0.052551029060829792, 0.35371178056629204),
+    Eigen::Vector3d(-0.19874473130264578, 0.029475165705519314, 0.19134901308052066),
+    Eigen::Vector3d(-0.19973618587938119, 0.029089420902690948, 0.35388733855038212)};
+
+// Checks a stretch of the box along its local axis `axis` by 0.01 (that face translated, the
+// opposite one anchored): finite, exact at the handles, and no vertex farther than the handle
+// (up to the extrapolation of the vertices just outside the volume).
+void expect_sensible_stretch(const std::array<Eigen::Vector3d, 8>& corners, int axis, double offset) {
+  const Fixture fx = parallelepiped_fixture(corners, 16, offset);
+  auto session = prepare(fx);
+  const Eigen::Vector3d direction = (corners[static_cast<std::size_t>(1 << axis)] - corners[0]).normalized();
+  const DeformResult r = run(*session, {{translate(2 * axis, 0.01 * direction), anchor(2 * axis + 1)}});
+  // The input still exercises the mechanism: TetGen's mesh had flat tetrahedra.
+  EXPECT_NE(r.message.find("flat tetrahedra left out"), std::string::npos) << r.message;
+  ASSERT_EQ(r.V.rows(), fx.shape.mesh.V.rows());
+  ASSERT_TRUE(r.V.allFinite());
+  EXPECT_EQ(r.outside_vertices, 0);
+  EXPECT_EQ(r.inverted_tets, 0);
+  EXPECT_LT(r.handle_residual, 1e-12);
+  EXPECT_GT(r.volume_change, 0.0);
+  EXPECT_LT(r.volume_change, 0.2);
+  double largest = 0.0;
+  for (Eigen::Index v = 0; v < r.V.rows(); ++v) largest = std::max(largest, (r.V.row(v) - fx.shape.mesh.V.row(v)).norm());
+  EXPECT_GT(largest, 0.009);
+  EXPECT_LT(largest, 0.0115);
+}
+
+// Before: the model vertices 0.0016 outside the +y face were embedded in flat tetrahedra with NaN
+// barycentric coordinates, and the demo's co-deformation with fem returned non-finite vertices.
+TEST(Fem, flat_tetrahedra_give_no_non_finite_vertices) {
+  expect_sensible_stretch(kDemoCar06Housing, 1, 0.0016);
+}
+
+// Before: with the flat tetrahedra's vertices free, CHOLMOD found K_ff not positive definite (the
+// editor bench's wheel edit at density 25 failed so on this housing).
+TEST(Fem, flat_tetrahedra_leave_the_free_stiffness_block_positive_definite) {
+  expect_sensible_stretch(kDensity25Car00Housing, 0, 0.0);
+  expect_sensible_stretch(kDemoCar06Housing, 0, 0.0);
+}
+

@@ -87,6 +87,7 @@ struct SegmentModel {
   Eigen::SparseMatrix<double> K;
   double rest_volume = 0.0;
   std::vector<int> boundary_vertices;      ///< tet vertices on the volume's boundary
+  std::vector<char> meshed;                ///< per tet vertex: 1 if it is a corner of a tetrahedron
   std::list<std::unique_ptr<Factor>> cache;  ///< most recently used first
 };
 
@@ -126,8 +127,13 @@ void build_segment(SegmentModel& model, const SegmentAbstraction& abstraction, c
   for (const Surface& s : abstraction.surfaces) model.surface_faces.push_back(s.faces);
   model.mesh = tetrahedralize_volume(model.volume, options.mesh, model.where);
   const TetMesh& m = model.mesh;
-  for (int v = 0; v < m.V.rows(); ++v) {
-    if (!m.boundary_faces[static_cast<std::size_t>(v)].empty()) model.boundary_vertices.push_back(v);
+  const std::size_t n = static_cast<std::size_t>(m.V.rows());
+  model.meshed.assign(n, 0);
+  for (int t = 0; t < m.T.rows(); ++t) {
+    for (int k = 0; k < 4; ++k) model.meshed[static_cast<std::size_t>(m.T(t, k))] = 1;
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    if (model.meshed[v] && !m.boundary_faces[v].empty()) model.boundary_vertices.push_back(static_cast<int>(v));
   }
   for (int t = 0; t < m.T.rows(); ++t) {
     model.rest_volume += signed_tet_volume(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(),
@@ -436,8 +442,11 @@ Factor& factor_for(SegmentModel& m, const std::vector<int>& constrained, int cac
   std::vector<int> constrained_slot(static_cast<std::size_t>(n), -1);
   int free_count = 0;
   for (std::size_t c = 0; c < constrained.size(); ++c) constrained_slot[static_cast<std::size_t>(constrained[c])] = static_cast<int>(c);
+  // A vertex in no tetrahedron has no stiffness: it is neither solved for nor moved.
   for (int v = 0; v < n; ++v) {
-    if (constrained_slot[static_cast<std::size_t>(v)] < 0) factor->free_slot[static_cast<std::size_t>(v)] = free_count++;
+    if (constrained_slot[static_cast<std::size_t>(v)] < 0 && m.meshed[static_cast<std::size_t>(v)]) {
+      factor->free_slot[static_cast<std::size_t>(v)] = free_count++;
+    }
   }
   std::vector<Eigen::Triplet<double>> ff, fc;
   for (int col = 0; col < m.K.outerSize(); ++col) {
@@ -594,6 +603,9 @@ DeformResult FemSession::deform(const DeformRequest& request, const StageContext
                    format_number(embed_ms) + ", arap " + format_number(arap_ms) + "; factor bytes " +
                    std::to_string(static_cast<long long>(bytes)) + " (" + std::to_string(supernodal_factors) + " supernodal), triangular solves ms " +
                    format_number(triangular);
+  int flat = 0;
+  for (const SegmentModel& m : models) flat += m.mesh.dropped_flat_tets;
+  if (flat > 0) result.message += "; " + std::to_string(flat) + " flat tetrahedra left out of TetGen's meshes";
   if (result.inverted_tets > 0) {
     result.message += "; WARNING: " + std::to_string(result.inverted_tets) +
                       " tetrahedra inverted (the edit folds the volume; reduce it)";

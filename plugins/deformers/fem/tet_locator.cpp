@@ -87,7 +87,7 @@ TetLocator::Hit TetLocator::locate(const Eigen::Vector3d& p, double tolerance) c
   double best_min = -std::numeric_limits<double>::infinity();
   for (int t : cand) {
     const Eigen::Vector4d w = tet_barycentric(V_, T_, t, p);
-    if (w.minCoeff() > best_min) {
+    if (w.allFinite() && w.minCoeff() > best_min) {
       best_min = w.minCoeff();
       hit.tet = t;
       hit.weights = w;
@@ -101,7 +101,7 @@ TetLocator::Hit TetLocator::locate(const Eigen::Vector3d& p, double tolerance) c
   double best = tolerance;
   for (int t : cand) {
     const double d = point_tet_distance(V_, T_, t, p);
-    if (d <= best && (hit.tet < 0 || d < best)) {
+    if (d <= best && (hit.tet < 0 || d < best) && tet_barycentric(V_, T_, t, p).allFinite()) {
       best = d;
       hit.tet = t;
     }

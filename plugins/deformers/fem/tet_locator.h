@@ -28,7 +28,8 @@ class TetLocator {
   };
 
   /// The tetrahedron containing `p` (the lowest index among those that do, up to rounding), or
-  /// else the nearest one within `tolerance` (length units of V), or tet -1.
+  /// else the nearest one within `tolerance` (length units of V), or tet -1. A tetrahedron whose
+  /// barycentric coordinates at `p` are not finite (a flat one) is never returned.
   Hit locate(const Eigen::Vector3d& p, double tolerance) const;
 
   /// Tetrahedra whose bounding box meets the box [lo, hi], sorted and unique. Thread-safe.

@@ -23,6 +23,14 @@ double signed_tet_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, con
   return (b - a).dot((c - a).cross(d - a)) / 6.0;
 }
 
+double shape_quality(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                     const Eigen::Vector3d& d) {
+  const double longest = std::max({(a - b).norm(), (a - c).norm(), (a - d).norm(), (b - c).norm(), (b - d).norm(),
+                                   (c - d).norm()});
+  if (!(longest > 0.0)) return 0.0;
+  return 6.0 * std::sqrt(2.0) * std::abs(signed_tet_volume(a, b, c, d)) / (longest * longest * longest);
+}
+
 Eigen::Vector3d triangle_barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                      const Eigen::Vector3d& c) {
   const Eigen::Vector3d e0 = b - a;
@@ -147,12 +155,27 @@ TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options,
   for (int v = 0; v < n; ++v) {
     for (int k = 0; k < 3; ++k) mesh.V(v, k) = out->pointlist[3 * v + k];
   }
+  // The tetrahedra, positively oriented, without the flat ones (see the header).
   mesh.T.resize(out->numberoftetrahedra, 4);
+  int kept = 0;
   for (int t = 0; t < out->numberoftetrahedra; ++t) {
-    for (int k = 0; k < 4; ++k) mesh.T(t, k) = out->tetrahedronlist[t * out->numberofcorners + k];
-    const double vol = signed_tet_volume(mesh.V.row(mesh.T(t, 0)).transpose(), mesh.V.row(mesh.T(t, 1)).transpose(),
-                                         mesh.V.row(mesh.T(t, 2)).transpose(), mesh.V.row(mesh.T(t, 3)).transpose());
-    if (vol < 0.0) std::swap(mesh.T(t, 2), mesh.T(t, 3));
+    Eigen::Vector4i tet;
+    for (int k = 0; k < 4; ++k) tet(k) = out->tetrahedronlist[t * out->numberofcorners + k];
+    const Eigen::Vector3d a = mesh.V.row(tet(0)).transpose(), b = mesh.V.row(tet(1)).transpose(),
+                          c = mesh.V.row(tet(2)).transpose(), d = mesh.V.row(tet(3)).transpose();
+    if (!(shape_quality(a, b, c, d) >= kFlatTetQuality)) {
+      ++mesh.dropped_flat_tets;
+      continue;
+    }
+    if (signed_tet_volume(a, b, c, d) < 0.0) std::swap(tet(2), tet(3));
+    mesh.T.row(kept++) = tet.transpose();
+  }
+  mesh.T.conservativeResize(kept, 4);
+  if (kept == 0) {
+    delete in;
+    delete out;
+    throw InputError(where + ": TetGen's " + std::to_string(mesh.dropped_flat_tets) +
+                     " tetrahedra of the abstraction volume are all flat (no volume); fix the abstraction");
   }
 
   // Boundary vertices and the input triangles they lie on, from the output boundary faces.
