@@ -479,3 +479,32 @@ TEST(Fem, flat_tetrahedra_leave_the_free_stiffness_block_positive_definite) {
   expect_sensible_stretch(kDemoCar06Housing, 0, 0.0);
 }
 
+// A volume of two separate boxes, targets on one of them only: the other box's rigid motions
+// would make the free stiffness block singular. That is an InputError naming the segment and the
+// piece, not a failed factorisation.
+TEST(Fem, a_separate_piece_of_a_volume_without_constraints_is_an_input_error) {
+  Fixture fx = box_fixture();
+  const Eigen::Vector3d lo(0.5, -0.2, -0.1), hi(0.8, 0.2, 0.1);
+  append(fx.shape.mesh, grid_box(lo, hi, 4));
+  fx.segmentation.face_segment.resize(static_cast<std::size_t>(fx.shape.mesh.F.rows()), 0);
+  SegmentAbstraction& s = fx.abstraction.segments[0];
+  const int f0 = static_cast<int>(s.volume.F.rows());
+  append(s.volume, box_abstraction(0, "body", lo, hi).volume);
+  s.surfaces.emplace_back();  // surface 6: the second box's faces
+  s.surfaces.back().name = "body:other";
+  s.surfaces.back().segment = 0;
+  for (int f = f0; f < s.volume.F.rows(); ++f) s.surfaces.back().faces.push_back(f);
+  auto session = prepare(fx);
+  try {
+    run(*session, {{translate(kPlusY, {0, 0.05, 0}), anchor(kMinusY)}});
+    FAIL() << "a piece without constraints was solved";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'body'"), std::string::npos) << what;
+    EXPECT_NE(what.find("separate pieces"), std::string::npos) << what;
+  }
+  // Anchoring the other box makes it solvable.
+  const DeformResult r = run(*session, {{translate(kPlusY, {0, 0.05, 0}), anchor(kMinusY), anchor(6)}});
+  EXPECT_TRUE(r.V.allFinite());
+  EXPECT_LT(r.handle_residual, 1e-12);
+}

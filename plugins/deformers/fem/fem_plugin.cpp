@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <list>
 #include <memory>
 #include <set>
@@ -88,6 +89,10 @@ struct SegmentModel {
   double rest_volume = 0.0;
   std::vector<int> boundary_vertices;      ///< tet vertices on the volume's boundary
   std::vector<char> meshed;                ///< per tet vertex: 1 if it is a corner of a tetrahedron
+  /// Per tet vertex its piece of the mesh (tetrahedra connected through shared vertices), -1 if
+  /// unmeshed; each piece needs its own constraints, or its rigid motions make K_ff singular.
+  std::vector<int> piece;
+  int pieces = 0;
   std::list<std::unique_ptr<Factor>> cache;  ///< most recently used first
 };
 
@@ -129,8 +134,26 @@ void build_segment(SegmentModel& model, const SegmentAbstraction& abstraction, c
   const TetMesh& m = model.mesh;
   const std::size_t n = static_cast<std::size_t>(m.V.rows());
   model.meshed.assign(n, 0);
+  std::vector<int> parent(n);
+  for (std::size_t v = 0; v < n; ++v) parent[v] = static_cast<int>(v);
+  const auto root = [&](int v) {
+    while (parent[static_cast<std::size_t>(v)] != v) v = parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+    return v;
+  };
   for (int t = 0; t < m.T.rows(); ++t) {
-    for (int k = 0; k < 4; ++k) model.meshed[static_cast<std::size_t>(m.T(t, k))] = 1;
+    for (int k = 0; k < 4; ++k) {
+      model.meshed[static_cast<std::size_t>(m.T(t, k))] = 1;
+      const int a = root(m.T(t, 0)), b = root(m.T(t, k));
+      if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+  }
+  model.piece.assign(n, -1);
+  std::vector<int> piece_of_root(n, -1);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!model.meshed[v]) continue;
+    int& p = piece_of_root[static_cast<std::size_t>(root(static_cast<int>(v)))];
+    if (p < 0) p = model.pieces++;
+    model.piece[v] = p;
   }
   for (std::size_t v = 0; v < n; ++v) {
     if (model.meshed[v] && !m.boundary_faces[v].empty()) model.boundary_vertices.push_back(static_cast<int>(v));
@@ -471,8 +494,16 @@ Factor& factor_for(SegmentModel& m, const std::vector<int>& constrained, int cac
     factor->llt.setMode(Eigen::CholmodAuto);
     factor->llt.compute(K_ff);
     if (factor->llt.info() != Eigen::Success) {
-      throw NumericalError(m.where + ": the sparse Cholesky factorisation of the free stiffness block failed "
-                           "(degenerate tetrahedra?)");
+      double worst = std::numeric_limits<double>::infinity();
+      for (int t = 0; t < m.mesh.T.rows(); ++t) {
+        worst = std::min(worst, shape_quality(m.mesh.V.row(m.mesh.T(t, 0)).transpose(), m.mesh.V.row(m.mesh.T(t, 1)).transpose(),
+                                              m.mesh.V.row(m.mesh.T(t, 2)).transpose(), m.mesh.V.row(m.mesh.T(t, 3)).transpose()));
+      }
+      throw InputError(m.where + ": the sparse Cholesky factorisation of the free stiffness block (" +
+                       std::to_string(3 * free_count) + " unknowns) failed: it is not positive definite in floating point "
+                       "(the worst tetrahedron's shape quality is " + format_number(worst) + ", 1 = regular; " +
+                       std::to_string(m.mesh.dropped_flat_tets) + " flat ones were left out); try another quality_ratio "
+                       "or max_tet_volume, or a larger min_vulnerability");
     }
   }
   ++factorizations;
@@ -503,9 +534,18 @@ DeformResult FemSession::deform(const DeformRequest& request, const StageContext
     std::vector<int> constrained;
     std::vector<Eigen::Vector3d> delta;
     prescribed_displacements(m, request, targets_of[i], constrained, delta);
-    if (!pins_rigid_motions(m.mesh, constrained)) {
-      throw InputError(m.where + ": the targets constrain " + std::to_string(constrained.size()) +
-                       " vertices of the volume, which do not span a plane, so the volume's rotation is free; "
+    std::vector<std::vector<int>> constrained_in(static_cast<std::size_t>(m.pieces));
+    for (int v : constrained) {
+      if (m.piece[static_cast<std::size_t>(v)] >= 0) constrained_in[static_cast<std::size_t>(m.piece[static_cast<std::size_t>(v)])].push_back(v);
+    }
+    for (int p = 0; p < m.pieces; ++p) {
+      const std::vector<int>& c = constrained_in[static_cast<std::size_t>(p)];
+      if (pins_rigid_motions(m.mesh, c)) continue;
+      const std::string which = m.pieces > 1 ? "piece " + std::to_string(p + 1) + " of the " +
+                                                   std::to_string(m.pieces) + " separate pieces of the volume"
+                                             : "the volume";
+      throw InputError(m.where + ": the targets constrain " + std::to_string(c.size()) + " vertices of " + which +
+                       ", which do not span a plane, so its rotation is free (its stiffness block is singular); "
                        "target or anchor another surface of the segment");
     }
     Factor& factor = factor_for(m, constrained, options_.factorization_cache, factorizations[i]);
@@ -518,6 +558,10 @@ DeformResult FemSession::deform(const DeformRequest& request, const StageContext
       const auto solve_start = Clock::now();
       df = factor.llt.solve(rhs);
       triangular_ms[i] = 1000.0 * seconds_since(solve_start);
+      if (!df.allFinite()) {
+        throw InputError(m.where + ": the solve of the free stiffness block gave non-finite displacements "
+                         "(the block is singular in floating point); try another quality_ratio or max_tet_volume");
+      }
       factor_bytes[i] = factor.llt.factor_bytes();
       supernodal[i] = factor.llt.supernodal() ? 1 : 0;
     }
@@ -577,6 +621,16 @@ DeformResult FemSession::deform(const DeformRequest& request, const StageContext
   result.outside_vertices = outside->count();
   if (solved > 0) outside->follow(result.V);
   const double arap_ms = 1000.0 * seconds_since(arap_start);
+  // Never hand back non-finite vertices: name the segment (or the ARAP part) that produced one.
+  for (Eigen::Index v = 0; v < result.V.rows(); ++v) {
+    if (result.V.row(v).allFinite()) continue;
+    const Embedding& e = embedding[static_cast<std::size_t>(v)];
+    throw InputError(e.tet >= 0 ? models[static_cast<std::size_t>(e.model)].where + ": vertex " + std::to_string(v) +
+                                      " of the model came out non-finite from its tetrahedron " + std::to_string(e.tet) +
+                                      " (a degenerate tetrahedron?)"
+                                : "shape '" + shape_id_ + "': vertex " + std::to_string(v) +
+                                      ", outside every volume, came out non-finite from the ARAP that carries it");
+  }
 
   double weighted = 0.0, weights = 0.0;
   // An edge whose two ends did not move adds exactly 0, so only moved ones are evaluated; the
