@@ -40,19 +40,20 @@ double ratio(const std::map<Dof, double>& before, const std::map<Dof, double>& a
 }  // namespace
 
 Eigen::Affine3d handle_transform(const Surface& surface, const std::map<Dof, double>& before,
-                                 const std::map<Dof, double>& after, double shape_scale) {
+                                 const std::map<Dof, double>& after, double shape_scale, double floor) {
   if (!(shape_scale > 0) || !std::isfinite(shape_scale)) {
     throw InputError("handle transform: shape scale " + std::to_string(shape_scale) + " must be positive and finite");
   }
   check_finite(before, "before");
   check_finite(after, "after");
 
+  if (!std::isfinite(floor)) throw InputError("handle transform: the floor height is not finite");
   const Eigen::Vector3d t_before(value_or(before, Dof::Tx, surface.centroid.x() * shape_scale),
-                                 value_or(before, Dof::Ty, surface.centroid.y() * shape_scale),
+                                 value_or(before, Dof::Ty, (surface.centroid.y() - floor) * shape_scale),
                                  value_or(before, Dof::Tz, surface.centroid.z() * shape_scale));
   const Eigen::Vector3d t_after(value_or(after, Dof::Tx, t_before.x()), value_or(after, Dof::Ty, t_before.y()),
                                 value_or(after, Dof::Tz, t_before.z()));
-  const Eigen::Vector3d c = t_before / shape_scale;
+  const Eigen::Vector3d c = t_before / shape_scale + Eigen::Vector3d(0.0, floor, 0.0);
 
   // Axis-aligned scaling by the spans; an axis without extent (a plane's normal) is not scaled.
   const Dof spans[3] = {Dof::Sx, Dof::Sy, Dof::Sz};
@@ -74,10 +75,17 @@ Eigen::Affine3d handle_transform(const Surface& surface, const std::map<Dof, dou
   if (surface.family == SurfaceFamily::Cylinder && p.size() >= 8) {
     Eigen::Vector3d axis(p[3], p[4], p[5]);
     if (axis.norm() > 0) axis.normalize();
+    // r and l describe the extents across and along the axis that the spans also measure: where
+    // r (l) changes it decides the scaling across (along) the axis, else the spans do, so that
+    // a radius and the spans that follow it are not applied twice.
     const double radial = ratio(before, after, Dof::R, "radius");
     const double axial = ratio(before, after, Dof::L, "length");
     const Eigen::Matrix3d along = axis * axis.transpose();
-    A = (axial * along + radial * (Eigen::Matrix3d::Identity() - along)) * A;
+    const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - along;
+    const Eigen::Matrix3d A_along = axial != 1.0 ? Eigen::Matrix3d(axial * along) : Eigen::Matrix3d(along * A * along);
+    const Eigen::Matrix3d A_across =
+        radial != 1.0 ? Eigen::Matrix3d(radial * across) : Eigen::Matrix3d(across * A * across);
+    A = A_along + A_across;
   } else if (surface.family == SurfaceFamily::Sphere) {
     A = ratio(before, after, Dof::R, "radius") * A;
   }

@@ -53,22 +53,20 @@ struct VertexConstraint {
 };
 
 /// The constrained vertices of a (checked) request, ordered by vertex, one entry per vertex: the
-/// matched vertices of every target go to target_position(x) (Anchored: stay at x). Of several
+/// matched vertices of every target go to target_position(x). Of several
 /// targets naming one vertex the last in the request wins (DeformRequest's rule).
 std::vector<VertexConstraint> constrain_vertices(const HandleIndex& index, const DeformRequest& request);
 
-/// Whether a target moves its surface: UserEdited and SystemSet do; Anchored (and Untouched, which
-/// a propagation should not send) hold it where it is.
-inline bool moves(const SurfaceTarget& target) {
-  return target.role == HandleRole::UserEdited || target.role == HandleRole::SystemSet;
-}
+/// Whether a target moves its surface by its transform: every role but Untouched (which a
+/// propagation does not send). An anchor's transform keeps its pose and carries its size change.
+inline bool moves(const SurfaceTarget& target) { return target.role != HandleRole::Untouched; }
 
 /// The position `p` takes under a target's own rule: transform(p); when the target has
 /// vertex_targets, p moves by the displacement at its nearest point on the surface's nearest
 /// volume triangle, interpolated barycentrically from the triangle's corners (a corner with an
 /// explicit target moves to it, the others by the transform), as the fem deformer treats the
 /// points of a targeted triangle. Explicit targets of volume vertices off the surface do not
-/// act here. Anchored targets: p.
+/// act here. Untouched targets: p.
 Eigen::Vector3d target_position(const HandleIndex& index, const SurfaceTarget& target, const Eigen::Vector3d& p);
 
 /// Distance from p to the nearest of the listed faces of `volume` (infinity for none).

@@ -381,20 +381,20 @@ void prescribed_displacements(const SegmentModel& m, const DeformRequest& reques
   std::vector<int> face_owner(static_cast<std::size_t>(m.volume.F.rows()), -1);
   for (int ti : targets) {  // request order: later targets win
     const SurfaceTarget& t = request.targets[static_cast<std::size_t>(ti)];
-    const bool anchored = t.role == HandleRole::Anchored;
+    const bool held = t.role == HandleRole::Untouched;
     for (int f : m.surface_faces[static_cast<std::size_t>(t.surface)]) {
       face_owner[static_cast<std::size_t>(f)] = ti;
       for (int k = 0; k < 3; ++k) {
         const int v = m.volume.F(f, k);
         const Eigen::Vector3d p = m.volume.V.row(v).transpose();
         vertex_owner[static_cast<std::size_t>(v)] = ti;
-        vertex_delta[static_cast<std::size_t>(v)] = anchored ? Eigen::Vector3d::Zero() : Eigen::Vector3d(t.transform * p - p);
+        vertex_delta[static_cast<std::size_t>(v)] = held ? Eigen::Vector3d::Zero() : Eigen::Vector3d(t.transform * p - p);
       }
     }
     for (const auto& [v, position] : t.vertex_targets) {
       vertex_owner[static_cast<std::size_t>(v)] = ti;
-      vertex_delta[static_cast<std::size_t>(v)] = anchored ? Eigen::Vector3d::Zero()
-                                                           : Eigen::Vector3d(position - m.volume.V.row(v).transpose());
+      vertex_delta[static_cast<std::size_t>(v)] = held ? Eigen::Vector3d::Zero()
+                                                       : Eigen::Vector3d(position - m.volume.V.row(v).transpose());
     }
   }
   constrained.clear();

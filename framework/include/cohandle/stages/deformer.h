@@ -26,7 +26,10 @@ namespace cohandle {
 struct SurfaceTarget {
   int segment_index = -1;  ///< index into Abstraction::segments (not the segment id)
   int surface = -1;        ///< index into SegmentAbstraction::surfaces
-  /// UserEdited, Anchored (held where it is: transform is the identity) or SystemSet.
+  /// UserEdited, Anchored or SystemSet: the surface goes where `transform` takes it in every case.
+  /// An anchor keeps its pose, so its transform is the identity or, with the propagation's
+  /// `anchor_holds: pose`, a scaling about the surface that carries its size change (the mirrored
+  /// wheel following the edited wheel's radius). Untouched handles are not sent.
   HandleRole role = HandleRole::UserEdited;
   /// Maps the surface's current points to their targets (translation, rotation, scaling about
   /// the surface, a cylinder's radius and length: see propagate/ for how DOF changes become it).
