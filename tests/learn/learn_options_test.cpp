@@ -45,7 +45,7 @@ TEST(LearnOptions, schema_mirrors_the_options) {
   const ParamSchema schema = learn_options_schema();
   std::string why;
   EXPECT_TRUE(schema.is_valid(&why)) << why;
-  EXPECT_EQ(schema.params.size(), 17u);
+  EXPECT_EQ(schema.params.size(), 19u);
   ASSERT_NE(schema.find("rotation_std_deg"), nullptr);
   EXPECT_EQ(schema.find("rotation_std_deg")->unit, "deg");
   ASSERT_NE(schema.find("dof_mode"), nullptr);

@@ -35,6 +35,9 @@ DeformRequest deform_request(const HandleModel& model, int shape, const Abstract
     throw InputError("deform request: shape " + std::to_string(shape) + " is not in the handle model");
   }
   const double scale = model.shape_scale.empty() ? 1.0 : model.shape_scale[static_cast<std::size_t>(shape)];
+  const double floor = static_cast<std::size_t>(shape) < model.shape_floor.size()
+                           ? model.shape_floor[static_cast<std::size_t>(shape)]
+                           : 0.0;
   DeformRequest request;
   for (const HandleMotion& motion : motions) {
     if (motion.handle < 0 || motion.handle >= static_cast<int>(model.handles.size())) {
@@ -61,7 +64,7 @@ DeformRequest deform_request(const HandleModel& model, int shape, const Abstract
       if (!held) {
         const Surface& surface =
             abstraction.segments[static_cast<std::size_t>(segment_index)].surfaces[static_cast<std::size_t>(inst.surface)];
-        target.transform = handle_transform(surface, inst.values, moved_values(inst.values, motion), scale);
+        target.transform = handle_transform(surface, inst.values, moved_values(inst.values, motion), scale, floor);
         if (!motion.silhouettes.empty()) {
           const Mesh& volume = abstraction.segments[static_cast<std::size_t>(segment_index)].volume;
           MatrixX3d X = (volume.V * target.transform.linear().transpose()).rowwise() +

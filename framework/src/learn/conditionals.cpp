@@ -133,7 +133,7 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
   parallel_for(handles.size(), threads, [&](std::size_t i) {
     std::vector<Conditional>& out = per_handle[i];
     for (std::size_t j = 0; j < handles.size(); ++j) {
-      if (j == i) continue;
+      if (j == i && !options.within_handle) continue;
       // Models holding both handles: merge of the two shape-sorted lists.
       std::vector<std::pair<const ModelValues*, const ModelValues*>> shared;
       for (std::size_t a = 0, b = 0; a < values[i].size() && b < values[j].size();) {
@@ -150,7 +150,7 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
       for (const auto& [vi, vj] : shared) same_segment = same_segment && vi->segment >= 0 && vi->segment == vj->segment;
       for (int di = 0; di < kDofCount; ++di) {
         for (int dj = 0; dj < kDofCount; ++dj) {
-          if (!varies[i][di] || !varies[j][dj]) continue;
+          if (!varies[i][di] || !varies[j][dj] || (i == j && di == dj)) continue;
           std::vector<std::pair<double, double>> xy;  // (k_i, k_j)
           for (const auto& [vi, vj] : shared) {
             if (vi->defined[di] && vj->defined[dj]) xy.emplace_back(vi->value[di], vj->value[dj]);

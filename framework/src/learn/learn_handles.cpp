@@ -156,6 +156,15 @@ LearnResult learn_handle_model(const Collection& collection, const Segmentation&
       }
     }
   }
+  // Per shape, what ty is measured from (LearnOptions::translation_origin).
+  std::vector<double> floor_height(collection.shapes.size(), 0.0);
+  if (options.translation_origin == "floor") {
+    for (std::size_t i = 0; i < collection.shapes.size(); ++i) {
+      const MatrixX3d& V = collection.shapes[i].mesh.V;
+      if (V.rows() > 0) floor_height[i] = V.col(1).minCoeff();
+    }
+  }
+  result.model.shape_floor = floor_height;
   std::vector<Handle> handles(clusters.size());
   std::vector<int> failed_refits(clusters.size(), 0);
   parallel_for(clusters.size(), threads, [&](std::size_t h) {
@@ -184,6 +193,7 @@ LearnResult learn_handle_model(const Collection& collection, const Segmentation&
       inst.surface = r.surface;
       const Mesh& volume = result.co_constrained[r.shape].segments[r.segment].volume;
       inst.values = surface_dof_values(out, &volume);
+      if (inst.values.count(Dof::Ty)) inst.values[Dof::Ty] -= floor_height[r.shape];
       for (auto& [dof, v] : inst.values) {
         if (dof != Dof::Rx && dof != Dof::Ry && dof != Dof::Rz) v *= result.model.shape_scale[r.shape];
       }

@@ -53,6 +53,9 @@ bool LearnOptions::is_valid(std::string* why) const {
   if (!(identity_tolerance_within_segment >= 0 && identity_tolerance_within_segment < 1)) {
     return fail(why, "identity_tolerance_within_segment is " + show(identity_tolerance_within_segment) + ", must be in [0, 1)");
   }
+  if (translation_origin != "floor" && translation_origin != "center") {
+    return fail(why, "translation_origin is '" + translation_origin + "', must be 'floor' or 'center'");
+  }
   if (statistics_frame != "collection" && statistics_frame != "unit") {
     return fail(why, "statistics_frame is '" + statistics_frame + "', must be 'collection' or 'unit'");
   }
@@ -81,6 +84,8 @@ ParamSchema learn_options_schema() {
   s.add_double("significance", d.significance,
                "family-wise level of the test that a conditional's correlation is not chance", 0.0, 1.0);
   s.add_double("min_correlation", d.min_correlation, "conditionals with |rho| below this are dropped", 0.0, 1.0);
+  s.add_bool("within_handle", d.within_handle,
+             "also learn conditionals between two DOFs of one handle (YK14 pairs two handles only: false)");
   s.add_int("max_conditionals_per_dof", d.max_conditionals_per_dof,
             "strongest conditionals kept per dependent handle DOF, besides those of the relation forest", 1, {});
   s.add_enum("condition_on", d.condition_on, {"all", "varying"},
@@ -91,6 +96,8 @@ ParamSchema learn_options_schema() {
                "the identity tolerance for two DOFs of one part", 0.0, 1.0);
   s.add_enum("statistics_frame", d.statistics_frame, {"collection", "unit"},
              "length DOFs in the collection's frame (sizes comparable across models) or in each model's unit box");
+  s.add_enum("translation_origin", d.translation_origin, {"floor", "center"},
+             "ty measured from the model's lowest point (floor) or from its bounding box's centre");
   s.add_double("contact_distance", d.contact_distance, "surfaces closer than this touch", 0.0, {},
                "unit-diagonal box");
   s.add_double("cubic_gain", d.cubic_gain,
@@ -116,6 +123,8 @@ LearnOptions learn_options_from_json(const nlohmann::json& params) {
   o.identity_tolerance_within_segment =
       params.value("identity_tolerance_within_segment", o.identity_tolerance_within_segment);
   o.statistics_frame = params.value("statistics_frame", o.statistics_frame);
+  o.within_handle = params.value("within_handle", o.within_handle);
+  o.translation_origin = params.value("translation_origin", o.translation_origin);
   o.contact_distance = params.value("contact_distance", o.contact_distance);
   o.cubic_gain = params.value("cubic_gain", o.cubic_gain);
   return o;

@@ -210,7 +210,8 @@ void to_json(nlohmann::json& j, const HandleModel& m) {
                      {"anchors", m.anchors},
                      {"significant", m.significant},
                      {"identities", m.identities},
-                     {"shape_scale", m.shape_scale}};
+                     {"shape_scale", m.shape_scale},
+                     {"shape_floor", m.shape_floor}};
 }
 void from_json(const nlohmann::json& j, HandleModel& m) {
   m.category = j.at("category").get<std::string>();
@@ -221,6 +222,7 @@ void from_json(const nlohmann::json& j, HandleModel& m) {
   m.significant = j.value("significant", std::vector<int>{});
   m.identities = j.value("identities", std::vector<int>{});
   m.shape_scale = j.value("shape_scale", std::vector<double>{});
+  m.shape_floor = j.value("shape_floor", std::vector<double>{});
 }
 
 void to_json(nlohmann::json& j, const DofTarget& t) {

@@ -30,7 +30,10 @@ struct COHANDLE_EXPORT LearnOptions {
   int min_shared_models = 4;         ///< a conditional needs both handles in this many models; >= 4
   double min_correlation = 0.5;      ///< conditionals with |ρ| below this are dropped; [0, 1]
   double significance = 0.05;        ///< family-wise level of the correlation test (Bonferroni); (0, 1]
-  int max_conditionals_per_dof = 4;  ///< strongest conditionals kept per dependent (handle, DOF), besides the relation forest's; >= 1
+  /// Also learn conditionals between two DOFs of one handle (a wheel's centre height and its
+  /// radius, when it stands on the floor); YK14's conditionals pair two handles only (false).
+  bool within_handle = true;
+  int max_conditionals_per_dof = 8;  ///< strongest conditionals kept per dependent (handle, DOF), besides the relation forest's; >= 1
   /// "all": conditionals on every DOF with variance; "varying": only on DOFs at or above their
   /// fixing threshold.
   std::string condition_on = "all";
@@ -45,6 +48,12 @@ struct COHANDLE_EXPORT LearnOptions {
   /// by its size over the mean size, so that sizes stay comparable); "unit": each model's own
   /// unit-diagonal frame (YK14 §4.2's normalisation).
   std::string statistics_frame = "collection";
+  /// Where translations are measured from: "floor" (default), the vertical (y) DOF ty from the
+  /// model's lowest point, so that a height is a height above the ground the model stands on (a
+  /// wheel's centre height is its radius, which the statistics then see); "center", from the
+  /// centre of the model's bounding box (the normalised frame's origin), which moves with every
+  /// change of the model's height.
+  std::string translation_origin = "floor";
   double contact_distance = 0.01;    ///< surfaces closer than this touch, unit-diagonal box units; >= 0
   double cubic_gain = 0.5;           ///< a free-form patch is cubic when that scales the quadratic's rms by <= this; (0, 1]
   bool is_valid(std::string* why) const;

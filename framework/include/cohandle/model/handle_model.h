@@ -103,6 +103,10 @@ struct HandleModel {
   /// length DOFs (t, s, r, l) of HandleInstance::values and of the statistics are expressed in:
   /// shape scale / mean shape scale with `statistics_frame: collection`, 1 with `unit`.
   std::vector<double> shape_scale;
+  /// Per shape, the normalised-frame height that the vertical translation ty is measured from:
+  /// the model's lowest point with `translation_origin: floor`, 0 (the frame's origin) with
+  /// `center` or when empty. A surface at normalised height y has ty = (y − floor) · shape_scale.
+  std::vector<double> shape_floor;
 };
 
 COHANDLE_EXPORT void to_json(nlohmann::json& j, const DofStatistics& d);
