@@ -1,6 +1,7 @@
 #pragma once
 // The editor's tests share one analysis: four generated cars (given labels, primitive fit, mean
 // shift, lp, the influence deformer), made once per test program.
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -31,7 +32,8 @@ inline std::shared_ptr<const EditorModel> editor_model() {
 }
 
 /// A handle of shape 0 and one of its DOFs in `state` ("free" / "ranged" / "fixed"), preferring
-/// r and the spans; {-1, Tx} when there is none.
+/// r and the spans (a span that is 0 on shape 0, a plane's extent along its normal, does not
+/// count: scaling it changes nothing); {-1, Tx} when there is none.
 inline std::pair<int, Dof> find_dof(const EditorModel& model, const std::string& state) {
   const HandleModel& m = model.analysis.model;
   std::pair<int, Dof> fallback{-1, Dof::Tx};
@@ -42,7 +44,10 @@ inline std::pair<int, Dof> find_dof(const EditorModel& model, const std::string&
     for (const DofStatistics& d : m.handles[h].dofs) {
       if (to_string(d.state) != state) continue;
       bool defined = false;
-      for (const HandleInstance& i : m.handles[h].instances) defined = defined || (i.shape == 0 && i.values.count(d.dof));
+      for (const HandleInstance& i : m.handles[h].instances) {
+        const auto v = i.values.find(d.dof);
+        defined = defined || (i.shape == 0 && v != i.values.end() && std::abs(v->second) > 1e-9);
+      }
       if (!defined) continue;
       if (d.dof == Dof::R || d.dof == Dof::Sx || d.dof == Dof::Sy || d.dof == Dof::Sz) return {static_cast<int>(h), d.dof};
       if (fallback.first < 0) fallback = {static_cast<int>(h), d.dof};

@@ -60,8 +60,14 @@ const nlohmann::json* find_handle(const nlohmann::json& plan, const std::string&
 
 TEST(PipelineTasks, an_edit_writes_its_plan_and_the_metrics) {
   TempDir dir;
-  RunResult r = run(dir, pipeline("  - edit: { shape: car-03, handle: \"wheel-front-left:radial\", set: { r: \"+20%\" } }\n"
-                            "  - alter: { shape: car-01 }\n"));
+  // The shipped lp solver: the anchor's radius and its spans are tied by identities, which the
+  // fixture's coordinate-wise solver cannot move together.
+  std::string yaml = pipeline("  - edit: { shape: car-03, handle: \"wheel-front-left:radial\", set: { r: \"+20%\" } }\n"
+                              "  - alter: { shape: car-01 }\n");
+  const std::string fixture = "plugin: test-propagator, params: { mode: coordinate }";
+  ASSERT_NE(yaml.find(fixture), std::string::npos);
+  yaml.replace(yaml.find(fixture), fixture.size(), "plugin: lp");
+  RunResult r = run(dir, yaml);
   ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
   const fs::path plan_file = r.out / "edits" / "0-car-03" / "edit_plan.json";
   ASSERT_TRUE(fs::exists(plan_file));
@@ -69,7 +75,7 @@ TEST(PipelineTasks, an_edit_writes_its_plan_and_the_metrics) {
   EXPECT_EQ(plan["kind"], "edit");
   EXPECT_EQ(plan["task"], 0);
   EXPECT_EQ(plan["constraints"], "on");
-  EXPECT_EQ(plan["plugin"], "test-propagator");
+  EXPECT_EQ(plan["plugin"], "lp");
   EXPECT_EQ(plan["status"], "converged");
   ASSERT_EQ(plan["user_values"].size(), 1u);
   const double before = plan["user_values"][0]["before"].get<double>();
@@ -81,8 +87,8 @@ TEST(PipelineTasks, an_edit_writes_its_plan_and_the_metrics) {
   const nlohmann::json* pair = find_handle(plan, "wheel-front-right:radial");
   ASSERT_NE(pair, nullptr);
   EXPECT_EQ((*pair)["role"], "anchored");
-  // The anchor keeps its pose (anchor_holds: pose) and its radius follows the edited wheel's.
-  for (const char* pose : {"tx", "ty", "tz"}) EXPECT_EQ((*pair)["values"][pose], (*pair)["before"][pose]) << pose;
+  // The anchor keeps its place (anchor_holds: place) and its radius follows the edited wheel's.
+  for (const char* pose : {"tx", "tz"}) EXPECT_EQ((*pair)["values"][pose], (*pair)["before"][pose]) << pose;
   EXPECT_NEAR((*pair)["values"]["r"].get<double>(), 1.2 * (*pair)["before"]["r"].get<double>(), 0.02 * before);
   // Every system-set handle carries the statistics behind each of its variables.
   int system = 0;
@@ -92,7 +98,11 @@ TEST(PipelineTasks, an_edit_writes_its_plan_and_the_metrics) {
     // A named copy: items() of the temporary that value() returns would outlive it.
     const nlohmann::json provenance = h.value("provenance", nlohmann::json::object());
     for (const auto& [dof, terms] : provenance.items()) {
-      for (const auto& t : terms) EXPECT_EQ(t["label"].get<std::string>().rfind("P(", 0), 0u) << dof;
+      // A learned conditional, or the tie-break that holds the DOF at its value (stay).
+      for (const auto& t : terms) {
+        const std::string label = t["label"].get<std::string>();
+        EXPECT_TRUE(label.rfind("P(", 0) == 0 || label.rfind("stay(", 0) == 0) << dof << ": " << label;
+      }
     }
   }
   EXPECT_GT(system, 0);
@@ -136,7 +146,7 @@ TEST(PipelineTasks, an_edit_writes_its_plan_and_the_metrics) {
   // cohandle inspect-edit summarises the plans.
   auto inspect = run_cohandle("inspect-edit '" + r.out.string() + "'");
   ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
-  EXPECT_NE(inspect.out.find("Task 0: edit on 'car-03', constraints on, solver test-propagator"), std::string::npos)
+  EXPECT_NE(inspect.out.find("Task 0: edit on 'car-03', constraints on, solver lp"), std::string::npos)
       << inspect.out;
   EXPECT_NE(inspect.out.find("wheel-front-left:radial r"), std::string::npos) << inspect.out;
   EXPECT_NE(inspect.out.find("Task 1: alter on 'car-01'"), std::string::npos) << inspect.out;

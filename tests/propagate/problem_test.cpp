@@ -1,4 +1,6 @@
 // The Eq. 4 and Eq. 6 problems, and plan_task from edits to an edit plan.
+#include <tuple>
+
 #include <gtest/gtest.h>
 
 #include "cohandle/error.h"
@@ -45,8 +47,13 @@ Edit edit(const std::string& handle, Dof dof, const nlohmann::json& v, const std
 TEST(EditProblem, fixes_user_and_anchor_dofs_and_links_system_handles_by_their_conditionals) {
   const HandleModel m = make_model();
   const HandleConfiguration c = handle_configuration(m, 2);
+  // YK14's Eq. 4 as the paper states it: conditional means, the edited handle and the anchor
+  // held whole, no tie-break.
   PropagationOptions o;
   o.anchor_holds = "all";
+  o.targets = "mean";
+  o.edited_handle = "all";
+  o.stay = 0.0;
   const PropagationProblem p = build_edit_problem(
       m, c,
       roles({{1, HandleRole::UserEdited}, {3, HandleRole::Anchored}, {4, HandleRole::SystemSet}, {6, HandleRole::SystemSet}}),
@@ -89,8 +96,8 @@ TEST(EditProblem, fixes_user_and_anchor_dofs_and_links_system_handles_by_their_c
 TEST(EditProblem, an_anchor_holds_its_pose_and_its_sizes_follow_the_statistics) {
   const HandleModel m = make_model();
   const HandleConfiguration c = handle_configuration(m, 2);
-  const PropagationOptions o;  // anchor_holds: pose
-  ASSERT_EQ(o.anchor_holds, "pose");
+  PropagationOptions o;
+  o.anchor_holds = "pose";
   const PropagationProblem p = build_edit_problem(
       m, c,
       roles({{1, HandleRole::UserEdited}, {3, HandleRole::Anchored}, {4, HandleRole::SystemSet}, {6, HandleRole::SystemSet}}),
@@ -116,6 +123,8 @@ TEST(EditProblem, constraint_modes_choose_the_variables_and_their_bounds) {
   const auto r = roles({{1, HandleRole::UserEdited}, {3, HandleRole::SystemSet}});
   const std::vector<ResolvedDofValue> u = {user_value(1, Dof::Sz, 0.44, 0.46)};
   PropagationOptions o;
+  o.stay = 0.0;
+  o.edited_handle = "all";
   // `on`: the fixed tx of the wheel is not a variable; its free r is, unbounded above.
   PropagationProblem on = build_edit_problem(m, c, r, u, o);
   EXPECT_EQ(variable(on, 3, Dof::Tx), -1);
@@ -135,6 +144,79 @@ TEST(EditProblem, constraint_modes_choose_the_variables_and_their_bounds) {
   ASSERT_GE(tx, 0);
   EXPECT_DOUBLE_EQ(ranges.variables[tx].lower, 0.25);  // std 0: the range is the value
   EXPECT_NEAR(ranges.variables[variable(ranges, 3, Dof::R)].upper, 0.12 + 3 * 0.016, 1e-12);
+}
+
+// The three target rules on a model off the regression lines: the rear wheel 0.02 above its
+// conditional mean given the body, the right wheel 0.01 above the left one's.
+TEST(EditProblem, conditional_targets_are_the_mean_the_change_or_the_mean_only_next_to_the_edit) {
+  const HandleModel m = make_model();
+  HandleConfiguration c = handle_configuration(m, 2);
+  c[6][Dof::R] = 0.25;
+  c[4][Dof::R] = 0.13;
+  const auto r = roles({{1, HandleRole::UserEdited}, {3, HandleRole::Anchored}, {4, HandleRole::SystemSet}, {6, HandleRole::SystemSet}});
+  const std::vector<ResolvedDofValue> u = {user_value(1, Dof::Sz, 0.44, 0.46)};
+  const auto solve = [&](const std::string& targets) {
+    PropagationOptions o;
+    o.anchor_holds = "all";
+    o.targets = targets;
+    const PropagationProblem p = build_edit_problem(m, c, r, u, o);
+    EXPECT_NO_THROW(check_propagation_problem(p));
+    const PropagationSolution s = propagate_test::coordinate_l1(p);
+    return std::pair{s.values[static_cast<std::size_t>(variable(p, 6, Dof::R))],
+                     s.values[static_cast<std::size_t>(variable(p, 4, Dof::R))]};
+  };
+  // mean: both go to their regression lines, E[r6 | sz1 = 0.46] = 0.24 and E[r4 | r3] = 0.12.
+  auto [r6, r4] = solve("mean");
+  EXPECT_NEAR(r6, 0.24, 1e-12);
+  EXPECT_NEAR(r4, 0.12, 1e-12);
+  // change: both keep their deviations; r6 moves by 0.5 · 0.02, r4 (its source held) stays.
+  std::tie(r6, r4) = solve("change");
+  EXPECT_NEAR(r6, 0.26, 1e-12);
+  EXPECT_NEAR(r4, 0.13, 1e-12);
+  // edit-mean: the rear wheel, coupled to the edited sz, goes to its conditional mean; the right
+  // wheel, coupled only to the held anchor, keeps its value.
+  std::tie(r6, r4) = solve("edit-mean");
+  EXPECT_NEAR(r6, 0.24, 1e-12);
+  EXPECT_NEAR(r4, 0.13, 1e-12);
+}
+
+TEST(EditProblem, stay_holds_a_free_dof_no_statistic_reaches_and_edited_handle_frees_what_the_user_did_not_set) {
+  const HandleModel m = make_model();
+  const HandleConfiguration c = handle_configuration(m, 2);
+  // body:-x is system-set, but its only conditional is on the untouched body:+x.
+  const auto r = roles({{1, HandleRole::UserEdited}, {2, HandleRole::SystemSet}});
+  const std::vector<ResolvedDofValue> u = {user_value(1, Dof::Sz, 0.44, 0.46)};
+  PropagationOptions o;
+  o.constraints = ConstraintsMode::Ranges;
+  o.stay = 0.0;
+  PropagationProblem p = build_edit_problem(m, c, r, u, o);
+  const int sx2 = variable(p, 2, Dof::Sx);
+  ASSERT_GE(sx2, 0);
+  for (const PropagationTerm& t : p.terms) {
+    for (const auto& [v, coefficient] : t.coefficients) EXPECT_NE(v, sx2) << t.label;
+  }
+  o.stay = 1e-3;
+  p = build_edit_problem(m, c, r, u, o);
+  int stays = 0;
+  for (const PropagationTerm& t : p.terms) {
+    if (t.coefficients.size() != 1 || t.coefficients[0].first != sx2) continue;
+    ++stays;
+    EXPECT_EQ(t.kind, TermKind::Proximity);
+    EXPECT_EQ(t.label, "stay(body:-x sx)");
+    EXPECT_DOUBLE_EQ(t.target, 0.34);
+    EXPECT_DOUBLE_EQ(t.weight, 1e-3 / 0.03);  // relative to the DOF's marginal 1/σ
+  }
+  EXPECT_EQ(stays, 1);
+  EXPECT_NEAR(propagate_test::coordinate_l1(p).values[static_cast<std::size_t>(sx2)], 0.34, 1e-12);
+  // The edited body:+z: its tz, which the user did not set, is the system's with user-dofs and
+  // held with all; its sz is the user's in both.
+  const int tz = variable(p, 1, Dof::Tz);
+  ASSERT_GE(tz, 0);
+  EXPECT_FALSE(p.variables[static_cast<std::size_t>(tz)].fixed);
+  EXPECT_TRUE(p.variables[static_cast<std::size_t>(variable(p, 1, Dof::Sz))].fixed);
+  o.edited_handle = "all";
+  p = build_edit_problem(m, c, r, u, o);
+  EXPECT_TRUE(p.variables[static_cast<std::size_t>(variable(p, 1, Dof::Tz))].fixed);
 }
 
 TEST(AlterProblem, takes_the_subset_its_conditionals_marginals_and_free_form_proximity) {

@@ -55,8 +55,11 @@ TEST(Selection, anchors_the_edited_handle_and_never_constrains_adjacent_handles)
   EXPECT_NE(s.reasons[4].find("symmetric pair"), std::string::npos);
   EXPECT_EQ(s.roles[5], HandleRole::Untouched);  // adjacent to the edited wheel
   EXPECT_EQ(s.roles[6], HandleRole::SystemSet);  // the only handle of its segment
-  // The body (segment 0, no edit) is entered at random: either 1 alone, or 0 and 2.
+  // The body (segment 0, no edit) is entered at body:+z, whose sz has a conditional on the
+  // edited wheel's radius; its neighbours stay untouched.
   const bool middle = s.roles[1] == HandleRole::SystemSet;
+  EXPECT_TRUE(middle);
+  EXPECT_NE(s.reasons[1].find("'wheel-front-left:radial'"), std::string::npos) << s.reasons[1];
   EXPECT_EQ(s.roles[0], middle ? HandleRole::Untouched : HandleRole::SystemSet);
   EXPECT_EQ(s.roles[2], middle ? HandleRole::Untouched : HandleRole::SystemSet);
 }
@@ -74,13 +77,27 @@ TEST(Selection, an_anchor_adjacent_to_an_edit_is_not_held) {
   EXPECT_TRUE(told);
 }
 
+TEST(Selection, the_correlated_entry_takes_the_handle_coupled_to_the_edit_whatever_the_seed) {
+  HandleModel m = make_model();
+  const HandleConfiguration c = handle_configuration(m, 2);
+  for (unsigned long long seed = 0; seed < 8; ++seed) {
+    EXPECT_EQ(select_edit_roles(m, c, 2, {3}, seed).roles[1], HandleRole::SystemSet) << seed;
+  }
+  // Without the conditional P(sz1 | r3) nothing couples the body to the constrained wheels, and
+  // the random rule decides.
+  m.conditionals.erase(m.conditionals.begin() + 2);
+  std::set<bool> entries;
+  for (unsigned long long seed = 0; seed < 32; ++seed) entries.insert(select_edit_roles(m, c, 2, {3}, seed).roles[1] == HandleRole::SystemSet);
+  EXPECT_EQ(entries.size(), 2u);
+}
+
 TEST(Selection, the_random_segment_entry_is_deterministic_for_a_seed) {
   const HandleModel m = make_model();
   const HandleConfiguration c = handle_configuration(m, 2);
   std::set<bool> entries;
   for (unsigned long long seed = 0; seed < 32; ++seed) {
-    RoleSelection a = select_edit_roles(m, c, 2, {3}, seed);
-    RoleSelection b = select_edit_roles(m, c, 2, {3}, seed);
+    RoleSelection a = select_edit_roles(m, c, 2, {3}, seed, false);
+    RoleSelection b = select_edit_roles(m, c, 2, {3}, seed, false);
     EXPECT_EQ(a.roles, b.roles);
     EXPECT_EQ(a.notes, b.notes);
     entries.insert(a.roles[1] == HandleRole::SystemSet);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -34,7 +35,7 @@ class ProblemBuilder {
 
   // Every DOF of a user or anchored handle, fixed at the user's value or its current one.
   // `only`: which DOFs to add (all when empty).
-  using DofFilter = bool (*)(Dof);
+  using DofFilter = std::function<bool(Dof)>;
   void add_fixed_handle(int h, HandleRole role, const std::vector<ResolvedDofValue>& user_values,
                         DofFilter only = nullptr) {
     for (const auto& [dof, current] : configuration_[static_cast<std::size_t>(h)]) {
@@ -92,7 +93,19 @@ class ProblemBuilder {
     PropagationTerm t;
     t.kind = TermKind::Conditional;
     t.conditional = index;
-    t.target = c.mean_dependent - c.slope * c.mean_source;  // YK14 Eq. 3, conditional mean
+    // A DOF the edit sets: fixed at a value other than its current one.
+    const auto edited = [&](int v) {
+      if (v < 0) return false;
+      const PropagationVariable& x = problem_.variables[static_cast<std::size_t>(v)];
+      return x.fixed && x.fixed_value != x.current;
+    };
+    const bool change = targets_ == "change" || (targets_ == "edit-mean" && !edited(find(c.dependent_handle, c.dependent_dof)) &&
+                                                 !edited(find(c.source_handle, c.source_dof)));
+    if (change) {
+      t.target = dep.at(c.dependent_dof) - c.slope * src.at(c.source_dof);  // Δx_dep = slope Δx_src
+    } else {
+      t.target = c.mean_dependent - c.slope * c.mean_source;  // YK14 Eq. 3, conditional mean
+    }
     bool free = false;
     const int vd = find(c.dependent_handle, c.dependent_dof);
     if (vd >= 0) {
@@ -171,6 +184,28 @@ class ProblemBuilder {
     }
   }
 
+  // stay / σ · |x − x₀| for every free variable: the tie-break of the edit problem.
+  void add_stay() {
+    if (!(options_.stay > 0)) return;
+    for (std::size_t i = 0; i < problem_.variables.size(); ++i) {
+      const PropagationVariable& v = problem_.variables[i];
+      if (v.fixed) continue;
+      const Handle& handle = model_.handles[static_cast<std::size_t>(v.handle)];
+      const DofStatistics* stats = statistics_of(handle, v.dof);
+      PropagationTerm t;
+      t.kind = TermKind::Proximity;
+      t.coefficients = {{static_cast<int>(i), 1.0}};
+      t.target = v.current;
+      t.sigma = std::max(stats != nullptr ? stats->std : 0.0, options_.min_sigma);
+      t.weight = options_.stay / t.sigma;
+      t.label = "stay(" + handle.name + " " + to_string(v.dof) + ")";
+      problem_.terms.push_back(t);
+    }
+  }
+
+  /// What conditional terms target (PropagationOptions::targets); "mean" until set.
+  void use_targets(const std::string& targets) { targets_ = targets; }
+
   PropagationProblem take() { return std::move(problem_); }
 
  private:
@@ -188,6 +223,7 @@ class ProblemBuilder {
   const PropagationOptions& options_;
   PropagationProblem problem_;
   std::map<std::pair<int, Dof>, int> index_;
+  std::string targets_ = "mean";
 };
 
 bool constrained(HandleRole r) { return r != HandleRole::Untouched; }
@@ -205,31 +241,46 @@ PropagationProblem build_edit_problem(const HandleModel& model, const HandleConf
                                       const PropagationOptions& options) {
   if (roles.size() != model.handles.size()) throw InputError("propagation problem: one role per handle expected");
   ProblemBuilder builder(model, configuration, options);
-  for (std::size_t h = 0; h < roles.size(); ++h) {
-    if (configuration[h].empty()) continue;
-    if (roles[h] == HandleRole::Anchored && options.anchor_holds == "pose") {
-      // The anchor keeps its pose; its sizes are free like a system-set handle's.
-      builder.add_fixed_handle(static_cast<int>(h), roles[h], user_values, &pose_dof);
-      builder.add_system_handle(static_cast<int>(h), &size_dof);
-    } else if (roles[h] == HandleRole::UserEdited || roles[h] == HandleRole::Anchored) {
-      builder.add_fixed_handle(static_cast<int>(h), roles[h], user_values);
-    } else if (roles[h] == HandleRole::SystemSet) {
-      builder.add_system_handle(static_cast<int>(h));
+  builder.use_targets(options.targets);
+  // Whether the system sets DOF d of handle h (else it is fixed: a user value, or held).
+  const auto sets = [&](int h, Dof d) {
+    switch (roles[static_cast<std::size_t>(h)]) {
+      case HandleRole::SystemSet: return true;
+      case HandleRole::Untouched: return false;
+      case HandleRole::Anchored:
+        // "pose": its sizes are set by the system; "place": its height and sizes; "all": nothing.
+        if (options.anchor_holds == "pose") return size_dof(d);
+        if (options.anchor_holds == "place") return size_dof(d) || d == Dof::Ty;
+        return false;
+      case HandleRole::UserEdited:
+        // "user-dofs": what the user did not set follows the statistics.
+        if (options.edited_handle != "user-dofs") return false;
+        return std::none_of(user_values.begin(), user_values.end(),
+                            [&](const ResolvedDofValue& u) { return u.handle == h && u.dof == d; });
     }
+    return false;
+  };
+  for (std::size_t h = 0; h < roles.size(); ++h) {
+    if (configuration[h].empty() || !constrained(roles[h])) continue;
+    const int hi = static_cast<int>(h);
+    if (roles[h] == HandleRole::SystemSet) {
+      builder.add_system_handle(hi);
+      continue;
+    }
+    builder.add_fixed_handle(hi, roles[h], user_values, [&](Dof d) { return !sets(hi, d); });
+    builder.add_system_handle(hi, [&](Dof d) { return sets(hi, d); });
   }
   // YK14 Eq. 4: the statistics pertaining to the user edited and anchored handles, through the
-  // system-set handles that carry the edit on.
+  // system-set handles (and DOFs) that carry the edit on.
   for (std::size_t i = 0; i < model.conditionals.size(); ++i) {
     const Conditional& c = model.conditionals[i];
     const HandleRole rd = roles.at(static_cast<std::size_t>(c.dependent_handle));
     const HandleRole rs = roles.at(static_cast<std::size_t>(c.source_handle));
-    // With anchor_holds "pose" an anchor's sizes are set by the system too.
-    const auto sets = [&](HandleRole r, Dof d) {
-      return r == HandleRole::SystemSet || (r == HandleRole::Anchored && options.anchor_holds == "pose" && size_dof(d));
-    };
-    const bool links = (sets(rd, c.dependent_dof) && constrained(rs)) || (sets(rs, c.source_dof) && constrained(rd));
+    const bool links = (sets(c.dependent_handle, c.dependent_dof) && constrained(rs)) ||
+                       (sets(c.source_handle, c.source_dof) && constrained(rd));
     if (links) builder.add_conditional(static_cast<int>(i));
   }
+  builder.add_stay();
   return builder.take();
 }
 

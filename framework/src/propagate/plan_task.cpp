@@ -150,7 +150,7 @@ EditPlan plan_task(const HandleModel& model, const std::vector<std::string>& sha
   }
   PropagationProblem problem;
   if (is_edit_kind(task.kind)) {
-    RoleSelection selection = select_edit_roles(model, before, shape, resolved.user_handles, seed);
+    RoleSelection selection = select_edit_roles(model, before, shape, resolved.user_handles, seed, options.entry == "correlated");
     roles = selection.roles;
     reasons = selection.reasons;
     plan.notes.insert(plan.notes.end(), selection.notes.begin(), selection.notes.end());

@@ -2,6 +2,8 @@
 #include "cohandle/propagate/select_handles.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <deque>
 #include <map>
 #include <random>
@@ -19,7 +21,8 @@ const std::string& name_of(const HandleModel& model, int h) { return model.handl
 }  // namespace
 
 RoleSelection select_edit_roles(const HandleModel& model, const HandleConfiguration& configuration, int shape,
-                                const std::vector<int>& user_handles, unsigned long long seed) {
+                                const std::vector<int>& user_handles, unsigned long long seed,
+                                bool correlated_entry) {
   const std::size_t n = model.handles.size();
   if (configuration.size() != n) throw InputError("select handles: the configuration does not match the handle model");
   const auto adjacency = handle_adjacency(model);
@@ -79,6 +82,21 @@ RoleSelection select_edit_roles(const HandleModel& model, const HandleConfigurat
               "anchor of '" + name_of(model, h) + "' (" + (pair ? "its symmetric pair" : "the handle farthest in [g, n]") + ")");
   }
 
+  // A visited handle is system-set for `reason` unless a neighbour is constrained; the search
+  // goes on through it either way.
+  auto visit = [&](int h, const std::string& reason) {
+    const auto hs = static_cast<std::size_t>(h);
+    visited[hs] = true;
+    int neighbour = -1;
+    if (next_to_constrained(h, &neighbour)) {
+      out.reasons[hs] = "adjacent to the constrained '" + name_of(model, neighbour) + "'";
+    } else {
+      out.roles[hs] = HandleRole::SystemSet;
+      out.reasons[hs] = reason;
+      constrained[hs] = true;
+    }
+    queue.push_back(h);
+  };
   auto search = [&]() {
     while (!queue.empty()) {
       const int h = queue.front();
@@ -86,20 +104,46 @@ RoleSelection select_edit_roles(const HandleModel& model, const HandleConfigurat
       for (int k : adjacency[static_cast<std::size_t>(h)]) {
         const auto ks = static_cast<std::size_t>(k);
         if (!present[ks] || visited[ks]) continue;
-        visited[ks] = true;
-        int neighbour = -1;
-        if (next_to_constrained(k, &neighbour)) {
-          out.reasons[ks] = "adjacent to the constrained '" + name_of(model, neighbour) + "'";
-        } else {
-          out.roles[ks] = HandleRole::SystemSet;
-          out.reasons[ks] = "chosen by the breadth-first search from '" + name_of(model, h) + "'";
-          constrained[ks] = true;
-        }
-        queue.push_back(k);
+        visit(k, "chosen by the breadth-first search from '" + name_of(model, h) + "'");
       }
     }
   };
   search();
+
+  // Handles coupled to the constrained ones are entered first, strongest conditional first.
+  auto enter = [&](int h, const std::string& reason) {
+    visit(h, reason);
+    search();
+  };
+  auto enter_correlated = [&]() {
+    while (correlated_entry) {
+      // (tier, |ρ|): tier 2 for a conditional to a user-edited handle, 1 to another constrained one.
+      int best = -1, best_other = -1, best_tier = 0;
+      double best_rho = 0.0;
+      for (const Conditional& c : model.conditionals) {
+        const double rho = std::abs(c.correlation);
+        if (!(rho > 0)) continue;
+        for (const auto& [open, other] : {std::pair{c.dependent_handle, c.source_handle}, std::pair{c.source_handle, c.dependent_handle}}) {
+          if (open < 0 || other < 0 || static_cast<std::size_t>(open) >= n || static_cast<std::size_t>(other) >= n) continue;
+          const auto os = static_cast<std::size_t>(open);
+          if (!present[os] || visited[os] || !constrained[static_cast<std::size_t>(other)]) continue;
+          const int tier = out.roles[static_cast<std::size_t>(other)] == HandleRole::UserEdited ? 2 : 1;
+          if (tier > best_tier || (tier == best_tier && (rho > best_rho || (rho == best_rho && open < best)))) {
+            best = open;
+            best_other = other;
+            best_tier = tier;
+            best_rho = rho;
+          }
+        }
+      }
+      if (best < 0) break;
+      char rho_text[32];
+      std::snprintf(rho_text, sizeof rho_text, "%.3f", best_rho);
+      enter(best, std::string("entered for its conditional with the constrained '") + name_of(model, best_other) +
+                      "' (|rho| " + rho_text + ")");
+    }
+  };
+  enter_correlated();
 
   // Segments of this model not reached yet are entered from a random handle (YK14 §4.4).
   std::map<int, std::vector<int>> segment_handles;
@@ -121,20 +165,10 @@ RoleSelection select_edit_roles(const HandleModel& model, const HandleConfigurat
       if (open.empty()) break;
       // rng() % size rather than a distribution: its values are fixed by the standard.
       const int h = open[static_cast<std::size_t>(rng() % open.size())];
-      const auto hs = static_cast<std::size_t>(h);
-      visited[hs] = true;
-      int neighbour = -1;
-      if (next_to_constrained(h, &neighbour)) {
-        out.reasons[hs] = "adjacent to the constrained '" + name_of(model, neighbour) + "'";
-      } else {
-        out.roles[hs] = HandleRole::SystemSet;
-        out.reasons[hs] = "random entry of segment " + std::to_string(segment) + ", which had no edited handle";
-        constrained[hs] = true;
-      }
       out.notes.push_back("segment " + std::to_string(segment) + " entered from '" + name_of(model, h) + "' (random, seed " +
                           std::to_string(seed) + ")");
-      queue.push_back(h);
-      search();
+      enter(h, "random entry of segment " + std::to_string(segment) + ", which had no edited handle");
+      enter_correlated();  // what is coupled to the entered handle comes next
     }
   }
   return out;
