@@ -6,6 +6,7 @@
 
 #include "cohandle/error.h"
 #include "cohandle/evaluate/evaluate_edits.h"
+#include "cohandle/io/mesh_io.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -43,6 +44,27 @@ TEST(Evaluate, the_chamfer_distance_is_zero_for_one_surface_and_the_offset_for_a
   EXPECT_THROW(symmetric_chamfer(Mesh{}, square(0), 10, 1), InputError);
   EXPECT_THROW(evaluation_edits("airplanes"), InputError);
   EXPECT_EQ(evaluation_edits("cars").at(0).parameter, "wheel_radius");
+}
+
+// The propagation's accuracy on eight generated cars: every propagated wheel edit is closer to
+// the generator's rebuild than the edited wheel alone, and on average at most half as far
+// (docs/applications.md, "Accuracy against ground truth"; the bench measures twenty).
+TEST(Evaluate, propagated_edits_are_closer_to_the_rebuild_than_the_edited_handle_alone) {
+  TempDir dir;
+  const std::string pipeline = std::string(COHANDLE_SOURCE_DIR) + "/pipelines/evaluate-cars.yaml";
+  auto r = run_cohandle("evaluate --quiet --threads 2 --set collection.count=8 --out '" + (dir / "eval") + "' '" + pipeline + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json e = nlohmann::json::parse(read_file((dir.path() / "eval" / "evaluate.json").string()));
+  ASSERT_EQ(e["edits"].size(), 8u);
+  for (const auto& x : e["edits"]) {
+    EXPECT_LT(x["chamfer_to_truth"].get<double>(), x["chamfer_no_propagation"].get<double>()) << x["shape"];
+    // The rebuild it was scored against is kept beside the edit, vertex for vertex like the model.
+    const fs::path folder = dir.path() / "eval" / "edits" / (std::to_string(x["task"].get<int>()) + "-" + x["shape"].get<std::string>());
+    const Mesh truth = read_mesh((folder / "truth.obj").string());
+    EXPECT_EQ(truth.V.rows(), read_mesh((folder / "original.obj").string()).V.rows());
+  }
+  EXPECT_LE(e["metrics"]["edit.chamfer_to_truth.cars"].get<double>(),
+            0.5 * e["metrics"]["edit.chamfer_no_propagation.cars"].get<double>());
 }
 
 TEST(Evaluate, a_small_evaluation_scores_every_model_with_and_without_propagation) {

@@ -203,6 +203,7 @@ Evaluation evaluate_pipeline(const Pipeline& pipeline, PluginHost& host, const R
     const std::uint64_t seed = pipeline.seed * 1000003ull + k;
     const fs::path propagated = edits / (std::to_string(s.task) + "-" + s.shape);
     const fs::path baseline = edits / (std::to_string(s.baseline_task) + "-" + s.shape);
+    write_obj((propagated / "truth.obj").string(), truth);  // the rebuild the edit is scored against
     s.chamfer_to_truth = symmetric_chamfer(read_mesh((propagated / "deformed.obj").string()), truth, samples, seed);
     s.chamfer_no_propagation = symmetric_chamfer(read_mesh((baseline / "deformed.obj").string()), truth, samples, seed);
     s.chamfer_unedited = symmetric_chamfer(read_mesh((propagated / "original.obj").string()), truth, samples, seed);
