@@ -43,3 +43,18 @@ TEST(SymmetryFigures, a_mirrored_pair_has_no_error_and_a_moved_side_has_its_disp
   EXPECT_EQ(symmetry_error(m, segments, {}, moved), 0.0);
   EXPECT_THROW(symmetry_error(m, {0}, pairs, m.V), InputError);
 }
+
+TEST(SymmetryFigures, a_segment_that_is_its_own_mirror_image_must_stay_centred_on_the_plane) {
+  // One segment across x = 0: the two triangles of pair_mesh() as one part.
+  const Mesh m = pair_mesh();
+  const std::vector<int> one = {0, 0};
+  EXPECT_NEAR(symmetry_error(m, one, {}, m.V), 0.0, 1e-15);
+  MatrixX3d grown = m.V;
+  grown.col(0) *= 1.5;  // a symmetric edit: still centred
+  EXPECT_NEAR(symmetry_error(m, one, {}, grown), 0.0, 1e-15);
+  MatrixX3d shifted = m.V;
+  shifted(1, 0) += 0.06;  // one corner moved outward: the box centre moves by 0.03, the centroid by 0.01
+  EXPECT_NEAR(symmetry_error(m, one, {}, shifted), 0.03, 1e-12);
+  // A part off the plane at rest (segment 0 of two) is neither paired nor self-mirrored.
+  EXPECT_EQ(symmetry_error(m, {0, 1}, {}, shifted), 0.0);
+}
