@@ -17,11 +17,21 @@ struct LpOptions {
   bool dual = true;             ///< dual simplex (default) or the primal one
 };
 
+// GLPK keeps an environment per thread (its memory pool), made by the first call on that thread
+// and kept until glp_free_env; a thread that solved with lp frees it when it ends, so that the
+// editor's and the parallel loops' worker threads do not leak it.
+struct GlpkThreadEnvironment {
+  ~GlpkThreadEnvironment() { glp_free_env(); }
+};
+
 // GLPK holds its problem object for the duration of one block's solve, with its terminal output
 // off (glp_scale_prob prints whatever msg_lev says).
 class GlpkProblem {
  public:
-  GlpkProblem() : terminal_(glp_term_out(GLP_OFF)), lp_(glp_create_prob()) {}
+  GlpkProblem() : terminal_(glp_term_out(GLP_OFF)), lp_(glp_create_prob()) {
+    thread_local GlpkThreadEnvironment environment;  // constructed once per thread, after GLPK's
+    (void)environment;
+  }
   ~GlpkProblem() {
     glp_delete_prob(lp_);
     glp_term_out(terminal_);
