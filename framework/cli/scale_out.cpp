@@ -17,6 +17,18 @@
 #include "cohandle/pipeline/shards.h"
 #include "cohandle/plugin/plugin_host.h"
 
+
+#if defined(__SANITIZE_ADDRESS__)
+#define COHANDLE_LSAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(leak_sanitizer)
+#define COHANDLE_LSAN 1
+#endif
+#endif
+#if defined(COHANDLE_HAVE_MPI) && defined(COHANDLE_LSAN)
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace fs = std::filesystem;
 
 namespace cohandle::cli {
@@ -58,21 +70,48 @@ std::string job_name(const std::string& name) {
 }
 
 #ifdef COHANDLE_HAVE_MPI
+// Open MPI keeps what MPI_Init allocates (its components, unloaded at MPI_Finalize, and their
+// tables) for the life of the process; in a LeakSanitizer build the allocations made inside MPI
+// calls on this thread are not checked, those of cohandle's own code still are.
+struct InsideMpi {
+#ifdef COHANDLE_LSAN
+  InsideMpi() { __lsan_disable(); }
+  ~InsideMpi() { __lsan_enable(); }
+#else
+  InsideMpi() {}
+  ~InsideMpi() {}
+#endif
+  InsideMpi(const InsideMpi&) = delete;
+  InsideMpi& operator=(const InsideMpi&) = delete;
+};
+
 // MPI_Init once; MPI_Finalize when the command ends.
 struct MpiSession {
   MpiSession(int* argc, char*** argv) {
+    const InsideMpi inside;
     MPI_Init(argc, argv);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
   }
-  ~MpiSession() { MPI_Finalize(); }
+  ~MpiSession() {
+#ifdef COHANDLE_LSAN
+    // Open MPI's helper threads allocate too, and what they keep is unloaded with its components
+    // at MPI_Finalize, where no suppression can name it: the leak check runs here, while they are
+    // loaded, and not again at exit.
+    __lsan_do_leak_check();
+#endif
+    const InsideMpi inside;
+    MPI_Finalize();
+  }
   // The smallest `value` over the ranks.
   int min_over_ranks(int value) const {
+    const InsideMpi inside;
     int out = value;
     MPI_Allreduce(&value, &out, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     return out;
   }
   int broadcast_from_root(int value) const {
+    const InsideMpi inside;
     MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
     return value;
   }
