@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <thread>
 
@@ -133,6 +134,37 @@ int report_error(int rank) {
     return 1;
   }
 }
+
+// An MPI command's two phases: every rank runs its share; when every share succeeded, rank 0
+// runs `gather` (which finds the shares' results in the cache or the output folder); every rank
+// returns rank 0's exit code. `when_a_rank_failed` is what rank 0 says when one did.
+int share_then_gather(const MpiSession& mpi, const std::function<void()>& share, const std::function<int()>& gather,
+                      const std::string& when_a_rank_failed) {
+  int code = 0;
+  try {
+    share();
+  } catch (...) {
+    code = report_error(mpi.rank);
+  }
+  if (mpi.min_over_ranks(code == 0 ? 1 : 0) == 0) {
+    if (mpi.rank == 0 && !when_a_rank_failed.empty()) std::cerr << when_a_rank_failed << "\n";
+    return mpi.broadcast_from_root(code != 0 ? code : 1);
+  }
+  if (mpi.rank == 0) {
+    try {
+      code = gather();
+    } catch (...) {
+      code = report_error(0);
+    }
+  }
+  return mpi.broadcast_from_root(code);
+}
+
+#else
+[[noreturn]] void built_without_mpi() {
+  throw InputError("--mpi: this cohandle was built without MPI (configure with -DCOHANDLE_WITH_MPI=ON and the "
+                   "libopenmpi-dev package); --shard i/N or --emit-slurm split the work without it");
+}
 #endif
 
 }  // namespace
@@ -219,39 +251,27 @@ int run_mpi(const Pipeline& pipeline, PluginHost& host, RunOptions options, int*
   }
   MpiSession mpi(argc, argv);
   options.threads = threads_per_rank(options.threads);
-  int code = 0;
-  try {
-    const ShardSummary summary = run_shard(pipeline, host, options, ShardSpec{mpi.rank, mpi.size});
-    if (!options.quiet) std::cerr << "rank " << mpi.rank << ": " << format_shard_summary(summary) << "\n";
-  } catch (...) {
-    code = report_error(mpi.rank);
-  }
   // Every rank learns whether all shards finished; a failed one leaves the cache consistent.
-  if (mpi.min_over_ranks(code == 0 ? 1 : 0) == 0) {
-    if (mpi.rank == 0) {
-      std::cerr << "error: a rank failed; the shapes the ranks finished are cached, so running again redoes only "
-                   "the rest\n";
-    }
-    return mpi.broadcast_from_root(code != 0 ? code : 1);
-  }
-  if (mpi.rank == 0) {
-    try {
-      RunOptions final_options = options;
-      RunSummary summary = run_pipeline(pipeline, host, final_options);
-      std::cout << "results in " << summary.out_dir << "\n";
-    } catch (...) {
-      code = report_error(0);
-    }
-  }
-  return mpi.broadcast_from_root(code);
+  return share_then_gather(
+      mpi,
+      [&] {
+        const ShardSummary summary = run_shard(pipeline, host, options, ShardSpec{mpi.rank, mpi.size});
+        if (!options.quiet) std::cerr << "rank " << mpi.rank << ": " << format_shard_summary(summary) << "\n";
+      },
+      [&] {
+        RunOptions final_options = options;
+        RunSummary summary = run_pipeline(pipeline, host, final_options);
+        std::cout << "results in " << summary.out_dir << "\n";
+        return 0;
+      },
+      "error: a rank failed; the shapes the ranks finished are cached, so running again redoes only the rest");
 #else
   (void)pipeline;
   (void)host;
   (void)options;
   (void)argc;
   (void)argv;
-  throw InputError("--mpi: this cohandle was built without MPI (configure with -DCOHANDLE_WITH_MPI=ON and the "
-                   "libopenmpi-dev package); --shard i/N or --emit-slurm split the work without it");
+  built_without_mpi();
 #endif
 }
 
@@ -259,40 +279,33 @@ int sweep_mpi(const Sweep& sweep, SweepOptions options, int* argc, char*** argv)
 #ifdef COHANDLE_HAVE_MPI
   MpiSession mpi(argc, argv);
   if (options.threads <= 0) options.threads = std::max(1, threads_per_rank(0) / std::max(1, options.jobs));
-  int code = 0;
-  try {
-    SweepOptions mine = options;
-    mine.shard_index = mpi.rank;
-    mine.shard_count = mpi.size;
-    mine.quiet = true;
-    const SweepSummary summary = run_sweep(sweep, mine);
-    if (!options.quiet) {
-      std::cerr << "rank " << mpi.rank << ": " << summary.runs << " runs, " << summary.ok << " ok, " << summary.failed
-                << " failed\n";
-    }
-  } catch (...) {
-    code = report_error(mpi.rank);
-  }
-  if (mpi.min_over_ranks(code == 0 ? 1 : 0) == 0) return mpi.broadcast_from_root(code != 0 ? code : 1);
-  if (mpi.rank == 0) {
-    try {
-      SweepOptions all = options;
-      all.resume = true;  // every complete run is kept; runs that failed on a rank are tried again
-      const SweepSummary summary = run_sweep(sweep, all);
-      std::cout << format_sweep_summary(summary);
-      code = summary.failed > 0 ? 4 : 0;
-    } catch (...) {
-      code = report_error(0);
-    }
-  }
-  return mpi.broadcast_from_root(code);
+  return share_then_gather(
+      mpi,
+      [&] {
+        SweepOptions mine = options;
+        mine.shard_index = mpi.rank;
+        mine.shard_count = mpi.size;
+        mine.quiet = true;
+        const SweepSummary summary = run_sweep(sweep, mine);
+        if (!options.quiet) {
+          std::cerr << "rank " << mpi.rank << ": " << summary.runs << " runs, " << summary.ok << " ok, " << summary.failed
+                    << " failed\n";
+        }
+      },
+      [&] {
+        SweepOptions all = options;
+        all.resume = true;  // every complete run is kept; runs that failed on a rank are tried again
+        const SweepSummary summary = run_sweep(sweep, all);
+        std::cout << format_sweep_summary(summary);
+        return summary.failed > 0 ? 4 : 0;
+      },
+      "");
 #else
   (void)sweep;
   (void)options;
   (void)argc;
   (void)argv;
-  throw InputError("--mpi: this cohandle was built without MPI (configure with -DCOHANDLE_WITH_MPI=ON and the "
-                   "libopenmpi-dev package); --shard i/N or --emit-slurm split the work without it");
+  built_without_mpi();
 #endif
 }
 
