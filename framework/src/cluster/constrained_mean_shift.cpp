@@ -12,6 +12,7 @@
 #include "cohandle/cluster/clustering_from_labels.h"
 #include "cohandle/core/parallel.h"
 #include "feature_index.h"
+#include "mean_shift_start.h"
 
 namespace cohandle {
 
@@ -34,32 +35,18 @@ bool MeanShiftOptions::is_valid(std::string* why) const {
 
 MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vector<int>& group,
                                        const MeanShiftOptions& options, int threads) {
-  std::string why;
-  if (!options.is_valid(&why)) throw std::invalid_argument("mean shift: " + why);
-  if (group.size() != static_cast<std::size_t>(X.rows())) {
-    throw std::invalid_argument("mean shift: " + std::to_string(group.size()) + " group ids for " +
-                                std::to_string(X.rows()) + " points");
-  }
   MeanShiftResult result;
+  const cluster_internal::MeanShiftGroups groups = cluster_internal::start_mean_shift("mean shift", options, X, group, result);
   const Eigen::Index n = X.rows();
-  if (n == 0) {
-    result.modes = Eigen::MatrixXd(0, X.cols());
-    result.end_points = Eigen::MatrixXd(0, X.cols());
-    return result;
-  }
+  if (n == 0) return result;
   const double h = options.bandwidth;
   const double c = 1.0 / (2.0 * h * h);
   const double radius = options.neighbourhood_radius > 0.0 ? options.neighbourhood_radius : 2.5 * h;
   const double merge = options.merge_radius > 0.0 ? options.merge_radius : 0.5 * h;
 
-  // Members of each group, by compact group index.
-  std::map<int, int> group_index;
-  std::vector<int> group_of(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    group_of[static_cast<std::size_t>(i)] =
-        group_index.emplace(group[static_cast<std::size_t>(i)], static_cast<int>(group_index.size())).first->second;
-  }
-  std::vector<std::vector<int>> members(group_index.size());
+  // Members of each group, by group number.
+  const std::vector<int>& group_of = groups.group_of;
+  std::vector<std::vector<int>> members(groups.count);
   for (Eigen::Index i = 0; i < n; ++i) members[static_cast<std::size_t>(group_of[static_cast<std::size_t>(i)])].push_back(static_cast<int>(i));
 
   Eigen::MatrixXd end(n, X.cols());

@@ -10,6 +10,7 @@
 
 #include "cohandle/cluster/clustering_from_labels.h"
 #include "cohandle/core/parallel.h"
+#include "mean_shift_start.h"
 
 namespace cohandle {
 
@@ -31,19 +32,11 @@ bool Hs19MeanShiftOptions::is_valid(std::string* why) const {
 
 MeanShiftResult hs19_mean_shift(const Eigen::MatrixXd& X, const std::vector<int>& group,
                                 const Hs19MeanShiftOptions& options, int threads) {
-  std::string why;
-  if (!options.is_valid(&why)) throw std::invalid_argument("HS19 mean shift: " + why);
-  if (group.size() != static_cast<std::size_t>(X.rows())) {
-    throw std::invalid_argument("HS19 mean shift: " + std::to_string(group.size()) + " group ids for " +
-                                std::to_string(X.rows()) + " points");
-  }
   MeanShiftResult result;
+  const cluster_internal::MeanShiftGroups groups =
+      cluster_internal::start_mean_shift("HS19 mean shift", options, X, group, result);
   const Eigen::Index n = X.rows();
-  if (n == 0) {
-    result.modes = Eigen::MatrixXd(0, X.cols());
-    result.end_points = Eigen::MatrixXd(0, X.cols());
-    return result;
-  }
+  if (n == 0) return result;
   const double h = options.bandwidth;
   const double r2 = options.neighbourhood_radius * options.neighbourhood_radius;
   // log K(d) as a function of the squared distance.
@@ -51,19 +44,14 @@ MeanShiftResult hs19_mean_shift(const Eigen::MatrixXd& X, const std::vector<int>
     return options.kernel == Hs19Kernel::Exponential ? -std::sqrt(d2) / h : -d2 / (h * h);
   };
 
-  std::map<int, int> group_index;
-  std::vector<int> group_of(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    group_of[static_cast<std::size_t>(i)] =
-        group_index.emplace(group[static_cast<std::size_t>(i)], static_cast<int>(group_index.size())).first->second;
-  }
+  const std::vector<int>& group_of = groups.group_of;
 
   Eigen::MatrixXd end(n, X.cols());
   std::vector<int> iterations(static_cast<std::size_t>(n), 0);
   std::vector<char> converged(static_cast<std::size_t>(n), 0);
   parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t start) {
     Eigen::VectorXd x = X.row(static_cast<Eigen::Index>(start)).transpose();
-    std::vector<char> touched(group_index.size());
+    std::vector<char> touched(groups.count);
     std::vector<double> d2(static_cast<std::size_t>(n));
     for (int it = 1; it <= options.max_iterations; ++it) {
       std::fill(touched.begin(), touched.end(), 0);
