@@ -83,8 +83,9 @@ class ProblemBuilder {
     }
   }
 
-  // weight |x_dep − slope x_src − (μ_dep − slope μ_src)|, constants folded into the target. False
-  // when a DOF is missing on the model or no free variable is involved.
+  // weight |x_dep − slope x_src − target|, the target by PropagationOptions::targets (the
+  // conditional mean's μ_dep − slope μ_src, or the values before the edit), constants folded into
+  // it. False when a DOF is missing on the model or no free variable is involved.
   bool add_conditional(int index) {
     const Conditional& c = model_.conditionals[static_cast<std::size_t>(index)];
     const auto& dep = configuration_[static_cast<std::size_t>(c.dependent_handle)];
@@ -93,28 +94,27 @@ class ProblemBuilder {
     PropagationTerm t;
     t.kind = TermKind::Conditional;
     t.conditional = index;
+    const int vd = find(c.dependent_handle, c.dependent_dof);
+    const int vs = find(c.source_handle, c.source_dof);
     // A DOF the edit sets: fixed at a value other than its current one.
     const auto edited = [&](int v) {
       if (v < 0) return false;
       const PropagationVariable& x = problem_.variables[static_cast<std::size_t>(v)];
       return x.fixed && x.fixed_value != x.current;
     };
-    const bool change = targets_ == "change" || (targets_ == "edit-mean" && !edited(find(c.dependent_handle, c.dependent_dof)) &&
-                                                 !edited(find(c.source_handle, c.source_dof)));
+    const bool change = targets_ == "change" || (targets_ == "edit-mean" && !edited(vd) && !edited(vs));
     if (change) {
       t.target = dep.at(c.dependent_dof) - c.slope * src.at(c.source_dof);  // Δx_dep = slope Δx_src
     } else {
       t.target = c.mean_dependent - c.slope * c.mean_source;  // YK14 Eq. 3, conditional mean
     }
     bool free = false;
-    const int vd = find(c.dependent_handle, c.dependent_dof);
     if (vd >= 0) {
       t.coefficients.emplace_back(vd, 1.0);
       free = free || !problem_.variables[static_cast<std::size_t>(vd)].fixed;
     } else {
       t.target -= dep.at(c.dependent_dof);
     }
-    const int vs = find(c.source_handle, c.source_dof);
     if (vs >= 0 && c.slope != 0.0) {
       t.coefficients.emplace_back(vs, -c.slope);
       free = free || !problem_.variables[static_cast<std::size_t>(vs)].fixed;
