@@ -3,7 +3,9 @@
 // no-propagation baseline scored by the symmetric Chamfer distance to the generator's rebuilds.
 // Each family also with the influence deformer and with 'constraints: on'. Prints a table, then
 // edit.chamfer_to_truth.<family>= and edit.chamfer_no_propagation.<family>= (the shipped
-// pipelines: arap, constraints: ranges) and the same per <family>.<deformer>.<constraints>.
+// pipelines: arap, constraints: ranges) and the same per <family>.<deformer>.<constraints>; for the
+// shipped pipelines also the co-deformation and the style transfers toward the family's
+// evaluation style (edit.style_transfer.chamfer_to_truth.<family>= and its baselines).
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -58,6 +60,10 @@ int main() {
       std::printf("edit.chamfer_no_propagation.%s=%.6f\n", r.family.c_str(), r.chamfer_no_propagation);
       std::printf("edit.chamfer_unedited.%s=%.6f\n", r.family.c_str(), r.chamfer_unedited);
       std::printf("edit.co_deform.chamfer_to_truth.%s=%.6f\n", r.family.c_str(), r.co_deform_chamfer_to_truth);
+      std::printf("edit.style_transfer.chamfer_to_truth.%s=%.6f\n", r.family.c_str(), r.style_chamfer_to_truth);
+      std::printf("edit.style_transfer.chamfer_unedited.%s=%.6f\n", r.family.c_str(), r.style_chamfer_unedited);
+      std::printf("edit.style_transfer.likelihood.chamfer_to_truth.%s=%.6f\n", r.family.c_str(),
+                  r.style_likelihood_chamfer_to_truth);
     }
     const std::string variant = r.family + "." + v.deformer + "." + v.constraints;
     std::printf("edit.chamfer_to_truth.%s=%.6f\n", variant.c_str(), r.chamfer_to_truth);

@@ -320,6 +320,12 @@ int evaluate(const Settings& s) {
   std::printf("edit.chamfer_unedited.%s=%.6f\n", e.family.c_str(), e.chamfer_unedited);
   std::printf("edit.co_deform.models.%s=%zu\n", e.family.c_str(), e.co_deform.size());
   std::printf("edit.co_deform.chamfer_to_truth.%s=%.6f\n", e.family.c_str(), e.co_deform_chamfer_to_truth);
+  std::printf("edit.style_transfer.models.%s=%zu\n", e.family.c_str(), e.style_transfer.size());
+  std::printf("edit.style_transfer.chamfer_to_truth.%s=%.6f\n", e.family.c_str(), e.style_chamfer_to_truth);
+  std::printf("edit.style_transfer.chamfer_unedited.%s=%.6f\n", e.family.c_str(), e.style_chamfer_unedited);
+  std::printf("edit.style_transfer.likelihood.chamfer_to_truth.%s=%.6f\n", e.family.c_str(),
+              e.style_likelihood_chamfer_to_truth);
+  std::printf("style target (%s) learned in %s\n", e.style.c_str(), e.style_target_run.c_str());
   std::printf("results in %s (evaluate.json)\n", e.out_dir.c_str());
   return kExitOk;
 }

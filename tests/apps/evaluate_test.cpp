@@ -65,6 +65,25 @@ TEST(Evaluate, propagated_edits_are_closer_to_the_rebuild_than_the_edited_handle
   }
   EXPECT_LE(e["metrics"]["edit.chamfer_to_truth.cars"].get<double>(),
             0.5 * e["metrics"]["edit.chamfer_no_propagation.cars"].get<double>());
+  // Style transfer toward the same cars with bigger wheels: keeping each car's standing brings
+  // it closer to its big-wheeled self than it was, on average; drawing every DOF to the target's
+  // most likely values (YK14 Eq. 6 as written) does not.
+  ASSERT_EQ(e["style_transfer"].size(), 8u);
+  ASSERT_EQ(e["style_transfer_likelihood"].size(), 8u);
+  const double styled = e["metrics"]["edit.style_transfer.chamfer_to_truth.cars"].get<double>();
+  const double unstyled = e["metrics"]["edit.style_transfer.chamfer_unedited.cars"].get<double>();
+  EXPECT_LT(styled, unstyled);
+  EXPECT_LT(styled, e["metrics"]["edit.style_transfer.likelihood.chamfer_to_truth.cars"].get<double>());
+  for (const auto& x : e["style_transfer"]) {
+    const fs::path folder = dir.path() / "eval" / "edits" / (std::to_string(x["task"].get<int>()) + "-" + x["shape"].get<std::string>());
+    EXPECT_TRUE(fs::exists(folder / "truth.obj")) << folder;
+    const nlohmann::json summary = nlohmann::json::parse(read_file((folder / "style_transfer.json").string()));
+    EXPECT_EQ(summary["transfer"], "standing");
+  }
+  // The target collection was learned beside the run, from the same cars with bigger wheels.
+  const std::string resolved = read_file((dir.path() / "eval-style-target" / "resolved.yaml").string());
+  EXPECT_NE(resolved.find("wheel_radius"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("mean: 0.4"), std::string::npos) << resolved;
 }
 
 TEST(Evaluate, a_small_evaluation_scores_every_model_with_and_without_propagation) {

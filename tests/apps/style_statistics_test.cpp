@@ -66,3 +66,54 @@ TEST(StyleStatistics, matched_handles_take_the_other_collections_statistics_but_
   planes.handles = {handle("fin:+y", 0, 0)};
   EXPECT_THROW(match_style_handles(own, planes), InputError);
 }
+
+// With `standing_of`, a model keeps its standing: a DOF's target is the other collection's mean
+// plus the model's own z-score times the other's spread, and every conditional passes through
+// the model's values, so that a transfer onto its own collection asks for no change.
+TEST(StyleStatistics, a_transfer_that_keeps_the_standing_moves_a_model_by_its_z_score) {
+  HandleModel own, other;
+  own.category = other.category = "cars";
+  own.handles = {handle("body:+x", 0.0, 90.0), handle("wheel:radial", 0.2, 0.0)};
+  other.handles = {handle("wheel:radial", 0.3, 0.0), handle("body:+x", 0.0, 90.0)};
+  other.handles[0].dofs[0].std = 0.05;  // the other collection's wheels: mean 0.3, spread 0.05
+  other.handles[0].dofs[0].range_min = 0.15;
+  other.handles[0].dofs[0].range_max = 0.45;
+  for (int shape : {0, 1}) {
+    HandleInstance body, wheel;
+    body.shape = wheel.shape = shape;
+    body.values = {{Dof::Tx, shape == 0 ? 0.05 : -0.05}, {Dof::Rx, 90.0}};
+    wheel.values = {{Dof::Tx, shape == 0 ? 0.4 : 0.0}, {Dof::Rx, 0.0}};  // model 0: 2 sigma above the own mean
+    own.handles[0].instances.push_back(body);
+    own.handles[1].instances.push_back(wheel);
+  }
+  // The other's body tx given its wheel tx (the other's handles 1 and 0).
+  Conditional body_given_wheel = conditional(1, Dof::Tx, 0, Dof::Tx, 0.5);
+  body_given_wheel.mean_dependent = 0.0;
+  body_given_wheel.mean_source = 0.3;
+  body_given_wheel.residual_std = 0.01;
+  other.conditionals = {body_given_wheel};
+  const StyleCorrespondence c = match_style_handles(own, other);
+  const HandleModel kept = transfer_statistics(own, other, c, 0);
+  const DofStatistics& wheel_tx = kept.handles[1].dofs[0];
+  EXPECT_NEAR(wheel_tx.mean, 0.3 + 2.0 * 0.05, 1e-12);  // the same z-score, +2, in the other collection
+  EXPECT_NEAR(wheel_tx.range_min, 0.15 + 0.1, 1e-12);
+  EXPECT_NEAR(wheel_tx.range_max, 0.45 + 0.1, 1e-12);
+  // Body tx has spread 0.1 in both: +0.5 sigma in its own, +0.5 sigma in the other's (mean 0).
+  EXPECT_NEAR(kept.handles[0].dofs[0].mean, 0.05, 1e-12);
+  // The conditional passes through the model's values (body 0.05 at wheel 0.4).
+  bool found = false;
+  for (const Conditional& k : kept.conditionals) {
+    if (k.dependent_handle != 0 || k.source_handle != 1 || k.dependent_dof != Dof::Tx) continue;
+    found = true;
+    EXPECT_NEAR(k.mean_dependent + k.slope * (0.4 - k.mean_source), 0.05, 1e-12);
+    EXPECT_DOUBLE_EQ(k.residual_std, 0.01);
+  }
+  EXPECT_TRUE(found);
+  // Without it (YK14 Eq. 6 as written) the model is drawn to the other's most likely values.
+  const HandleModel likely = transfer_statistics(own, other, c);
+  EXPECT_DOUBLE_EQ(likely.handles[1].dofs[0].mean, 0.3);
+  // Onto its own collection, keeping the standing asks for no change at all.
+  const HandleModel self = transfer_statistics(own, own, match_style_handles(own, own), 1);
+  EXPECT_NEAR(self.handles[1].dofs[0].mean, 0.0, 1e-12);
+  EXPECT_NEAR(self.handles[0].dofs[0].mean, -0.05, 1e-12);
+}

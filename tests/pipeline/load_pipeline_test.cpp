@@ -204,3 +204,32 @@ TEST(LoadPipeline, relative_collection_path_of_a_file_named_without_folder) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "ok\n");
 }
+
+// `collection.parameters`: changed distributions of a generated family's independent parameters.
+TEST(LoadPipeline, a_generated_collection_takes_changed_parameter_distributions) {
+  Pipeline p;
+  ASSERT_EQ(load_errors("version: 1\ncollection: { generate: cars, count: 3, parameters: { wheel_radius: { mean: 0.4, "
+                        "std: 0.015 }, length: 5 } }\nstages:\n  segment: { plugin: given-labels }\n",
+                        {}, &p),
+            "");
+  ASSERT_EQ(p.collection.parameters.size(), 2u);
+  EXPECT_EQ(p.collection.parameters.at("wheel_radius").mean, 0.4);
+  EXPECT_EQ(p.collection.parameters.at("wheel_radius").std, 0.015);
+  EXPECT_EQ(p.collection.parameters.at("length").mean, 5.0);
+  EXPECT_EQ(p.collection.parameters.at("length").std, 0.35);  // the family's own spread
+  // resolved.yaml keeps them, so that the run can be repeated.
+  EXPECT_EQ(to_json(p)["collection"]["parameters"]["wheel_radius"]["mean"], 0.4);
+  // A coupled parameter, an unknown one, a bad std, and a folder collection are errors.
+  std::string e = load_errors("version: 1\ncollection: { generate: cars, parameters: { housing_radius: 0.5 } }\n"
+                              "stages:\n  segment: { plugin: given-labels }\n");
+  EXPECT_NE(e.find("collection.parameters.housing_radius"), std::string::npos) << e;
+  EXPECT_NE(e.find("follows 'wheel_radius'"), std::string::npos) << e;
+  e = load_errors("version: 1\ncollection: { generate: cars, parameters: { wheel_size: 0.5 } }\n"
+                  "stages:\n  segment: { plugin: given-labels }\n");
+  EXPECT_NE(e.find("unknown parameter 'wheel_size'"), std::string::npos) << e;
+  e = load_errors("version: 1\ncollection: { generate: cars, parameters: { length: { mean: 5, std: -1 } } }\n"
+                  "stages:\n  segment: { plugin: given-labels }\n");
+  EXPECT_NE(e.find("collection.parameters.length.std"), std::string::npos) << e;
+  e = load_errors("version: 1\ncollection: { path: ., parameters: { length: 5 } }\nstages:\n  segment: { plugin: given-labels }\n");
+  EXPECT_NE(e.find("collection.parameters: only for 'generate' collections"), std::string::npos) << e;
+}

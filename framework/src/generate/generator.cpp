@@ -60,26 +60,106 @@ bool GenerateOptions::is_valid(std::string* why) const {
     return fail("family: unknown family '" + family + "' (known families: " + known + ")");
   }
   if (count < 1) return fail("count: must be >= 1, got " + std::to_string(count));
+  const FamilyInfo& info = family_info(family);
+  for (const auto& [name, d] : distributions) {
+    const bool known = std::any_of(info.parameters.begin(), info.parameters.end(),
+                                   [&](const FamilyParameter& p) { return p.name == name && !coupling_of(info, p.name); });
+    if (!known) return fail("distributions: '" + name + "' is not an independent parameter of " + family);
+    if (!std::isfinite(d.mean) || !std::isfinite(d.std) || d.std < 0 || !(d.min <= d.max)) {
+      return fail("distributions: '" + name + "' needs a finite mean, std >= 0 and min <= max");
+    }
+  }
   if (!std::isfinite(density) || density <= 0.0 || density > 1000.0) {
     return fail("density: must be in (0, 1000], got " + std::to_string(density));
   }
   return true;
 }
 
+ParameterDistribution changed_distribution(const std::string& family, const std::string& parameter, double mean,
+                                           double std) {
+  const FamilyInfo& info = family_info(family);
+  std::string independent;
+  for (const FamilyParameter& p : info.parameters) {
+    if (coupling_of(info, p.name) == nullptr) independent += (independent.empty() ? "" : ", ") + p.name;
+  }
+  const auto it = std::find_if(info.parameters.begin(), info.parameters.end(),
+                               [&](const FamilyParameter& p) { return p.name == parameter; });
+  if (it == info.parameters.end()) {
+    throw InputError("unknown parameter '" + parameter + "' of family '" + family + "' (its independent parameters: " +
+                     independent + ")");
+  }
+  if (const Coupling* c = coupling_of(info, parameter)) {
+    throw InputError("parameter '" + parameter + "' of family '" + family + "' follows '" + c->source +
+                     "' through a coupling, so its distribution cannot be set; change '" + c->source +
+                     "' instead (independent parameters: " + independent + ")");
+  }
+  if (!std::isfinite(mean) || !std::isfinite(std)) {
+    throw InputError("parameter '" + parameter + "': mean and std must be finite numbers");
+  }
+  ParameterDistribution d;
+  d.mean = mean;
+  d.std = std >= 0.0 ? std : it->std;
+  d.min = it->min;
+  d.max = it->max;
+  if (it->unit == "flag") {
+    if (mean < 0.0 || mean > 1.0) {
+      throw InputError("parameter '" + parameter + "' is a flag: its mean is a probability in [0, 1], got " +
+                       std::to_string(mean));
+    }
+    return d;
+  }
+  d.min = std::min(d.min, mean - 3.0 * d.std);
+  d.max = std::max(d.max, mean + 3.0 * d.std);
+  if (it->unit == "m" || it->unit == "1") {
+    if (!(mean > 0.0)) {
+      throw InputError("parameter '" + parameter + "' is a length or ratio: its mean must be positive, got " +
+                       std::to_string(mean));
+    }
+    // A length or ratio of zero would collapse its part.
+    d.min = std::max(d.min, std::min(it->min, 0.25 * mean));
+  }
+  return d;
+}
+
 std::map<std::string, double> sample_parameters(const std::string& family, unsigned long long seed, std::size_t index) {
+  return sample_parameters(family, seed, index, {});
+}
+
+std::map<std::string, double> sample_parameters(const std::string& family, unsigned long long seed, std::size_t index,
+                                                const std::map<std::string, ParameterDistribution>& distributions) {
   const FamilyInfo& info = family_info(family);
   generate_internal::RandomStream random(seed, index);
   std::map<std::string, double> values;
+  // The clamp bounds of changed parameters and of the dependents that follow them.
+  std::map<std::string, std::pair<double, double>> bounds;
   for (const FamilyParameter& p : info.parameters) {
     double v = 0.0;
-    if (const Coupling* c = coupling_of(info, p.name)) {
+    const auto changed = distributions.find(p.name);
+    const double mean = changed != distributions.end() ? changed->second.mean : p.mean;
+    const double std = changed != distributions.end() ? changed->second.std : p.std;
+    double lo = changed != distributions.end() ? changed->second.min : p.min;
+    double hi = changed != distributions.end() ? changed->second.max : p.max;
+    const Coupling* c = coupling_of(info, p.name);
+    if (c != nullptr && bounds.count(c->source) != 0) {
+      // A dependent of a changed distribution: its bounds follow its source's, so that the
+      // coupling still holds where the source now goes.
+      const auto [src_lo, src_hi] = bounds.at(c->source);
+      const double a = c->factor * src_lo + c->offset, b = c->factor * src_hi + c->offset;
+      lo = std::min(lo, std::min(a, b) - 3.0 * c->noise_std);
+      hi = std::max(hi, std::max(a, b) + 3.0 * c->noise_std);
+      if (p.unit == "m" || p.unit == "1") lo = std::max(lo, std::min(p.min, 0.25 * (a + b) / 2));
+      bounds[p.name] = {lo, hi};
+    } else if (changed != distributions.end()) {
+      bounds[p.name] = {lo, hi};
+    }
+    if (c != nullptr) {
       v = c->factor * values.at(c->source) + c->offset + c->noise_std * random.normal();
     } else if (p.unit == "flag") {
-      v = random.uniform() < p.mean ? 1.0 : 0.0;
+      v = random.uniform() < mean ? 1.0 : 0.0;
     } else {
-      v = p.mean + p.std * random.normal();
+      v = mean + std * random.normal();
     }
-    v = std::clamp(v, p.min, p.max);
+    v = std::clamp(v, lo, hi);
     if (p.unit == "count") v = std::round(v);
     values[p.name] = v;
   }
@@ -156,7 +236,7 @@ Collection generate_collection(const GenerateOptions& options) {
   parallel_for(count, options.threads, [&](std::size_t i) {
     ModelTruth& model = truth.models[i];
     model.id = shape_id(d.singular, i, count);
-    model.parameters = sample_parameters(d.info.name, options.seed, i);
+    model.parameters = sample_parameters(d.info.name, options.seed, i, options.distributions);
     Shape& shape = collection.shapes[i];
     shape.id = model.id;
     shape.source = "generated:" + d.info.name;

@@ -78,6 +78,7 @@ Collection load_collection(const CollectionSpec& spec, int threads, bool quiet) 
   options.count = spec.count;
   options.seed = spec.seed;
   options.density = spec.density;
+  options.distributions = spec.parameters;
   options.threads = threads;
   Progress progress("generate", static_cast<std::size_t>(spec.count), quiet);
   Collection c = generate_collection(options);

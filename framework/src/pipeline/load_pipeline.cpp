@@ -23,14 +23,14 @@ namespace cohandle {
 namespace {
 
 const std::vector<std::string> kTopKeys = {"version", "name", "seed", "collection", "stages", "semantic", "tasks", "output"};
-const std::vector<std::string> kCollectionKeys = {"generate", "count", "seed", "density", "path", "labels"};
+const std::vector<std::string> kCollectionKeys = {"generate", "count", "seed", "density", "parameters", "path", "labels"};
 const std::vector<std::string> kLabelModes = {"auto", "obj-groups", "gltf-nodes", "label-files", "none"};
 const std::vector<std::string> kStageKeys = {"plugin", "params", "time_limit"};
 // Bound on a stage call's time limit: about eleven days.
 constexpr double kMaxTimeLimitSeconds = 1e6;
 const std::vector<std::string> kTaskKinds = {"edit", "alter", "semantic", "co-deform", "style-transfer", "reconstruct"};
 const std::vector<std::string> kReconstructKeys = {"shape", "segment"};
-const std::vector<std::string> kStyleTransferKeys = {"shape", "target"};
+const std::vector<std::string> kStyleTransferKeys = {"shape", "target", "transfer"};
 const std::vector<std::string> kStyleTargetKeys = {"run"};
 const std::vector<std::string> kSemanticTaskKeys = {"shape", "set"};
 const std::vector<std::string> kTaskKeys = {"shape", "handle", "set", "silhouette", "edits", "propagate"};
@@ -155,6 +155,43 @@ class Validator {
     return v.get<unsigned long long>();
   }
 
+  // `parameters: { NAME: MEAN }` or `{ NAME: { mean: M, std: S } }`: changed distributions of a
+  // generated family's independent parameters.
+  std::map<std::string, ParameterDistribution> distributions(const std::string& family, const nlohmann::json& v) {
+    std::map<std::string, ParameterDistribution> out;
+    if (!expect_object(v, "collection.parameters", "{ wheel_radius: { mean: 0.4, std: 0.02 } }")) return out;
+    for (const auto& [name, entry] : v.items()) {
+      const std::string path = "collection.parameters." + name;
+      double mean = 0.0, std = -1.0;
+      if (entry.is_number()) {
+        mean = entry.get<double>();
+      } else if (entry.is_object()) {
+        check_keys(entry, path, {"mean", "std"});
+        if (!entry.contains("mean") || !entry["mean"].is_number()) {
+          tree_.error(path + ".mean", "expected a number (the parameter's new mean)");
+          continue;
+        }
+        mean = entry["mean"].get<double>();
+        if (entry.contains("std")) {
+          if (!entry["std"].is_number() || entry["std"].get<double>() < 0) {
+            tree_.error(path + ".std", "expected a number >= 0, got " + describe(entry["std"]));
+            continue;
+          }
+          std = entry["std"].get<double>();
+        }
+      } else {
+        tree_.error(path, "expected a mean or { mean: M, std: S }, got " + describe(entry));
+        continue;
+      }
+      try {
+        out[name] = changed_distribution(family, name, mean, std);
+      } catch (const InputError& e) {
+        tree_.error(path, e.message());
+      }
+    }
+    return out;
+  }
+
   CollectionSpec collection(const nlohmann::json& c) {
     CollectionSpec spec;
     if (!expect_object(c, "collection", "{ generate: cars, count: 10 } or { path: folder }")) return spec;
@@ -195,6 +232,7 @@ class Validator {
           spec.density = v.get<double>();
         }
       }
+      if (c.contains("parameters") && !spec.generate.empty()) spec.parameters = distributions(spec.generate, c["parameters"]);
       if (c.contains("labels")) tree_.error("collection.labels", "only for 'path' collections; generated models "
                                                                  "always carry their part labels", true);
     } else {
@@ -213,7 +251,7 @@ class Validator {
         spec.path = folder.string();
       }
       if (c.contains("labels")) choice(c["labels"], "collection.labels", kLabelModes, &spec.labels);
-      for (const char* key : {"count", "seed", "density"}) {
+      for (const char* key : {"count", "seed", "density", "parameters"}) {
         if (c.contains(key)) {
           tree_.error(std::string("collection.") + key, "only for 'generate' collections", true);
         }
@@ -697,6 +735,9 @@ class Validator {
         spec->style_target_run = fs::absolute(target["run"].get<std::string>()).lexically_normal().string();
       }
     }
+    if (body.contains("transfer")) {
+      choice(body["transfer"], detail::join_key(path, "transfer"), {"standing", "likelihood"}, &spec->style_transfer);
+    }
     return tree_.diagnostics().size() == before;
   }
 
@@ -801,6 +842,11 @@ nlohmann::json to_json(const Pipeline& p) {
                   {"count", p.collection.count},
                   {"seed", p.collection.seed},
                   {"density", p.collection.density}};
+    if (!p.collection.parameters.empty()) {
+      nlohmann::json parameters = nlohmann::json::object();
+      for (const auto& [name, d] : p.collection.parameters) parameters[name] = {{"mean", d.mean}, {"std", d.std}};
+      collection["parameters"] = parameters;
+    }
   } else {
     collection = {{"path", p.collection.path}, {"labels", p.collection.labels}};
   }

@@ -17,7 +17,7 @@ namespace {
 
 // Keys a reader expects first, in the order docs/pipelines.md lists them; others follow sorted.
 const std::vector<std::string> kKeyOrder = {
-    "version", "name",    "generate", "path",      "labels", "count",  "seed",   "density", "collection", "stages",
+    "version", "name",    "generate", "path",      "labels", "count",  "seed",   "density", "parameters", "collection", "stages",
     "segment", "abstract", "cluster", "propagate", "deform", "plugin", "params", "semantic", "tasks",   "output",     "dir",
     "shape",   "handle",   "set",     "silhouette", "view", "points", "space", "outline", "far_side", "edits"};
 
@@ -233,7 +233,13 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
                   {{"run", {{"type", "string"}, {"minLength", 1},
                             {"description", "folder of a run that learned the target collection (its handles.json)"}}}}},
                  {"required", {"run"}},
-                 {"additionalProperties", false}}}}},
+                 {"additionalProperties", false}}},
+               {"transfer",
+                {{"type", "string"},
+                 {"enum", {"standing", "likelihood"}},
+                 {"default", "standing"},
+                 {"description", "standing: the model keeps its standing within its collection; likelihood: every DOF "
+                                 "toward the target's most likely configuration (YK14 Eq. 6 as written)"}}}}},
              {"required", {"shape", "target"}},
              {"additionalProperties", false}}}}},
          {"required", {"style-transfer"}},
@@ -250,6 +256,14 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
              {"additionalProperties", false}}}}},
          {"required", {"reconstruct"}},
          {"additionalProperties", false}}}}};
+  nlohmann::json distribution = {{"type", "object"},
+                                 {"properties", {{"mean", {{"type", "number"}}}, {"std", {{"type", "number"}, {"minimum", 0}}}}},
+                                 {"required", {"mean"}},
+                                 {"additionalProperties", false}};
+  nlohmann::json distributions = {
+      {"type", "object"},
+      {"description", "changed distributions of independent family parameters: NAME: MEAN or NAME: { mean, std }"},
+      {"additionalProperties", {{"oneOf", nlohmann::json::array({{{"type", "number"}}, distribution})}}}};
   nlohmann::json generate = {
       {"type", "object"},
       {"properties",
@@ -257,7 +271,8 @@ nlohmann::json pipeline_json_schema(const PluginHost& host) {
         {"count", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}, {"default", 10}}},
         {"seed", {{"type", "integer"}, {"minimum", 0}, {"default", 1}}},
         {"density", {{"type", "number"}, {"exclusiveMinimum", 0}, {"maximum", 1000}, {"default", 1.0},
-                     {"description", "tessellation multiplier: 1 is about 2k vertices a model"}}}}},
+                     {"description", "tessellation multiplier: 1 is about 2k vertices a model"}}},
+        {"parameters", distributions}}},
       {"required", {"generate"}},
       {"additionalProperties", false}};
   nlohmann::json folder = {

@@ -914,10 +914,18 @@ void run_tasks(RunState& state, const LearnResult& learned, const StageKey& lear
                               "'): target run " + task.style_target_run + ": " + e.message()),
                    task);
       }
-      styled_model = transfer_statistics(model, target, correspondence);
+      int standing_of = -1;
+      if (task.style_transfer == "standing") {
+        for (std::size_t i = 0; i < state.collection.shapes.size(); ++i) {
+          if (state.collection.shapes[i].id == task.task.shape_id) standing_of = static_cast<int>(i);
+        }
+      }
+      styled_model = transfer_statistics(model, target, correspondence, standing_of);
       task_model = &styled_model;
       task_components["style_target_sha256"] = target_sha256;
+      task_components["style_transfer"] = task.style_transfer;
       style_summary = {{"target_run", task.style_target_run},
+                       {"transfer", task.style_transfer},
                        {"target_category", target.category},
                        {"target_handles", target.handles.size()},
                        {"matched_handles", correspondence.matched},

@@ -2,6 +2,7 @@
 #include "cohandle/propagate/style_transfer.h"
 
 #include <algorithm>
+#include <array>
 #include <map>
 
 #include "cohandle/error.h"
@@ -55,11 +56,27 @@ StyleCorrespondence match_style_handles(const HandleModel& own, const HandleMode
   return c;
 }
 
-HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other, const StyleCorrespondence& correspondence) {
+HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other, const StyleCorrespondence& correspondence,
+                                int standing_of) {
   if (correspondence.target_of.size() != own.handles.size()) {
     throw InputError("style transfer: the correspondence does not match the handle model");
   }
   HandleModel out = own;
+  // The model's own DOF values (the mean over its instances of each handle), for its standing.
+  std::vector<std::map<Dof, double>> value(own.handles.size());
+  if (standing_of >= 0) {
+    for (std::size_t h = 0; h < own.handles.size(); ++h) {
+      std::map<Dof, int> count;
+      for (const HandleInstance& i : own.handles[h].instances) {
+        if (i.shape != standing_of) continue;
+        for (const auto& [dof, v] : i.values) {
+          value[h][dof] += v;
+          ++count[dof];
+        }
+      }
+      for (auto& [dof, v] : value[h]) v /= count[dof];
+    }
+  }
   std::vector<int> own_of(other.handles.size(), -1);
   for (std::size_t h = 0; h < own.handles.size(); ++h) {
     const int t = correspondence.target_of[h];
@@ -68,11 +85,27 @@ HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other
     for (DofStatistics& d : out.handles[h].dofs) {
       if (is_rotation(d.dof)) continue;
       for (const DofStatistics& o : other.handles[static_cast<std::size_t>(t)].dofs) {
-        if (o.dof == d.dof) d = o;
+        if (o.dof != d.dof) continue;
+        const DofStatistics mine = d;
+        d = o;
+        const auto x = value[h].find(d.dof);
+        if (x == value[h].end() || !(mine.std > 0)) continue;
+        // The same standing (z-score) in the other collection; the range moves with the mean.
+        const double shift = o.std / mine.std * (x->second - mine.mean);
+        d.mean += shift;
+        d.range_min += shift;
+        d.range_max += shift;
       }
     }
   }
   auto matched = [&](int h) { return correspondence.target_of[static_cast<std::size_t>(h)] >= 0; };
+  // The own collection's conditionals by pair: a relation that the other sample holds exactly may
+  // hold only loosely in the own one, which the restyled model comes from, so a transferred
+  // conditional keeps the larger of the two residual spreads.
+  std::map<std::array<int, 4>, const Conditional*> own_pair;
+  for (const Conditional& c : own.conditionals) {
+    own_pair[{c.dependent_handle, static_cast<int>(c.dependent_dof), c.source_handle, static_cast<int>(c.source_dof)}] = &c;
+  }
   std::vector<Conditional> conditionals;
   for (const Conditional& c : other.conditionals) {
     const int dependent = own_of[static_cast<std::size_t>(c.dependent_handle)];
@@ -81,12 +114,25 @@ HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other
     Conditional mapped = c;
     mapped.dependent_handle = dependent;
     mapped.source_handle = source;
+    const auto mine = own_pair.find({dependent, static_cast<int>(c.dependent_dof), source, static_cast<int>(c.source_dof)});
+    if (mine != own_pair.end()) mapped.residual_std = std::max(mapped.residual_std, mine->second->residual_std);
     conditionals.push_back(mapped);
   }
   for (const Conditional& c : own.conditionals) {
     if (!matched(c.dependent_handle) || !matched(c.source_handle) || is_rotation(c.dependent_dof) ||
         is_rotation(c.source_dof)) {
       conditionals.push_back(c);
+    }
+  }
+  if (standing_of >= 0) {
+    // The model lies on every line it is held to: a conditional carries changes of its source
+    // to its dependent, and what moves the model is its standing in the other collection.
+    for (Conditional& c : conditionals) {
+      const auto& dv = value[static_cast<std::size_t>(c.dependent_handle)];
+      const auto& sv = value[static_cast<std::size_t>(c.source_handle)];
+      const auto xd = dv.find(c.dependent_dof), xs = sv.find(c.source_dof);
+      if (xd == dv.end() || xs == sv.end()) continue;
+      c.mean_dependent = xd->second + c.slope * (c.mean_source - xs->second);
     }
   }
   out.conditionals = conditionals;

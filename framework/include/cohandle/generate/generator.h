@@ -51,12 +51,33 @@ COHANDLE_EXPORT std::vector<std::string> family_names();
 /// Throws InputError naming the known families when `family` is unknown.
 COHANDLE_EXPORT const FamilyInfo& family_info(const std::string& family);
 
+/// A changed distribution for one independent parameter of a family (a "style" of the
+/// collection, e.g. cars with bigger wheels): samples are drawn from N(mean, std) instead of the
+/// family's own, then clamped into [min, max] as usual (docs/generator.md, "Changed distributions").
+struct ParameterDistribution {
+  double mean = 0.0;
+  double std = 0.0;  ///< >= 0
+  double min = 0.0;  ///< the clamp; the family's own bounds unless set
+  double max = 0.0;
+};
+
+/// The family's distribution of `parameter` with `mean` and, when `std` >= 0, `std` replaced;
+/// min and max widen to keep the mean ± 3 std inside (and stay positive for lengths). Throws
+/// InputError naming the family's independent parameters for an unknown parameter, a coupled
+/// one (its distribution follows its source: change the source), a flag whose mean is outside
+/// [0, 1], or a non-finite value.
+COHANDLE_EXPORT ParameterDistribution changed_distribution(const std::string& family, const std::string& parameter,
+                                                           double mean, double std = -1.0);
+
 struct COHANDLE_EXPORT GenerateOptions {
   std::string family = "cars";
   int count = 10;               ///< models to make, >= 1
   unsigned long long seed = 1;  ///< same seed, same models
   double density = 1.0;         ///< tessellation multiplier in (0, 1000]: 1 ≈ 2k vertices a model, 100 ≈ 200k
   int threads = 0;              ///< <= 0: all cores; results do not depend on it
+  /// Changed distributions of independent parameters (from changed_distribution); empty: the
+  /// family's own. Dependents follow their sources through the couplings as always.
+  std::map<std::string, ParameterDistribution> distributions;
   bool is_valid(std::string* why) const;
 };
 
@@ -70,6 +91,11 @@ COHANDLE_EXPORT Collection generate_collection(const GenerateOptions& options);
 /// their coupling. Depends only on (family, seed, index). Throws InputError for an unknown family.
 COHANDLE_EXPORT std::map<std::string, double> sample_parameters(const std::string& family, unsigned long long seed,
                                                                 std::size_t index);
+/// The same with changed distributions for some independent parameters (GenerateOptions::
+/// distributions); the random stream is the same, so an empty map gives the same models.
+COHANDLE_EXPORT std::map<std::string, double> sample_parameters(
+    const std::string& family, unsigned long long seed, std::size_t index,
+    const std::map<std::string, ParameterDistribution>& distributions);
 
 /// Builds one model from a full parameter set (as found in ModelTruth::parameters). The mesh is
 /// in family units (metres), not normalised; `face_surface` (may be null) receives #F ids into

@@ -7,8 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <map>
 #include <nlohmann/json.hpp>
 
+#include "cohandle/generate/generator.h"
 #include "cohandle/params/param_schema.h"
 #include "cohandle/pipeline/diagnostics.h"
 #include "cohandle/propagate/plan_task.h"
@@ -24,6 +26,9 @@ struct CollectionSpec {
   int count = 10;                 ///< generate only: models to make
   unsigned long long seed = 1;    ///< generate only
   double density = 1.0;           ///< generate only: tessellation multiplier
+  /// generate only: changed distributions of independent parameters (`parameters:`,
+  /// docs/generator.md "Changed distributions"); empty: the family's own.
+  std::map<std::string, ParameterDistribution> parameters;
   std::string path;               ///< folder, absolute (resolved against the pipeline's folder)
   std::string labels = "auto";    ///< auto | obj-groups | gltf-nodes | label-files | none
 };
@@ -50,6 +55,9 @@ struct TaskSpec {
   /// A `style-transfer` task: the run folder (absolute) whose handles.json holds the target
   /// collection's handle model.
   std::string style_target_run;
+  /// A `style-transfer` task's `transfer`: "standing" (default: the model keeps its standing
+  /// within its collection) or "likelihood" (YK14 Eq. 6 as written; transfer_statistics).
+  std::string style_transfer = "standing";
   /// A `reconstruct` task: the segment (component) of its model to replace.
   std::string reconstruct_segment;
 };

@@ -32,7 +32,16 @@ COHANDLE_EXPORT StyleCorrespondence match_style_handles(const HandleModel& own, 
 /// Instances, contacts, anchors and shape scales stay `own`'s, so the result describes `own`'s
 /// models with the other collection's style. Lengths are in each model's statistics frame
 /// (docs/learning.md), the same unit-diagonal frame for both collections.
+///
+/// With `standing_of` a shape index (>= 0), the transferred statistics keep that model's
+/// standing in its own collection (docs/applications.md, "style-transfer"): a DOF's target mean
+/// becomes μ_other + (σ_other / σ_own)(x − μ_own), x the model's value (its instances' mean; the
+/// plain μ_other where the model has no instance or σ_own is 0), and a transferred conditional
+/// whose pair `own` also relates is offset by the model's residual from `own`'s line for that
+/// pair and keeps the larger of the two residual spreads. Transferring a collection onto itself
+/// then changes nothing. With -1 (YK14 Eq. 6 as written) every DOF is drawn toward `other`'s
+/// most likely configuration.
 COHANDLE_EXPORT HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other,
-                                                const StyleCorrespondence& correspondence);
+                                                const StyleCorrespondence& correspondence, int standing_of = -1);
 
 }  // namespace cohandle
