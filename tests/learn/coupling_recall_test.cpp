@@ -165,3 +165,42 @@ TEST(CouplingRecall, every_family_witnesses_its_coupled_parameters_on_its_surfac
 }
 
 }  // namespace
+
+// Exact measurements of the parameters: the Chow–Liu forest of the generator's own parameters.
+TEST(ParameterForestRecall, finds_a_chain_of_couplings_and_not_the_pair_it_implies) {
+  cohandle::GroundTruth truth;
+  truth.couplings = {{"b", "a", 1.0, 0.0, 0.1, ""}, {"c", "b", 1.0, 0.0, 0.1, ""}, {"c", "a", 1.0, 0.0, 0.1, ""}};
+  // a varies; b = a + small noise; c = b + small noise; d is unrelated; e is constant.
+  const double a[] = {0, 1, 2, 3, 4, 5}, nb[] = {0.1, -0.1, 0.05, 0, -0.05, 0.1}, nc[] = {0.3, -0.3, 0.2, -0.2, 0.3, -0.3};
+  const double d[] = {3, -1, 4, 1, -5, 9};
+  for (int m = 0; m < 6; ++m) {
+    cohandle::ModelTruth t;
+    t.parameters = {{"a", a[m]}, {"b", a[m] + nb[m]}, {"c", a[m] + nb[m] + nc[m]}, {"d", d[m]}, {"e", 2.0}};
+    truth.models.push_back(t);
+  }
+  const cohandle::CouplingRecall r = cohandle::parameter_forest_recall(truth, {});
+  EXPECT_EQ(r.ranked, 3);  // a-b, b-c and one edge to d; e has no variance
+  EXPECT_EQ(r.recalled, 2);
+  EXPECT_GE(r.rank[0], 0);
+  EXPECT_GE(r.rank[1], 0);
+  EXPECT_EQ(r.rank[2], -1);  // c-a is implied by the chain, not an edge of the forest
+  truth.models.resize(2);
+  EXPECT_THROW(cohandle::parameter_forest_recall(truth, {}), cohandle::InputError);
+}
+
+// On the generated cars and airplanes of the papers' pipelines, the sample itself holds every
+// coupling: each is an edge of the parameters' forest, among its strongest.
+TEST(ParameterForestRecall, the_papers_collections_hold_every_coupling) {
+  for (const char* family : {"cars", "airplanes"}) {
+    cohandle::GroundTruth truth;
+    truth.couplings = cohandle::family_info(family).couplings;
+    for (std::size_t i = 0; i < 19; ++i) {
+      cohandle::ModelTruth t;
+      t.parameters = cohandle::sample_parameters(family, 1, i);
+      truth.models.push_back(t);
+    }
+    const cohandle::CouplingRecall r = cohandle::parameter_forest_recall(truth, {});
+    EXPECT_EQ(r.recall, 1.0) << family;
+    for (int rank : r.rank) EXPECT_LT(rank, static_cast<int>(truth.couplings.size())) << family;
+  }
+}

@@ -127,6 +127,91 @@ CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::
   return result;
 }
 
+CouplingRecall parameter_forest_recall(const GroundTruth& truth, const CouplingRecallOptions& options) {
+  std::string why;
+  if (!options.is_valid(&why)) throw InputError("coupling recall: " + why);
+  if (truth.models.size() < 3) throw InputError("parameter forest recall needs at least 3 models");
+  // The parameters every model has, with variance over the sample.
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;
+  for (const auto& [name, first] : truth.models.front().parameters) {
+    std::vector<double> v;
+    for (const ModelTruth& m : truth.models) {
+      const auto it = m.parameters.find(name);
+      if (it == m.parameters.end()) break;
+      v.push_back(it->second);
+    }
+    if (v.size() != truth.models.size()) continue;
+    double mean = 0.0;
+    for (double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    double ss = 0.0;
+    for (double& x : v) {
+      x -= mean;
+      ss += x * x;
+    }
+    if (!(ss > 1e-18 * std::max(1.0, mean * mean))) continue;
+    names.push_back(name);
+    values.push_back(std::move(v));
+  }
+  struct Edge {
+    double key;
+    std::size_t a, b;
+  };
+  std::vector<Edge> edges;
+  for (std::size_t a = 0; a < names.size(); ++a) {
+    for (std::size_t b = a + 1; b < names.size(); ++b) {
+      double sab = 0.0, saa = 0.0, sbb = 0.0;
+      for (std::size_t m = 0; m < values[a].size(); ++m) {
+        sab += values[a][m] * values[b][m];
+        saa += values[a][m] * values[a][m];
+        sbb += values[b][m] * values[b][m];
+      }
+      const double rho = sab / std::sqrt(saa * sbb);
+      edges.push_back({1.0 - rho * rho, a, b});
+    }
+  }
+  std::stable_sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.key < y.key; });
+  std::vector<std::size_t> parent(names.size());
+  for (std::size_t k = 0; k < parent.size(); ++k) parent[k] = k;
+  const auto root = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<std::pair<std::string, std::string>> forest;
+  for (const Edge& e : edges) {
+    const std::size_t ra = root(e.a), rb = root(e.b);
+    if (ra == rb) continue;
+    parent[ra] = rb;
+    forest.emplace_back(names[e.a], names[e.b]);
+  }
+  CouplingRecall result;
+  const std::size_t total = forest.size();
+  const auto by_fraction = static_cast<std::size_t>(std::ceil(options.top_fraction * static_cast<double>(total)));
+  const std::size_t top = std::min(total, std::max(static_cast<std::size_t>(options.min_top), by_fraction));
+  result.top = static_cast<int>(top);
+  result.ranked = static_cast<int>(total);
+  result.couplings = static_cast<int>(truth.couplings.size());
+  result.rank.assign(truth.couplings.size(), -1);
+  result.recalled_by.assign(truth.couplings.size(), -1);
+  for (std::size_t i = 0; i < truth.couplings.size(); ++i) {
+    const Coupling& c = truth.couplings[i];
+    for (std::size_t r = 0; r < total; ++r) {
+      const auto& [a, b] = forest[r];
+      if ((a == c.dependent && b == c.source) || (a == c.source && b == c.dependent)) {
+        result.rank[i] = static_cast<int>(r);
+        if (r < top) {
+          result.recalled_by[i] = static_cast<int>(r);
+          ++result.recalled;
+        }
+        break;
+      }
+    }
+  }
+  result.recall = truth.couplings.empty() ? 0.0 : static_cast<double>(result.recalled) / static_cast<double>(truth.couplings.size());
+  return result;
+}
+
 CouplingRecall coupling_recall(const Collection& collection, const std::vector<Abstraction>& abstractions,
                                const HandleModel& model, const CouplingRecallOptions& options) {
   std::string why;

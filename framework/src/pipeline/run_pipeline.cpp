@@ -582,6 +582,11 @@ LearnResult run_learn(RunState& state, const Segmentation& segmentation, const s
     state.metrics["learn.coupling_recall"] = recall.recall;
     state.metrics["learn.couplings_recalled"] = recall.recalled;
     state.metrics["learn.coupling_top"] = recall.top;
+    // What exact measurements of the generator's parameters would give on this sample.
+    if (collection.truth->models.size() >= 3) {
+      state.metrics["learn.coupling_recall_parameters"] =
+          parameter_forest_recall(*collection.truth, CouplingRecallOptions{}).recall;
+    }
     // Where each documented coupling landed in the ranking (-1: not among the statistics).
     for (std::size_t i = 0; i < recall.rank.size(); ++i) {
       const Coupling& coupling = collection.truth->couplings[i];

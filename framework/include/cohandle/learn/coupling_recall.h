@@ -65,4 +65,14 @@ COHANDLE_EXPORT CouplingRecall coupling_recall(const Collection& collection,
                                                const std::vector<Abstraction>& abstractions,
                                                const HandleModel& model, const CouplingRecallOptions& options);
 
+/// The recall a learner that measured every generator parameter exactly would reach on the same
+/// sample: the Chow–Liu forest of the parameters themselves (Kruskal's maximum spanning forest
+/// on ρ² over the models of `truth`, parameters without variance left out), its edges ranked by
+/// 1 − ρ², and a coupling recalled when it is one of the first K edges, K as in coupling_recall.
+/// It separates what the sample holds (its size, the couplings' noise) from what the handles'
+/// DOFs measure of it. `ranked` is the number of forest edges, and `recalled_by` and `rank` hold
+/// forest edge indices. Throws InputError for invalid
+/// options or a truth with fewer than 3 models.
+COHANDLE_EXPORT CouplingRecall parameter_forest_recall(const GroundTruth& truth, const CouplingRecallOptions& options);
+
 }  // namespace cohandle
