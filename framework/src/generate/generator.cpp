@@ -61,7 +61,9 @@ bool GenerateOptions::is_valid(std::string* why) const {
   }
   if (count < 1) return fail("count: must be >= 1, got " + std::to_string(count));
   const FamilyInfo& info = family_info(family);
-  for (const auto& [name, d] : distributions) {
+  for (const auto& entry : distributions) {
+    const std::string& name = entry.first;
+    const ParameterDistribution& d = entry.second;
     const bool known = std::any_of(info.parameters.begin(), info.parameters.end(),
                                    [&](const FamilyParameter& p) { return p.name == name && !coupling_of(info, p.name); });
     if (!known) return fail("distributions: '" + name + "' is not an independent parameter of " + family);
