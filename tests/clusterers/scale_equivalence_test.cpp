@@ -1,12 +1,20 @@
 // The scale-out shortcuts give the same clusterings as measuring every pair: the seed bounds
-// (SeedOptions::bounds) and the k-d tree of mean shift (MeanShiftOptions::spatial_index), on
-// generated cars abstracted by primitive-fit and on the learn fixtures.
+// (SeedOptions::bounds), the seed partners (SeedOptions::partners) where they select every pair,
+// and the k-d tree of mean shift (MeanShiftOptions::spatial_index), on generated cars abstracted
+// by primitive-fit and on the learn fixtures; and the mean shift is bit for bit Eq. 2 computed
+// over every point with plain Eigen loops.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "cohandle/cluster/constrained_mean_shift.h"
 #include "cohandle/core/parallel.h"
+#include "cohandle/error.h"
 #include "cohandle/generate/generator.h"
 #include "cohandle/learn/seed_clusters.h"
 #include "cohandle/stages/abstractor.h"
@@ -79,6 +87,131 @@ TEST(ScaleEquivalence, seed_bounds_keep_the_seeds_of_the_fixtures) {
   options.distance_factor = 0.1;
   options.samples_per_surface = 8;
   expect_same_seeds(test::car_abstractions(5, 3), options);
+}
+
+// Seeds with `options` as given and with SeedPartners::All.
+void expect_seeds_of_all_pairs(const std::vector<Abstraction>& abstractions, SeedOptions options) {
+  const auto surfaces = list_surfaces(abstractions);
+  int count = 0, all_count = 0;
+  const std::vector<int> seeds = seed_clusters(abstractions, surfaces, options, 2, &count);
+  options.partners = SeedPartners::All;
+  const std::vector<int> all = seed_clusters(abstractions, surfaces, options, 2, &all_count);
+  EXPECT_EQ(seeds, all);
+  EXPECT_EQ(count, all_count);
+}
+
+TEST(ScaleEquivalence, nearest_partners_covering_every_abstraction_are_all_pairs) {
+  // 10 cars: each segment name has at most 10 abstractions, so 9 or more partners is every pair,
+  // and auto below its threshold is all pairs.
+  SeedOptions options;
+  options.partners = SeedPartners::Nearest;
+  options.partner_count = 9;
+  expect_seeds_of_all_pairs(cars().abstractions, options);
+  options.partner_count = 1000;
+  expect_seeds_of_all_pairs(test::car_abstractions(6), options);
+  options.partners = SeedPartners::Auto;
+  options.partner_count = 1;
+  options.all_partners_up_to = 10;
+  expect_seeds_of_all_pairs(cars().abstractions, options);
+}
+
+TEST(ScaleEquivalence, few_nearest_partners_keep_the_seeds_of_generated_cars) {
+  // On generated cars every pair of corresponding surfaces joins, so chains of near partners
+  // reach the same seeds as every pair even with 3 partners per abstraction.
+  SeedOptions options;
+  options.partners = SeedPartners::Nearest;
+  options.partner_count = 3;
+  expect_seeds_of_all_pairs(cars().abstractions, options);
+}
+
+TEST(ScaleEquivalence, one_nearest_partner_keeps_one_surface_per_abstraction_in_a_seed) {
+  SeedOptions options;
+  options.partners = SeedPartners::Nearest;
+  options.partner_count = 1;
+  options.distance_factor = 100.0;  // every compared pair may join
+  const auto& abstractions = cars().abstractions;
+  const auto surfaces = list_surfaces(abstractions);
+  int count = 0;
+  const std::vector<int> seeds = seed_clusters(abstractions, surfaces, options, 2, &count);
+  std::set<std::tuple<int, int, int>> seen;  // (seed, shape, segment)
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    EXPECT_TRUE(seen.insert({seeds[i], surfaces[i].shape, surfaces[i].segment}).second) << i;
+  }
+  // With one partner each, the 10 abstractions of a name still link up into chains, so a seed
+  // joins surfaces of more than two shapes.
+  std::vector<std::set<int>> shapes_of(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < surfaces.size(); ++i) shapes_of[static_cast<std::size_t>(seeds[i])].insert(surfaces[i].shape);
+  std::size_t largest = 0;
+  for (const auto& s : shapes_of) largest = std::max(largest, s.size());
+  EXPECT_GT(largest, 2u);
+}
+
+TEST(ScaleEquivalence, partner_options_are_checked) {
+  SeedOptions options;
+  std::string why;
+  options.partner_count = 0;
+  EXPECT_FALSE(options.is_valid(&why));
+  EXPECT_NE(why.find("partner_count"), std::string::npos);
+  options = SeedOptions();
+  options.all_partners_up_to = 0;
+  EXPECT_FALSE(options.is_valid(&why));
+  EXPECT_NE(why.find("all_partners_up_to"), std::string::npos);
+  EXPECT_EQ(seed_partners_from_string("nearest"), SeedPartners::Nearest);
+  EXPECT_EQ(to_string(SeedPartners::All), "all");
+  EXPECT_THROW(seed_partners_from_string("some"), InputError);
+}
+
+// YK14 Eq. 2 as the clusterer computed it before the scale-out work: every point measured at
+// every step, N(x) in index order, Eigen row expressions. The end points of
+// constrained_mean_shift must be these bit for bit.
+Eigen::MatrixXd reference_end_points(const Eigen::MatrixXd& X, const std::vector<int>& group, const MeanShiftOptions& o) {
+  const Eigen::Index n = X.rows();
+  const double c = 1.0 / (2.0 * o.bandwidth * o.bandwidth);
+  const double radius = o.neighbourhood_radius > 0.0 ? o.neighbourhood_radius : 2.5 * o.bandwidth;
+  const int groups = group.empty() ? 0 : *std::max_element(group.begin(), group.end()) + 1;
+  Eigen::MatrixXd end(n, X.cols());
+  for (Eigen::Index start = 0; start < n; ++start) {
+    Eigen::VectorXd x = X.row(start).transpose();
+    for (int it = 1; it <= o.max_iterations; ++it) {
+      std::vector<char> touched(static_cast<std::size_t>(groups), 0);
+      std::vector<double> d2(static_cast<std::size_t>(n));
+      for (Eigen::Index j = 0; j < n; ++j) {
+        d2[static_cast<std::size_t>(j)] = (X.row(j).transpose() - x).squaredNorm();
+        if (d2[static_cast<std::size_t>(j)] <= radius * radius) touched[static_cast<std::size_t>(group[static_cast<std::size_t>(j)])] = 1;
+      }
+      double nearest = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (touched[static_cast<std::size_t>(group[static_cast<std::size_t>(j)])]) nearest = std::min(nearest, d2[static_cast<std::size_t>(j)]);
+      }
+      if (!std::isfinite(nearest)) break;
+      Eigen::VectorXd numerator = Eigen::VectorXd::Zero(X.cols());
+      double denominator = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (!touched[static_cast<std::size_t>(group[static_cast<std::size_t>(j)])]) continue;
+        const double w = std::exp(-c * (d2[static_cast<std::size_t>(j)] - nearest));
+        numerator += w * X.row(j).transpose();
+        denominator += w;
+      }
+      const Eigen::VectorXd m = numerator / denominator;
+      const double step = (m - x).norm();
+      x = m;
+      if (step < o.tolerance) break;
+    }
+    end.row(start) = x.transpose();
+  }
+  return end;
+}
+
+TEST(ScaleEquivalence, mean_shift_is_eq2_over_every_point_on_generated_cars) {
+  const Generated& g = cars();
+  const ClusteringInput input = prepare_clustering(g.collection, g.segmentation, g.abstractions, SeedOptions(), 2);
+  for (double bandwidth : {0.01, 0.05}) {
+    SCOPED_TRACE(bandwidth);
+    MeanShiftOptions options;
+    options.bandwidth = bandwidth;
+    const MeanShiftResult r = constrained_mean_shift(input.features, input.seed, options, 2);
+    EXPECT_TRUE(r.end_points == reference_end_points(input.features, input.seed, options));
+  }
 }
 
 void expect_same_shift(const Eigen::MatrixXd& X, const std::vector<int>& group, MeanShiftOptions options) {

@@ -11,6 +11,8 @@
 #include <tuple>
 #include <utility>
 
+#include <nanoflann.hpp>
+
 #include "cohandle/core/parallel.h"
 #include "cohandle/error.h"
 #include "surface_geometry.h"
@@ -41,10 +43,9 @@ Eigen::AlignedBox3d surface_box(const AlignedSurface& s) {
   return box;
 }
 
-// The bounding box of an abstraction's volume (or of its surfaces' samples when the volume is
-// empty), as the offset and per-axis scale that map it onto the unit cube. A flat axis keeps
-// scale 1 so that a planar abstraction is translated along it but not blown up.
-void unit_cube_map(const SegmentAbstraction& segment, Eigen::Vector3d* offset, Eigen::Vector3d* scale) {
+// The bounding box of an abstraction's volume, or of its surfaces' samples when the volume is
+// empty; lo > hi when there is neither.
+void segment_bounds(const SegmentAbstraction& segment, Eigen::Vector3d* lo_out, Eigen::Vector3d* hi_out) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (Eigen::Index v = 0; v < segment.volume.V.rows(); ++v) {
@@ -59,6 +60,15 @@ void unit_cube_map(const SegmentAbstraction& segment, Eigen::Vector3d* offset, E
       }
     }
   }
+  *lo_out = lo;
+  *hi_out = hi;
+}
+
+// segment_bounds as the offset and per-axis scale that map the box onto the unit cube. A flat
+// axis keeps scale 1 so that a planar abstraction is translated along it but not blown up.
+void unit_cube_map(const SegmentAbstraction& segment, Eigen::Vector3d* offset, Eigen::Vector3d* scale) {
+  Eigen::Vector3d lo, hi;
+  segment_bounds(segment, &lo, &hi);
   if (!(lo.array() <= hi.array()).all()) {
     *offset = Eigen::Vector3d::Zero();
     *scale = Eigen::Vector3d::Ones();
@@ -152,6 +162,65 @@ double eq1_distance(const AlignedSurface& I, const AlignedSurface& J, double giv
 constexpr double kBoundMargin = 1e-9;
 constexpr double kBoundSlack = 1e-10;
 
+// The dimensions of an abstraction's segment box in the normalised frame (zero when it has no
+// box): the descriptor by which SeedPartners::Nearest picks the abstractions to compare.
+Eigen::Vector3d segment_dimensions(const SegmentAbstraction& segment) {
+  Eigen::Vector3d lo, hi;
+  segment_bounds(segment, &lo, &hi);
+  if (!(lo.array() <= hi.array()).all()) return Eigen::Vector3d::Zero();
+  return hi - lo;
+}
+
+// Points of R^3 as nanoflann's dataset.
+class DescriptorRows {
+ public:
+  explicit DescriptorRows(const std::vector<Eigen::Vector3d>& points) : points_(points) {}
+  std::size_t kdtree_get_point_count() const { return points_.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t k) const { return points_[i][static_cast<Eigen::Index>(k)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+
+ private:
+  const std::vector<Eigen::Vector3d>& points_;
+};
+
+// For abstractions 0..m-1 of one segment name with descriptors `d`: per abstraction a, the
+// partners b > a (ascending) it is compared with, where a and b are partners when either is
+// among the `count` nearest of the other by descriptor distance (from a k-d tree; which of
+// several equally near abstractions is taken is fixed by the tree, so it does not depend on the
+// thread count).
+std::vector<std::vector<int>> nearest_partners(const std::vector<Eigen::Vector3d>& d, int count, int threads) {
+  const std::size_t m = d.size();
+  std::vector<std::vector<int>> nearest(m);
+  DescriptorRows rows(d);
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, DescriptorRows>, DescriptorRows,
+                                                   3, unsigned>;
+  Tree tree(3, rows, nanoflann::KDTreeSingleIndexAdaptorParams(8));
+  const std::size_t want = std::min(m, static_cast<std::size_t>(count) + 1);  // + itself
+  parallel_for(m, threads, [&](std::size_t a) {
+    std::vector<unsigned> index(want);
+    std::vector<double> d2(want);
+    const std::size_t found = tree.knnSearch(d[a].data(), want, index.data(), d2.data());
+    for (std::size_t k = 0; k < found && nearest[a].size() < static_cast<std::size_t>(count); ++k) {
+      if (index[k] != a) nearest[a].push_back(static_cast<int>(index[k]));
+    }
+  });
+  std::vector<std::vector<int>> later(m);
+  for (std::size_t a = 0; a < m; ++a) {
+    for (int b : nearest[a]) {
+      const auto lo = std::min(static_cast<int>(a), b), hi = std::max(static_cast<int>(a), b);
+      later[static_cast<std::size_t>(lo)].push_back(hi);
+    }
+  }
+  for (std::vector<int>& l : later) {
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+  }
+  return later;
+}
+
 int find_root(std::vector<int>& parent, int x) {
   while (parent[static_cast<std::size_t>(x)] != x) {
     parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
@@ -193,7 +262,30 @@ bool SeedOptions::is_valid(std::string* why) const {
     return fail("samples_per_surface = " + std::to_string(samples_per_surface) + " must be >= 8");
   }
   if (curvature_bins < 3) return fail("curvature_bins = " + std::to_string(curvature_bins) + " must be >= 3");
+  if (partner_count < 1) return fail("partner_count = " + std::to_string(partner_count) + " must be >= 1");
+  if (all_partners_up_to < 1) {
+    return fail("all_partners_up_to = " + std::to_string(all_partners_up_to) + " must be >= 1");
+  }
   return true;
+}
+
+std::string to_string(SeedPartners partners) {
+  switch (partners) {
+    case SeedPartners::All:
+      return "all";
+    case SeedPartners::Nearest:
+      return "nearest";
+    case SeedPartners::Auto:
+      break;
+  }
+  return "auto";
+}
+
+SeedPartners seed_partners_from_string(const std::string& name) {
+  if (name == "all") return SeedPartners::All;
+  if (name == "nearest") return SeedPartners::Nearest;
+  if (name == "auto") return SeedPartners::Auto;
+  throw InputError("seed options: partners = '" + name + "' is not one of all, nearest, auto");
 }
 
 std::vector<SurfaceRef> list_surfaces(const std::vector<Abstraction>& abstractions) {
@@ -249,24 +341,53 @@ std::vector<int> seed_clusters(const std::vector<Abstraction>& abstractions, con
   for (const auto& named : by_segment_name) {
     // A named reference, not a structured binding: C++17 lambdas cannot capture bindings.
     const std::vector<int>& list = named.second;
+    // The name's abstractions in order (their ids ascend along the list), the list positions of
+    // each one's surfaces, and which pairs of them are compared.
+    std::vector<int> local_of(list.size());
+    std::vector<std::vector<std::size_t>> positions;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      if (k == 0 || abstraction_of[static_cast<std::size_t>(list[k])] != abstraction_of[static_cast<std::size_t>(list[k - 1])]) {
+        positions.emplace_back();
+      }
+      local_of[k] = static_cast<int>(positions.size()) - 1;
+      positions.back().push_back(k);
+    }
+    const bool all_pairs = options.partners == SeedPartners::All ||
+                           (options.partners == SeedPartners::Auto &&
+                            positions.size() <= static_cast<std::size_t>(options.all_partners_up_to));
+    std::vector<std::vector<int>> later;  // per abstraction, its partners after it (Nearest)
+    if (!all_pairs) {
+      std::vector<Eigen::Vector3d> descriptor(positions.size());
+      for (std::size_t a = 0; a < positions.size(); ++a) {
+        descriptor[a] = segment_dimensions(segment_of(abstractions, surfaces[static_cast<std::size_t>(list[positions[a][0]])]));
+      }
+      later = nearest_partners(descriptor, options.partner_count, threads);
+    }
     std::vector<std::vector<std::pair<int, double>>> joins_of(list.size());  // per i: (j > i, ratio <= 1)
     parallel_for(list.size(), threads, [&](std::size_t k) {
       const auto i = static_cast<std::size_t>(list[k]);
       const AlignedSurface& I = aligned[i];
-      for (std::size_t l = k + 1; l < list.size(); ++l) {
+      auto compare = [&](std::size_t l) {
         const int j = list[l];
-        if (abstraction_of[i] == abstraction_of[static_cast<std::size_t>(j)]) continue;
+        if (abstraction_of[i] == abstraction_of[static_cast<std::size_t>(j)]) return;
         const AlignedSurface& J = aligned[static_cast<std::size_t>(j)];
         const double threshold = options.distance_factor * std::sqrt(2.0 * I.area + 2.0 * J.area);  // YK14 §4.2
-        if (!(threshold > 0.0)) continue;  // ratio infinity
+        if (!(threshold > 0.0)) return;  // ratio infinity
         const double give_up =
             options.bounds ? threshold * (1.0 + kBoundMargin) + kBoundSlack : std::numeric_limits<double>::infinity();
         if (options.bounds && !I.box.isEmpty() && !J.box.isEmpty() &&
             2.0 * std::sqrt(I.box.squaredExteriorDistance(J.box)) > give_up) {
-          continue;
+          return;
         }
         const double ratio = eq1_distance(I, J, give_up) / threshold;
         if (ratio <= 1.0) joins_of[k].emplace_back(j, ratio);
+      };
+      if (all_pairs) {
+        for (std::size_t l = k + 1; l < list.size(); ++l) compare(l);
+      } else {
+        for (int b : later[static_cast<std::size_t>(local_of[k])]) {
+          for (std::size_t l : positions[static_cast<std::size_t>(b)]) compare(l);
+        }
       }
     });
     struct Join {

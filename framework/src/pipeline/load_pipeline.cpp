@@ -780,6 +780,15 @@ ParamSchema seed_options_schema() {
                  100000, "points");
   schema.add_int("curvature_bins", defaults.curvature_bins, "bins of the normal-curvature histogram (YK14: 16)", 3, 256,
                  "bins");
+  schema.add_enum("partners", "auto", {"auto", "all", "nearest"},
+                  "abstractions of a segment name compared by Eq. 1: all pairs, each with its partner_count nearest "
+                  "by segment-box dimensions, or auto (all up to all_partners_up_to abstractions, nearest beyond)");
+  schema.add_int("partner_count", defaults.partner_count,
+                 "nearest abstractions (by segment-box dimensions) each abstraction is compared with", 1, 100000,
+                 "abstractions");
+  schema.add_int("all_partners_up_to", defaults.all_partners_up_to,
+                 "partners auto: segment names with at most this many abstractions compare all pairs", 1, 100000000,
+                 "abstractions");
   return schema;
 }
 

@@ -460,6 +460,9 @@ Clustering run_cluster(RunState& state, const Segmentation& segmentation, const 
     seed_options.distance_factor = p.seeds.at("distance_factor").get<double>();
     seed_options.samples_per_surface = p.seeds.at("samples_per_surface").get<int>();
     seed_options.curvature_bins = p.seeds.at("curvature_bins").get<int>();
+    seed_options.partners = seed_partners_from_string(p.seeds.at("partners").get<std::string>());
+    seed_options.partner_count = p.seeds.at("partner_count").get<int>();
+    seed_options.all_partners_up_to = p.seeds.at("all_partners_up_to").get<int>();
     ClusteringInput input = prepare_clustering(collection, segmentation, abstractions, seed_options, state.threads);
     std::string plugin_name;
     auto clusterer = create_stage<Clusterer>(state, spec, &plugin_name);

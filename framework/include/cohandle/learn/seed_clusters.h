@@ -1,5 +1,6 @@
 #pragma once
 // Seed clusters and surface features (YK14 §4.2), computed by the host before a clusterer runs.
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -12,6 +13,13 @@
 
 namespace cohandle {
 
+/// Which abstractions of one segment name have their surfaces compared by Eq. 1.
+enum class SeedPartners {
+  All,      ///< every pair of abstractions (YK14's definition; the pairs grow as the square)
+  Nearest,  ///< each abstraction with its `partner_count` nearest by segment-box dimensions
+  Auto,     ///< All for a segment name with at most `all_partners_up_to` abstractions, else Nearest
+};
+
 struct COHANDLE_EXPORT SeedOptions {
   double distance_factor = 0.1;   ///< YK14 Eq. 1 rule: D_IJ <= factor * sqrt(2 Area(I) + 2 Area(J)); > 0
   int samples_per_surface = 128;  ///< points sampled uniformly (by area) on each surface for D_IJ; >= 8
@@ -20,8 +28,23 @@ struct COHANDLE_EXPORT SeedOptions {
   /// threshold). The seeds are the same either way; false measures every pair (the check the
   /// tests make).
   bool bounds = true;
+  /// Which pairs of abstractions of a segment name are compared (docs/clustering.md, "Partners").
+  /// Auto keeps YK14's all pairs on paper-sized collections and compares nearest partners beyond.
+  SeedPartners partners = SeedPartners::Auto;
+  /// Nearest: each abstraction's partners are the `partner_count` abstractions of its segment
+  /// name whose segment boxes (normalised frame) have the closest dimensions, plus every
+  /// abstraction that has it among its own nearest; >= 1.
+  int partner_count = 24;
+  /// Auto: segment names with at most this many abstractions compare all pairs; >= 1.
+  int all_partners_up_to = 100;
+  /// False, naming the option, its value and the bound, when an option is out of range.
   bool is_valid(std::string* why) const;
 };
+
+/// "all", "nearest" or "auto".
+COHANDLE_EXPORT std::string to_string(SeedPartners partners);
+/// The SeedPartners named "all", "nearest" or "auto"; throws InputError for another name.
+COHANDLE_EXPORT SeedPartners seed_partners_from_string(const std::string& name);
 
 /// Every surface of every abstraction, in (shape, segment, surface) order.
 COHANDLE_EXPORT std::vector<SurfaceRef> list_surfaces(const std::vector<Abstraction>& abstractions);
@@ -32,7 +55,8 @@ COHANDLE_EXPORT std::vector<SurfaceRef> list_surfaces(const std::vector<Abstract
 /// distances both ways over uniform samples) <= distance_factor * sqrt(2 Area(I) + 2 Area(J)).
 /// Joins are transitive, made in increasing D_IJ / threshold, and a join that would put two
 /// surfaces of one abstraction into one seed is refused (so within a pair of abstractions they
-/// form a one-to-one matching). Closest points are exact on the surfaces' triangles (`faces` of
+/// form a one-to-one matching). Only the pairs of abstractions that `options.partners` selects
+/// are compared (all pairs with SeedPartners::All). Closest points are exact on the surfaces' triangles (`faces` of
 /// the volume); a surface without faces is represented by its `samples`. Returns a seed id per
 /// entry of `surfaces`, ids numbered in order of first appearance, and their count in
 /// *seed_count. Throws InputError for invalid options or a reference that names no surface.
