@@ -52,9 +52,28 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
   Eigen::MatrixXd end(n, X.cols());
   std::vector<int> iterations(static_cast<std::size_t>(n), 0);
   std::vector<char> converged(static_cast<std::size_t>(n), 0);
+  // The features row by row, so that a neighbour's 15 values are adjacent in memory (a row of
+  // the column-major X is spread over 15 columns). The squared distances and the weighted sums
+  // add the columns in the same order as Eigen's loops over a row of X did, so the shifts are
+  // bit for bit what they were.
+  const std::size_t d = static_cast<std::size_t>(X.cols());
+  std::vector<double> rows(static_cast<std::size_t>(n) * d);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (std::size_t k = 0; k < d; ++k) rows[static_cast<std::size_t>(j) * d + k] = X(j, static_cast<Eigen::Index>(k));
+  }
+  auto squared_distance = [&](int j, const Eigen::VectorXd& x) {
+    const double* r = rows.data() + static_cast<std::size_t>(j) * d;
+    double sum = 0.0;
+    for (std::size_t k = 0; k < d; ++k) {
+      const double t = r[k] - x[static_cast<Eigen::Index>(k)];
+      sum += t * t;
+    }
+    return sum;
+  };
   // With the index, a step measures only the candidates within the radius and the members of
   // the groups they touch; without it, every point. Both visit N(x) in ascending order with the
   // same arithmetic, so the shifts are identical.
+  const double reach = 0.5 * radius;
   std::unique_ptr<cluster_internal::FeatureIndex> index;
   if (options.spatial_index) index = std::make_unique<cluster_internal::FeatureIndex>(X);
   parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t start) {
@@ -62,17 +81,29 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
     std::vector<char> in_group(members.size());
     std::vector<int> neighbourhood, candidates, touched;
     std::vector<std::pair<unsigned, double>> scratch;
-    std::vector<double> d2(static_cast<std::size_t>(n));
+    std::vector<double> d2;        // per entry of neighbourhood
+    std::vector<double> all_d2;    // per point, without the index
+    Eigen::VectorXd numerator(X.cols());
+    Eigen::VectorXd centre;
+    double candidate_reach = -1.0;  // no query yet
     for (int it = 1; it <= options.max_iterations; ++it) {
       neighbourhood.clear();
+      d2.clear();
       double nearest = std::numeric_limits<double>::infinity();
       if (index) {
-        index->candidates(x, radius, &scratch, &candidates);
+        // The candidates of a query at radius + reach around `centre` hold every point within
+        // the radius of any x within `reach` of the centre, so the query is repeated only when
+        // the shift has moved that far.
+        if (!(candidate_reach >= 0.0) || (x - centre).norm() > candidate_reach * (1.0 - 1e-9)) {
+          centre = x;
+          candidate_reach = reach;
+          index->candidates(x, radius + reach, &scratch, &candidates);
+        }
         touched.clear();
         for (int j : candidates) {
-          const double d = (X.row(j).transpose() - x).squaredNorm();
           const int g = group_of[static_cast<std::size_t>(j)];
-          if (d <= radius * radius && !in_group[static_cast<std::size_t>(g)]) {
+          if (in_group[static_cast<std::size_t>(g)]) continue;
+          if (squared_distance(j, x) <= radius * radius) {
             in_group[static_cast<std::size_t>(g)] = 1;
             touched.push_back(g);
           }
@@ -83,22 +114,24 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
           neighbourhood.insert(neighbourhood.end(), m.begin(), m.end());
           in_group[static_cast<std::size_t>(g)] = 0;
         }
-        std::sort(neighbourhood.begin(), neighbourhood.end());
+        if (touched.size() > 1) std::sort(neighbourhood.begin(), neighbourhood.end());
         for (int j : neighbourhood) {
-          d2[static_cast<std::size_t>(j)] = (X.row(j).transpose() - x).squaredNorm();
-          nearest = std::min(nearest, d2[static_cast<std::size_t>(j)]);
+          d2.push_back(squared_distance(j, x));
+          nearest = std::min(nearest, d2.back());
         }
       } else {
+        all_d2.resize(static_cast<std::size_t>(n));
         std::fill(in_group.begin(), in_group.end(), 0);
         for (Eigen::Index j = 0; j < n; ++j) {
-          d2[static_cast<std::size_t>(j)] = (X.row(j).transpose() - x).squaredNorm();
-          if (d2[static_cast<std::size_t>(j)] <= radius * radius) in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])] = 1;
+          all_d2[static_cast<std::size_t>(j)] = squared_distance(static_cast<int>(j), x);
+          if (all_d2[static_cast<std::size_t>(j)] <= radius * radius) in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])] = 1;
         }
         // N(x) grows to every member of a touched group (YK14 §4.2).
         for (Eigen::Index j = 0; j < n; ++j) {
           if (in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])]) {
             neighbourhood.push_back(static_cast<int>(j));
-            nearest = std::min(nearest, d2[static_cast<std::size_t>(j)]);
+            d2.push_back(all_d2[static_cast<std::size_t>(j)]);
+            nearest = std::min(nearest, d2.back());
           }
         }
       }
@@ -109,11 +142,12 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
       }
       // YK14 Eq. 2. The kernel values are scaled by exp(c * nearest) so that far group members
       // cannot underflow the denominator to zero; the scale cancels in the ratio.
-      Eigen::VectorXd numerator = Eigen::VectorXd::Zero(X.cols());
+      numerator.setZero();
       double denominator = 0.0;
-      for (int j : neighbourhood) {
-        const double w = std::exp(-c * (d2[static_cast<std::size_t>(j)] - nearest));
-        numerator += w * X.row(j).transpose();
+      for (std::size_t e = 0; e < neighbourhood.size(); ++e) {
+        const double w = std::exp(-c * (d2[e] - nearest));
+        const double* r = rows.data() + static_cast<std::size_t>(neighbourhood[e]) * d;
+        for (std::size_t k = 0; k < d; ++k) numerator[static_cast<Eigen::Index>(k)] += w * r[k];
         denominator += w;
       }
       const Eigen::VectorXd m = numerator / denominator;
