@@ -6,7 +6,9 @@
 // (/proc/self/clear_refs), so a stage's peak is the most memory the process held during it.
 // Prints a table, then scale.seconds.<models>[.<stage>]=, scale.peak_mb.<models>[.<stage>]= and
 // scale.exponent= (the log-log slope of the total seconds from the smallest count to the largest;
-// also per stage, and scale.exponent.peak_mb for memory).
+// also per stage, and scale.exponent.peak_mb for memory). `--partners=all|nearest|auto` sets
+// SeedOptions::partners (default auto); the accuracy of the clusters against the generator's truth
+// (cluster.accuracy of docs/clustering.md) is printed with the counts, outside the timings.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,8 +22,10 @@
 #include <vector>
 
 #include "cohandle/core/parallel.h"
+#include "cohandle/learn/cluster_metrics.h"
 #include "cohandle/learn/learn_handles.h"
 #include "cohandle/learn/seed_clusters.h"
+#include "cohandle/learn/surface_truth.h"
 #include "cohandle/pipeline/run_pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/abstractor.h"
@@ -52,8 +56,14 @@ void reset_peak() {
   out << "5";
 }
 
+// Options given on the command line, passed on to each child.
+struct BenchOptions {
+  cohandle::SeedOptions seeds;
+  std::string arguments;  // as given, for the children
+};
+
 // One count in this process: prints "stage seconds peak_mb" lines on stdout.
-int run_one(int models) {
+int run_one(int models, const BenchOptions& options) {
   const int threads = cohandle::resolve_threads(0);
   cohandle::PluginHost::Options host_options;
   host_options.search_path = cohandle::plugin_search_path({});
@@ -92,7 +102,7 @@ int run_one(int models) {
   });
   cohandle::ClusteringInput input;
   stage("seeds", [&] {
-    input = cohandle::prepare_clustering(collection, segmentation, abstractions, cohandle::SeedOptions(), threads);
+    input = cohandle::prepare_clustering(collection, segmentation, abstractions, options.seeds, threads);
   });
   cohandle::Clustering clustering;
   stage("cluster", [&] {
@@ -104,8 +114,16 @@ int run_one(int models) {
                                                                        cohandle::LearnOptions(), threads);
     if (learned.model.handles.empty()) std::fprintf(stderr, "no handles learned\n");
   });
-  std::fprintf(stderr, "\n%d models: %zu surfaces, %d seeds, %d clusters\n", models, input.surfaces.size(), input.seed_count,
-               clustering.cluster_count);
+  const std::vector<int> truth = cohandle::surface_truth_classes(collection, abstractions, clustering.surfaces);
+  std::vector<int> predicted_known, truth_known;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (truth[k] < 0) continue;
+    predicted_known.push_back(clustering.cluster[k]);
+    truth_known.push_back(truth[k]);
+  }
+  std::fprintf(stderr, "\n%d models: %zu surfaces, %d seeds, %d clusters, cluster.accuracy %.4f (partners %s)\n", models,
+               input.surfaces.size(), input.seed_count, clustering.cluster_count,
+               cohandle::clustering_accuracy(predicted_known, truth_known), cohandle::to_string(options.seeds.partners).c_str());
   return 0;
 }
 
@@ -115,8 +133,8 @@ struct Measured {
 };
 
 // Runs `self --one models` and reads its lines.
-bool measure(const char* self, int models, Measured* out) {
-  const std::string command = std::string(self) + " --one " + std::to_string(models);
+bool measure(const char* self, int models, const BenchOptions& options, Measured* out) {
+  const std::string command = std::string(self) + options.arguments + " --one " + std::to_string(models);
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return false;
   char name[64];
@@ -140,14 +158,24 @@ double slope(double small, double large, int n_small, int n_large) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 3 && std::string(argv[1]) == "--one") return run_one(std::atoi(argv[2]));
+  BenchOptions options;
   std::vector<int> counts;
-  for (int i = 1; i < argc; ++i) counts.push_back(std::atoi(argv[i]));
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--partners=", 0) == 0) {
+      options.seeds.partners = cohandle::seed_partners_from_string(arg.substr(11));
+      options.arguments += " " + arg;
+    } else if (arg == "--one" && i + 1 < argc) {
+      return run_one(std::atoi(argv[i + 1]), options);
+    } else {
+      counts.push_back(std::atoi(argv[i]));
+    }
+  }
   if (counts.empty()) counts = {100, 300, 1000};
   std::vector<Measured> rows;
   for (int n : counts) {
     Measured m;
-    if (!measure(argv[0], n, &m)) {
+    if (!measure(argv[0], n, options, &m)) {
       std::fprintf(stderr, "the run of %d models failed\n", n);
       return 1;
     }
