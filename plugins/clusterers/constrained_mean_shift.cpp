@@ -16,6 +16,7 @@ class ConstrainedMeanShift : public cohandle::Clusterer {
     options_.max_iterations = params.value("max_iterations", options_.max_iterations);
     options_.tolerance = params.value("tolerance", options_.tolerance);
     options_.merge_radius = params.value("merge_radius", options_.merge_radius);
+    options_.basins = params.value("basins", options_.basins);
     std::string why;
     if (!options_.is_valid(&why)) throw cohandle::InputError("constrained-mean-shift: " + why);
   }
@@ -46,6 +47,10 @@ COHANDLE_PLUGIN("constrained-mean-shift", "1.0.0", "YK14 constrained mean-shift 
                     "feature units");
   schema.add_double("merge_radius", d.merge_radius,
                     "converged points closer than this are one mode; 0 means bandwidth / 2", 0.0, {}, "feature units");
+  schema.add_bool("basins", d.basins,
+                  "stop a shift once it enters a certified contraction ball around its seed's first end point "
+                  "(end points within (0.9 tolerance + |m(e) - e|) / 0.1 of the full shift's); false shifts every "
+                  "start to convergence");
   registrar.add<ConstrainedMeanShift>("constrained-mean-shift",
                                       "mean shift with a Gaussian kernel whose neighbourhoods include whole seed "
                                       "clusters (YK14 Eq. 2); seeds stay together",

@@ -209,9 +209,55 @@ TEST(ScaleEquivalence, mean_shift_is_eq2_over_every_point_on_generated_cars) {
     SCOPED_TRACE(bandwidth);
     MeanShiftOptions options;
     options.bandwidth = bandwidth;
+    options.basins = false;
     const MeanShiftResult r = constrained_mean_shift(input.features, input.seed, options, 2);
     EXPECT_TRUE(r.end_points == reference_end_points(input.features, input.seed, options));
   }
+}
+
+// Basins change only where a start stops, by at most (0.9 tolerance + |m(e) - e|) / 0.1, with
+// |m(e) - e| below the tolerance for a converged e: well under 1e-4 here.
+double expect_basins_keep_the_clusters(const Eigen::MatrixXd& X, const std::vector<int>& group, MeanShiftOptions options) {
+  options.basins = true;
+  const MeanShiftResult fast = constrained_mean_shift(X, group, options, 2);
+  options.basins = false;
+  const MeanShiftResult full = constrained_mean_shift(X, group, options, 2);
+  EXPECT_EQ(fast.label, full.label);
+  EXPECT_EQ(fast.cluster_count, full.cluster_count);
+  EXPECT_EQ(fast.converged, full.converged);
+  const double bound = (0.9 * options.tolerance + options.tolerance) / 0.1;
+  const double moved = (fast.end_points - full.end_points).rowwise().norm().maxCoeff();
+  EXPECT_LE(moved, bound);
+  EXPECT_LE(fast.max_iterations_used, full.max_iterations_used);
+  return moved;
+}
+
+TEST(ScaleEquivalence, mean_shift_basins_keep_the_clusters_of_generated_cars) {
+  const Generated& g = cars();
+  const ClusteringInput input = prepare_clustering(g.collection, g.segmentation, g.abstractions, SeedOptions(), 2);
+  for (double bandwidth : {0.01, 0.03, 0.05}) {
+    SCOPED_TRACE(bandwidth);
+    MeanShiftOptions options;
+    options.bandwidth = bandwidth;
+    EXPECT_GT(expect_basins_keep_the_clusters(input.features, input.seed, options), 0.0);  // some start stopped early
+  }
+}
+
+TEST(ScaleEquivalence, mean_shift_basins_keep_the_clusters_of_blobs) {
+  Eigen::MatrixXd centres = Eigen::MatrixXd::Zero(4, 15);
+  for (int b = 0; b < 4; ++b) centres(b, b) = 1.0;
+  const Eigen::MatrixXd X = test::gaussian_blobs(centres, 30, 0.05);
+  std::vector<int> blob_groups(static_cast<std::size_t>(X.rows())), mixed(static_cast<std::size_t>(X.rows()));
+  for (std::size_t i = 0; i < mixed.size(); ++i) {
+    blob_groups[i] = static_cast<int>(i / 10);  // groups of 10 points within a blob
+    mixed[i] = static_cast<int>(i % 37);        // groups across blobs
+  }
+  MeanShiftOptions options;
+  options.bandwidth = 0.1;
+  EXPECT_GT(expect_basins_keep_the_clusters(X, blob_groups, options), 0.0);
+  EXPECT_GT(expect_basins_keep_the_clusters(X, mixed, options), 0.0);
+  options.bandwidth = 0.03;  // points about two bandwidths apart: few shifts enter a basin
+  expect_basins_keep_the_clusters(X, blob_groups, options);
 }
 
 void expect_same_shift(const Eigen::MatrixXd& X, const std::vector<int>& group, MeanShiftOptions options) {

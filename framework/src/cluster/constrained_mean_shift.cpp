@@ -9,12 +9,21 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+
 #include "cohandle/cluster/clustering_from_labels.h"
 #include "cohandle/core/parallel.h"
 #include "feature_index.h"
 #include "mean_shift_start.h"
 
 namespace cohandle {
+
+namespace {
+
+// A basin is accepted when Eq. 2's Lipschitz bound in it is at most this (docs/clustering.md).
+constexpr double kBasinContraction = 0.9;
+
+}  // namespace
 
 bool MeanShiftOptions::is_valid(std::string* why) const {
   auto fail = [why](const std::string& text) {
@@ -61,8 +70,9 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
   for (Eigen::Index j = 0; j < n; ++j) {
     for (std::size_t k = 0; k < d; ++k) rows[static_cast<std::size_t>(j) * d + k] = X(j, static_cast<Eigen::Index>(k));
   }
+  auto row = [&](int j) { return rows.data() + static_cast<std::size_t>(j) * d; };
   auto squared_distance = [&](int j, const Eigen::VectorXd& x) {
-    const double* r = rows.data() + static_cast<std::size_t>(j) * d;
+    const double* r = row(j);
     double sum = 0.0;
     for (std::size_t k = 0; k < d; ++k) {
       const double t = r[k] - x[static_cast<Eigen::Index>(k)];
@@ -76,89 +86,202 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
   const double reach = 0.5 * radius;
   std::unique_ptr<cluster_internal::FeatureIndex> index;
   if (options.spatial_index) index = std::make_unique<cluster_internal::FeatureIndex>(X);
-  parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t start) {
-    Eigen::VectorXd x = X.row(static_cast<Eigen::Index>(start)).transpose();
-    std::vector<char> in_group(members.size());
+
+  // One thread's state: N(x) (ascending), the squared distances to its members, the smallest of
+  // them, the touched groups, and the cached candidate list of the index.
+  struct Workspace {
+    std::vector<char> in_group;
     std::vector<int> neighbourhood, candidates, touched;
     std::vector<std::pair<unsigned, double>> scratch;
-    std::vector<double> d2;        // per entry of neighbourhood
-    std::vector<double> all_d2;    // per point, without the index
-    Eigen::VectorXd numerator(X.cols());
-    Eigen::VectorXd centre;
+    std::vector<double> d2, all_d2;
+    double nearest = 0.0;
+    Eigen::VectorXd centre, numerator;
     double candidate_reach = -1.0;  // no query yet
-    for (int it = 1; it <= options.max_iterations; ++it) {
-      neighbourhood.clear();
-      d2.clear();
-      double nearest = std::numeric_limits<double>::infinity();
-      if (index) {
-        // The candidates of a query at radius + reach around `centre` hold every point within
-        // the radius of any x within `reach` of the centre, so the query is repeated only when
-        // the shift has moved that far.
-        if (!(candidate_reach >= 0.0) || (x - centre).norm() > candidate_reach * (1.0 - 1e-9)) {
-          centre = x;
-          candidate_reach = reach;
-          index->candidates(x, radius + reach, &scratch, &candidates);
-        }
-        touched.clear();
-        for (int j : candidates) {
-          const int g = group_of[static_cast<std::size_t>(j)];
-          if (in_group[static_cast<std::size_t>(g)]) continue;
-          if (squared_distance(j, x) <= radius * radius) {
-            in_group[static_cast<std::size_t>(g)] = 1;
-            touched.push_back(g);
-          }
-        }
-        // N(x) grows to every member of a touched group (YK14 §4.2).
-        for (int g : touched) {
-          const std::vector<int>& m = members[static_cast<std::size_t>(g)];
-          neighbourhood.insert(neighbourhood.end(), m.begin(), m.end());
-          in_group[static_cast<std::size_t>(g)] = 0;
-        }
-        if (touched.size() > 1) std::sort(neighbourhood.begin(), neighbourhood.end());
-        for (int j : neighbourhood) {
-          d2.push_back(squared_distance(j, x));
-          nearest = std::min(nearest, d2.back());
-        }
-      } else {
-        all_d2.resize(static_cast<std::size_t>(n));
-        std::fill(in_group.begin(), in_group.end(), 0);
-        for (Eigen::Index j = 0; j < n; ++j) {
-          all_d2[static_cast<std::size_t>(j)] = squared_distance(static_cast<int>(j), x);
-          if (all_d2[static_cast<std::size_t>(j)] <= radius * radius) in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])] = 1;
-        }
-        // N(x) grows to every member of a touched group (YK14 §4.2).
-        for (Eigen::Index j = 0; j < n; ++j) {
-          if (in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])]) {
-            neighbourhood.push_back(static_cast<int>(j));
-            d2.push_back(all_d2[static_cast<std::size_t>(j)]);
-            nearest = std::min(nearest, d2.back());
-          }
+  };
+  auto find_neighbourhood = [&](const Eigen::VectorXd& x, Workspace& w) {
+    w.neighbourhood.clear();
+    w.d2.clear();
+    w.touched.clear();
+    w.nearest = std::numeric_limits<double>::infinity();
+    if (index) {
+      // The candidates of a query at radius + reach around `centre` hold every point within the
+      // radius of any x within `reach` of the centre, so the query is repeated only when the
+      // shift has moved that far.
+      if (!(w.candidate_reach >= 0.0) || (x - w.centre).norm() > w.candidate_reach * (1.0 - 1e-9)) {
+        w.centre = x;
+        w.candidate_reach = reach;
+        index->candidates(x, radius + reach, &w.scratch, &w.candidates);
+      }
+      for (int j : w.candidates) {
+        const int g = group_of[static_cast<std::size_t>(j)];
+        if (w.in_group[static_cast<std::size_t>(g)]) continue;
+        if (squared_distance(j, x) <= radius * radius) {
+          w.in_group[static_cast<std::size_t>(g)] = 1;
+          w.touched.push_back(g);
         }
       }
+      // N(x) grows to every member of a touched group (YK14 §4.2).
+      for (int g : w.touched) {
+        const std::vector<int>& m = members[static_cast<std::size_t>(g)];
+        w.neighbourhood.insert(w.neighbourhood.end(), m.begin(), m.end());
+        w.in_group[static_cast<std::size_t>(g)] = 0;
+      }
+      if (w.touched.size() > 1) std::sort(w.neighbourhood.begin(), w.neighbourhood.end());
+      for (int j : w.neighbourhood) {
+        w.d2.push_back(squared_distance(j, x));
+        w.nearest = std::min(w.nearest, w.d2.back());
+      }
+    } else {
+      w.all_d2.resize(static_cast<std::size_t>(n));
+      for (Eigen::Index j = 0; j < n; ++j) {
+        w.all_d2[static_cast<std::size_t>(j)] = squared_distance(static_cast<int>(j), x);
+        const int g = group_of[static_cast<std::size_t>(j)];
+        if (w.all_d2[static_cast<std::size_t>(j)] <= radius * radius && !w.in_group[static_cast<std::size_t>(g)]) {
+          w.in_group[static_cast<std::size_t>(g)] = 1;
+          w.touched.push_back(g);
+        }
+      }
+      // N(x) grows to every member of a touched group (YK14 §4.2).
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (w.in_group[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])]) {
+          w.neighbourhood.push_back(static_cast<int>(j));
+          w.d2.push_back(w.all_d2[static_cast<std::size_t>(j)]);
+          w.nearest = std::min(w.nearest, w.d2.back());
+        }
+      }
+      for (int g : w.touched) w.in_group[static_cast<std::size_t>(g)] = 0;
+    }
+  };
+  // YK14 Eq. 2 over the neighbourhood found for x. The kernel values are scaled by
+  // exp(c * nearest) so that far group members cannot underflow the denominator to zero; the
+  // scale cancels in the ratio.
+  auto shifted = [&](Workspace& w) {
+    w.numerator.setZero(X.cols());
+    double denominator = 0.0;
+    for (std::size_t e = 0; e < w.neighbourhood.size(); ++e) {
+      const double weight = std::exp(-c * (w.d2[e] - w.nearest));
+      const double* r = row(w.neighbourhood[e]);
+      for (std::size_t k = 0; k < d; ++k) w.numerator[static_cast<Eigen::Index>(k)] += weight * r[k];
+      denominator += weight;
+    }
+    return Eigen::VectorXd(w.numerator / denominator);
+  };
+  auto new_workspace = [&] {
+    Workspace w;
+    w.in_group.assign(members.size(), 0);
+    return w;
+  };
+
+  // Basins (MeanShiftOptions::basins, docs/clustering.md): balls around the end points of the
+  // first member of each group in which Eq. 2 provably contracts to one fixed point; a later
+  // start that enters one stops there.
+  struct Basin {
+    Eigen::VectorXd centre;
+    double radius = 0.0;  // 0: none
+  };
+  std::vector<Basin> basin_of_group(options.basins ? members.size() : 0);
+  auto certify = [&](const Eigen::VectorXd& e, Workspace& w) {
+    Basin none;
+    find_neighbourhood(e, w);
+    if (w.neighbourhood.empty()) return none;
+    const double delta = (shifted(w) - e).norm();  // |m(e) - e|
+    // Where N(x) stays the same: every group with a member within radius + rho of e has one
+    // within radius - rho.
+    std::vector<double> closest(members.size(), std::numeric_limits<double>::infinity());
+    for (int j = 0; j < static_cast<int>(n); ++j) {
+      double& g = closest[static_cast<std::size_t>(group_of[static_cast<std::size_t>(j)])];
+      g = std::min(g, squared_distance(j, e));
+    }
+    double rho = h;
+    for (double g : closest) {
+      const double dist = std::sqrt(g);
+      if (dist <= radius + h) rho = std::min(rho, std::abs(dist - radius));
+    }
+    rho *= 1.0 - 1e-6;
+    std::vector<double> dist(w.neighbourhood.size());
+    double d_min = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < dist.size(); ++k) {
+      dist[k] = std::sqrt(w.d2[k]);
+      d_min = std::min(d_min, dist[k]);
+    }
+    for (int trial = 0; trial < 40 && rho > 0.0; ++trial, rho *= 0.8) {
+      // For x within rho of e each weight lies in [b_k, a_k] (times a common scale), so the
+      // weighted covariance, the Jacobian of Eq. 2 over 2c, is at most M / sum(b).
+      Eigen::MatrixXd M = Eigen::MatrixXd::Zero(X.cols(), X.cols());
+      double lower = 0.0;
+      for (std::size_t k = 0; k < dist.size(); ++k) {
+        const double near = std::max(0.0, dist[k] - rho), far = dist[k] + rho;
+        const double ref = std::max(0.0, d_min - rho);
+        const double a = std::exp(-c * (near * near - ref * ref));
+        const double b = std::exp(-c * (far * far - ref * ref));
+        Eigen::VectorXd v(X.cols());
+        for (std::size_t q = 0; q < d; ++q) v[static_cast<Eigen::Index>(q)] = row(w.neighbourhood[k])[q] - e[static_cast<Eigen::Index>(q)];
+        M.noalias() += a * v * v.transpose();
+        lower += b;
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(M, Eigen::EigenvaluesOnly);
+      const double lipschitz = 2.0 * c * solver.eigenvalues().maxCoeff() / lower * (1.0 + 1e-9);
+      if (lipschitz <= kBasinContraction && delta <= (1.0 - lipschitz) * rho) return Basin{e, rho};
+    }
+    return none;
+  };
+
+  // A start's shift; a start that is not its group's first member stops in a basin of one of
+  // the groups it touches.
+  auto run_start = [&](std::size_t start, Workspace& w, bool use_basins) {
+    Eigen::VectorXd x = X.row(static_cast<Eigen::Index>(start)).transpose();
+    for (int it = 1; it <= options.max_iterations; ++it) {
+      find_neighbourhood(x, w);
       iterations[start] = it;
-      if (neighbourhood.empty()) {
+      if (w.neighbourhood.empty()) {
         converged[start] = 1;
         break;
       }
-      // YK14 Eq. 2. The kernel values are scaled by exp(c * nearest) so that far group members
-      // cannot underflow the denominator to zero; the scale cancels in the ratio.
-      numerator.setZero();
-      double denominator = 0.0;
-      for (std::size_t e = 0; e < neighbourhood.size(); ++e) {
-        const double w = std::exp(-c * (d2[e] - nearest));
-        const double* r = rows.data() + static_cast<std::size_t>(neighbourhood[e]) * d;
-        for (std::size_t k = 0; k < d; ++k) numerator[static_cast<Eigen::Index>(k)] += w * r[k];
-        denominator += w;
-      }
-      const Eigen::VectorXd m = numerator / denominator;
+      const Eigen::VectorXd m = shifted(w);
       const double step = (m - x).norm();
       x = m;
       if (step < options.tolerance) {
         converged[start] = 1;
         break;
       }
+      if (use_basins) {
+        const Basin* in = nullptr;
+        for (int g : w.touched) {
+          const Basin& b = basin_of_group[static_cast<std::size_t>(g)];
+          if (b.radius > 0.0 && (x - b.centre).norm() <= b.radius * (1.0 - 1e-9)) {
+            in = &b;
+            break;
+          }
+        }
+        if (in) {
+          x = in->centre;
+          converged[start] = 1;
+          break;
+        }
+      }
     }
     end.row(static_cast<Eigen::Index>(start)) = x.transpose();
+  };
+
+  std::vector<char> is_first(static_cast<std::size_t>(n), 0);
+  if (options.basins) {
+    std::vector<std::size_t> firsts;
+    for (const std::vector<int>& m : members) {
+      if (m.size() > 1) firsts.push_back(static_cast<std::size_t>(m.front()));
+    }
+    for (std::size_t f : firsts) is_first[f] = 1;
+    parallel_for(firsts.size(), threads, [&](std::size_t k) {
+      Workspace w = new_workspace();
+      run_start(firsts[k], w, false);
+      if (converged[firsts[k]]) {
+        basin_of_group[static_cast<std::size_t>(group_of[firsts[k]])] = certify(end.row(static_cast<Eigen::Index>(firsts[k])).transpose(), w);
+      }
+    });
+  }
+  parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t start) {
+    if (is_first[start]) return;
+    Workspace w = new_workspace();
+    run_start(start, w, options.basins);
   });
 
   label_modes(std::move(end), merge, group, &result, options.spatial_index);

@@ -19,6 +19,11 @@ struct COHANDLE_EXPORT MeanShiftOptions {
   /// Find neighbourhoods and mode merges through a k-d tree instead of measuring every pair.
   /// The result is the same either way (false is the check the tests make).
   bool spatial_index = true;
+  /// Stop a start's shift once it enters a ball around the end point of its group's first member
+  /// in which Eq. 2 provably contracts to one fixed point (docs/clustering.md, "Basins"); its end
+  /// point is then that end point, within (0.9 tolerance + |m(e) - e|) / 0.1 of where the full
+  /// shift would stop. False shifts every start to its own convergence.
+  bool basins = true;
   /// False, naming the option, its value and the bound, when an option is out of range.
   bool is_valid(std::string* why) const;
 };
