@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <map>
 #include <memory>
@@ -110,7 +111,8 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
       if (!(w.candidate_reach >= 0.0) || (x - w.centre).norm() > w.candidate_reach * (1.0 - 1e-9)) {
         w.centre = x;
         w.candidate_reach = reach;
-        index->candidates(x, radius + reach, &w.scratch, &w.candidates);
+        // Their order decides only the order of the touched groups, which N(x) does not keep.
+        index->candidates(x, radius + reach, &w.scratch, &w.candidates, false);
       }
       for (int j : w.candidates) {
         const int g = group_of[static_cast<std::size_t>(j)];
@@ -120,13 +122,15 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
           w.touched.push_back(g);
         }
       }
-      // N(x) grows to every member of a touched group (YK14 §4.2).
+      // N(x) grows to every member of a touched group (YK14 §4.2), in ascending order: each
+      // group's members are, and the groups are disjoint, so merging keeps it.
       for (int g : w.touched) {
         const std::vector<int>& m = members[static_cast<std::size_t>(g)];
+        const auto middle = static_cast<std::ptrdiff_t>(w.neighbourhood.size());
         w.neighbourhood.insert(w.neighbourhood.end(), m.begin(), m.end());
+        std::inplace_merge(w.neighbourhood.begin(), w.neighbourhood.begin() + middle, w.neighbourhood.end());
         w.in_group[static_cast<std::size_t>(g)] = 0;
       }
-      if (w.touched.size() > 1) std::sort(w.neighbourhood.begin(), w.neighbourhood.end());
       for (int j : w.neighbourhood) {
         w.d2.push_back(squared_distance(j, x));
         w.nearest = std::min(w.nearest, w.d2.back());
@@ -245,12 +249,16 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
         break;
       }
       if (use_basins) {
+        // The basin of the lowest-numbered touched group that holds x, whatever the order of
+        // the touched groups.
         const Basin* in = nullptr;
+        int in_group_number = -1;
         for (int g : w.touched) {
           const Basin& b = basin_of_group[static_cast<std::size_t>(g)];
-          if (b.radius > 0.0 && (x - b.centre).norm() <= b.radius * (1.0 - 1e-9)) {
+          if ((in_group_number < 0 || g < in_group_number) && b.radius > 0.0 &&
+              (x - b.centre).norm() <= b.radius * (1.0 - 1e-9)) {
             in = &b;
-            break;
+            in_group_number = g;
           }
         }
         if (in) {

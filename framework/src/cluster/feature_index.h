@@ -39,16 +39,17 @@ class FeatureIndex {
       : rows_(points),
         tree_(static_cast<std::size_t>(points.cols()), rows_, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {}
 
-  /// Row indices within `radius` (feature units) of `q` (d values), ascending.
+  /// Row indices within `radius` (feature units) of `q` (d values), ascending, or in the tree's
+  /// order (the same for the same query) when `ascending` is false.
   void candidates(const Eigen::VectorXd& q, double radius, std::vector<std::pair<unsigned, double>>* scratch,
-                  std::vector<int>* out) const {
+                  std::vector<int>* out, bool ascending = true) const {
     scratch->clear();
     out->clear();
     const double r2 = radius * radius * (1.0 + 1e-9) + 1e-300;
     tree_.radiusSearch(q.data(), r2, *scratch, nanoflann::SearchParams(32, 0.0f, false));
     out->reserve(scratch->size());
     for (const auto& [index, d2] : *scratch) out->push_back(static_cast<int>(index));
-    std::sort(out->begin(), out->end());
+    if (ascending) std::sort(out->begin(), out->end());
   }
 
  private:
