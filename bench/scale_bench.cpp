@@ -7,7 +7,8 @@
 // Prints a table, then scale.seconds.<models>[.<stage>]=, scale.peak_mb.<models>[.<stage>]= and
 // scale.exponent= (the log-log slope of the total seconds from the smallest count to the largest;
 // also per stage, and scale.exponent.peak_mb for memory). `--partners=all|nearest|auto` sets
-// SeedOptions::partners (default auto); the accuracy of the clusters against the generator's truth
+// SeedOptions::partners (default auto), `--basins=false|true` the constrained-mean-shift
+// parameter `basins` (default true); the accuracy of the clusters against the generator's truth
 // (cluster.accuracy of docs/clustering.md) is printed with the counts, outside the timings.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -59,6 +60,7 @@ void reset_peak() {
 // Options given on the command line, passed on to each child.
 struct BenchOptions {
   cohandle::SeedOptions seeds;
+  nlohmann::json cluster_params = nlohmann::json::object();  // constrained-mean-shift params
   std::string arguments;  // as given, for the children
 };
 
@@ -72,7 +74,7 @@ int run_one(int models, const BenchOptions& options) {
       host.create(cohandle::StageKind::Segment, "given-labels", nullptr));
   auto abstractor = std::dynamic_pointer_cast<cohandle::Abstractor>(host.create(cohandle::StageKind::Abstract, "primitive-fit", nullptr));
   auto clusterer = std::dynamic_pointer_cast<cohandle::Clusterer>(
-      host.create(cohandle::StageKind::Cluster, "constrained-mean-shift", nullptr));
+      host.create(cohandle::StageKind::Cluster, "constrained-mean-shift", options.cluster_params));
   cohandle::StageContext context;
   context.threads = threads;
   context.seed = 1;
@@ -164,6 +166,9 @@ int main(int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg.rfind("--partners=", 0) == 0) {
       options.seeds.partners = cohandle::seed_partners_from_string(arg.substr(11));
+      options.arguments += " " + arg;
+    } else if (arg == "--basins=false" || arg == "--basins=true") {
+      options.cluster_params["basins"] = arg == "--basins=true";
       options.arguments += " " + arg;
     } else if (arg == "--one" && i + 1 < argc) {
       return run_one(std::atoi(argv[i + 1]), options);
