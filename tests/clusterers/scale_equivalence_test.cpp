@@ -243,6 +243,16 @@ TEST(ScaleEquivalence, mean_shift_basins_keep_the_clusters_of_generated_cars) {
   }
 }
 
+TEST(ScaleEquivalence, mean_shift_basins_do_not_depend_on_the_thread_count) {
+  const Generated& g = cars();
+  const ClusteringInput input = prepare_clustering(g.collection, g.segmentation, g.abstractions, SeedOptions(), 2);
+  const MeanShiftResult one = constrained_mean_shift(input.features, input.seed, MeanShiftOptions(), 1);
+  const MeanShiftResult three = constrained_mean_shift(input.features, input.seed, MeanShiftOptions(), 3);
+  EXPECT_EQ(one.label, three.label);
+  EXPECT_TRUE(one.end_points == three.end_points);
+  EXPECT_EQ(one.max_iterations_used, three.max_iterations_used);
+}
+
 TEST(ScaleEquivalence, mean_shift_basins_keep_the_clusters_of_blobs) {
   Eigen::MatrixXd centres = Eigen::MatrixXd::Zero(4, 15);
   for (int b = 0; b < 4; ++b) centres(b, b) = 1.0;
