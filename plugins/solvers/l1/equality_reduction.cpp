@@ -34,8 +34,9 @@ MappedRow map_row(const L1Row& row, const EqualityReduction& r) {
     if (r.root[at(v)] < 0) continue;
     const double k = c * r.scale[at(v)];
     magnitude += std::abs(k);
+    const int root = r.root[at(v)];
     auto it = std::find_if(out.coefficients.begin(), out.coefficients.end(),
-                           [&](const std::pair<int, double>& e) { return e.first == r.root[at(v)]; });
+                           [root](const std::pair<int, double>& e) { return e.first == root; });
     if (it == out.coefficients.end()) {
       out.coefficients.emplace_back(r.root[at(v)], k);
     } else {
