@@ -240,3 +240,22 @@ TEST(ModelJson, ragged_matrix_is_rejected) {
   j["V"][1] = {1, 2};
   EXPECT_ANY_THROW(j.get<Mesh>());
 }
+
+// Integers of a stored result are read with their range checked: a float, a fraction or an
+// integer beyond int is a JSON type error, not a cast (3e86 as int is undefined behaviour; the
+// fuzzer found it in a clustering, fuzz/crashes/model_json/).
+TEST(ModelJson, integers_out_of_the_range_of_int_are_type_errors) {
+  for (const char* text : {R"({"cluster":[66666e5],"seed_clusters":[],"cluster_count":1,"surfaces":[]})",
+                           R"({"cluster":[0.5],"seed_clusters":[],"cluster_count":1,"surfaces":[]})",
+                           R"({"cluster":[4294967296],"seed_clusters":[],"cluster_count":1,"surfaces":[]})",
+                           R"({"cluster":[0],"seed_clusters":[0],"cluster_count":-2147483649,"surfaces":[]})"}) {
+    EXPECT_THROW(nlohmann::json::parse(text).get<cohandle::Clustering>(), nlohmann::json::type_error) << text;
+  }
+  // In range, negative ones too, they read as before.
+  const auto c = nlohmann::json::parse(R"({"cluster":[-1, 2147483647],"seed_clusters":[0, 1],"cluster_count":2,"surfaces":[]})")
+                     .get<cohandle::Clustering>();
+  EXPECT_EQ(c.cluster, (std::vector<int>{-1, 2147483647}));
+  // Mesh faces as well.
+  EXPECT_THROW(nlohmann::json::parse(R"({"V":[[0,0,0],[1,0,0],[0,1,0]],"F":[[0,1,2.5]]})").get<cohandle::Mesh>(),
+               nlohmann::json::exception);
+}

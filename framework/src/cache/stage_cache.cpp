@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cohandle/cache/sha256.h"
+#include "../model/eigen_json.h"
 
 namespace fs = std::filesystem;
 
@@ -63,7 +64,7 @@ std::string verify_entry(const fs::path& dir, const std::string& stage, const st
   }
   try {
     if (!j.is_object() || j.value("format", "") != "cohandle-stage-cache") return "entry.json is not a cohandle cache entry";
-    const int version = j.at("format_version").get<int>();
+    const int version = detail::int_from_json(j.at("format_version"));
     if (version != kStageCacheFormatVersion) {
       return "format version " + std::to_string(version) + ", this cohandle reads " +
              std::to_string(kStageCacheFormatVersion);

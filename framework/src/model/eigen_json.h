@@ -1,9 +1,40 @@
 #pragma once
-// JSON for Eigen values used by the data model: matrices as arrays of rows.
+// JSON for Eigen values used by the data model: matrices as arrays of rows; and integers read
+// with their range checked.
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <vector>
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 namespace cohandle::detail {
+
+/// The int in `j`: a JSON integer within int's range. nlohmann's get<int>() converts a float or
+/// an integer of any size with a cast, which for 3e86 is undefined behaviour; stored stage results
+/// are outside input, so every integer of the data model is read through this. Throws
+/// nlohmann::json::type_error (302) otherwise.
+inline int int_from_json(const nlohmann::json& j) {
+  if (j.is_number_integer()) {
+    const bool fits = j.is_number_unsigned()
+                          ? j.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+                          : j.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                j.get<std::int64_t>() <= std::numeric_limits<int>::max();
+    if (fits) return static_cast<int>(j.get<std::int64_t>());
+  }
+  throw nlohmann::json::type_error::create(302, "expected an integer in the range of int, got " + j.dump(), &j);
+}
+
+/// An array of ints, each read by int_from_json. Throws nlohmann::json::type_error (302).
+inline std::vector<int> ints_from_json(const nlohmann::json& j) {
+  if (!j.is_array()) throw nlohmann::json::type_error::create(302, "expected an array of integers", &j);
+  std::vector<int> out;
+  out.reserve(j.size());
+  for (const nlohmann::json& v : j) out.push_back(int_from_json(v));
+  return out;
+}
 
 template <class Derived>
 nlohmann::json matrix_to_json(const Eigen::MatrixBase<Derived>& M) {
@@ -31,7 +62,14 @@ void matrix_from_json(const nlohmann::json& j, Matrix& M) {
       throw nlohmann::json::type_error::create(302, "matrix row " + std::to_string(i) + " must have " +
                                                         std::to_string(cols) + " entries", &row);
     }
-    for (Eigen::Index k = 0; k < cols; ++k) M(i, k) = row[static_cast<std::size_t>(k)].get<Scalar>();
+    for (Eigen::Index k = 0; k < cols; ++k) {
+      const nlohmann::json& v = row[static_cast<std::size_t>(k)];
+      if constexpr (std::is_integral_v<Scalar>) {
+        M(i, k) = static_cast<Scalar>(int_from_json(v));
+      } else {
+        M(i, k) = v.get<Scalar>();
+      }
+    }
   }
 }
 

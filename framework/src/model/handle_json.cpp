@@ -17,7 +17,7 @@ void to_json(nlohmann::json& j, const ShapeSegmentation& s) {
 }
 void from_json(const nlohmann::json& j, ShapeSegmentation& s) {
   s.shape_id = j.at("shape_id").get<std::string>();
-  s.face_segment = j.at("face_segment").get<std::vector<int>>();
+  s.face_segment = detail::ints_from_json(j.at("face_segment"));
 }
 
 void to_json(nlohmann::json& j, const Segmentation& s) {
@@ -30,7 +30,7 @@ void from_json(const nlohmann::json& j, Segmentation& s) {
   s.shapes = j.at("shapes").get<std::vector<ShapeSegmentation>>();
   s.symmetric_pairs.clear();
   for (const auto& p : j.value("symmetric_pairs", nlohmann::json::array())) {
-    s.symmetric_pairs.emplace_back(p.at(0).get<int>(), p.at(1).get<int>());
+    s.symmetric_pairs.emplace_back(detail::int_from_json(p.at(0)), detail::int_from_json(p.at(1)));
   }
 }
 
@@ -50,10 +50,10 @@ void to_json(nlohmann::json& j, const Surface& s) {
 }
 void from_json(const nlohmann::json& j, Surface& s) {
   s.name = j.at("name").get<std::string>();
-  s.segment = j.at("segment").get<int>();
+  s.segment = detail::int_from_json(j.at("segment"));
   s.family = surface_family_from_string(j.at("family").get<std::string>());
   s.parameters = j.at("parameters").get<std::vector<double>>();
-  s.faces = j.at("faces").get<std::vector<int>>();
+  s.faces = detail::ints_from_json(j.at("faces"));
   s.primitive = j.value("primitive", "");
   s.support_faces = j.value("support_faces", std::vector<int>{});
   detail::matrix_from_json(j.at("samples"), s.samples);
@@ -67,7 +67,7 @@ void to_json(nlohmann::json& j, const SegmentAbstraction& s) {
   j = nlohmann::json{{"segment", s.segment}, {"volume", s.volume}, {"surfaces", s.surfaces}, {"coverage", s.coverage}};
 }
 void from_json(const nlohmann::json& j, SegmentAbstraction& s) {
-  s.segment = j.at("segment").get<int>();
+  s.segment = detail::int_from_json(j.at("segment"));
   s.volume = j.at("volume").get<Mesh>();
   s.surfaces = j.at("surfaces").get<std::vector<Surface>>();
   s.coverage = j.at("coverage").get<double>();
@@ -83,9 +83,9 @@ void from_json(const nlohmann::json& j, Abstraction& a) {
 
 void to_json(nlohmann::json& j, const SurfaceRef& s) { j = nlohmann::json{s.shape, s.segment, s.surface}; }
 void from_json(const nlohmann::json& j, SurfaceRef& s) {
-  s.shape = j.at(0).get<int>();
-  s.segment = j.at(1).get<int>();
-  s.surface = j.at(2).get<int>();
+  s.shape = detail::int_from_json(j.at(0));
+  s.segment = detail::int_from_json(j.at(1));
+  s.surface = detail::int_from_json(j.at(2));
 }
 
 void to_json(nlohmann::json& j, const Clustering& c) {
@@ -96,9 +96,9 @@ void to_json(nlohmann::json& j, const Clustering& c) {
 }
 void from_json(const nlohmann::json& j, Clustering& c) {
   c.surfaces = j.at("surfaces").get<std::vector<SurfaceRef>>();
-  c.cluster = j.at("cluster").get<std::vector<int>>();
-  c.seed_clusters = j.at("seed_clusters").get<std::vector<int>>();
-  c.cluster_count = j.at("cluster_count").get<int>();
+  c.cluster = detail::ints_from_json(j.at("cluster"));
+  c.seed_clusters = detail::ints_from_json(j.at("seed_clusters"));
+  c.cluster_count = detail::int_from_json(j.at("cluster_count"));
 }
 
 void to_json(nlohmann::json& j, const DofStatistics& d) {
@@ -130,10 +130,10 @@ void to_json(nlohmann::json& j, const HandleInstance& h) {
                      {"values", values}};
 }
 void from_json(const nlohmann::json& j, HandleInstance& h) {
-  h.shape = j.at("shape").get<int>();
+  h.shape = detail::int_from_json(j.at("shape"));
   h.shape_id = j.at("shape_id").get<std::string>();
-  h.segment = j.at("segment").get<int>();
-  h.surface = j.at("surface").get<int>();
+  h.segment = detail::int_from_json(j.at("segment"));
+  h.surface = detail::int_from_json(j.at("surface"));
   h.values.clear();
   for (const auto& [name, value] : j.at("values").items()) h.values[dof_from_string(name)] = value.get<double>();
 }
@@ -152,7 +152,7 @@ void to_json(nlohmann::json& j, const Handle& h) {
                      {"instances", h.instances}};
 }
 void from_json(const nlohmann::json& j, Handle& h) {
-  h.cluster = j.at("cluster").get<int>();
+  h.cluster = detail::int_from_json(j.at("cluster"));
   h.name = j.at("name").get<std::string>();
   h.family = surface_family_from_string(j.at("family").get<std::string>());
   h.p_plane = j.value("p_plane", 0.0);
@@ -179,9 +179,9 @@ void to_json(nlohmann::json& j, const Conditional& c) {
                      {"same_segment", c.same_segment}};
 }
 void from_json(const nlohmann::json& j, Conditional& c) {
-  c.dependent_handle = j.at("dependent_handle").get<int>();
+  c.dependent_handle = detail::int_from_json(j.at("dependent_handle"));
   c.dependent_dof = dof_from_string(j.at("dependent_dof").get<std::string>());
-  c.source_handle = j.at("source_handle").get<int>();
+  c.source_handle = detail::int_from_json(j.at("source_handle"));
   c.source_dof = dof_from_string(j.at("source_dof").get<std::string>());
   c.mean_dependent = j.at("mean_dependent").get<double>();
   c.mean_source = j.at("mean_source").get<double>();
@@ -196,8 +196,8 @@ void to_json(nlohmann::json& j, const ContactEdge& e) {
   j = nlohmann::json{{"a", e.a}, {"b", e.b}, {"count", e.count}, {"same_segment", e.same_segment}};
 }
 void from_json(const nlohmann::json& j, ContactEdge& e) {
-  e.a = j.at("a").get<int>();
-  e.b = j.at("b").get<int>();
+  e.a = detail::int_from_json(j.at("a"));
+  e.b = detail::int_from_json(j.at("b"));
   e.count = j.value("count", 0);
   e.same_segment = j.value("same_segment", false);
 }
@@ -218,7 +218,7 @@ void from_json(const nlohmann::json& j, HandleModel& m) {
   m.handles = j.at("handles").get<std::vector<Handle>>();
   m.conditionals = j.at("conditionals").get<std::vector<Conditional>>();
   m.contacts = j.at("contacts").get<std::vector<ContactEdge>>();
-  m.anchors = j.at("anchors").get<std::vector<int>>();
+  m.anchors = detail::ints_from_json(j.at("anchors"));
   m.significant = j.value("significant", std::vector<int>{});
   m.identities = j.value("identities", std::vector<int>{});
   m.shape_scale = j.value("shape_scale", std::vector<double>{});
@@ -250,8 +250,8 @@ void to_json(nlohmann::json& j, const SilhouetteEdit& s) {
   j = nlohmann::json{{"edit", s.edit}, {"handle", s.handle}, {"handle_name", s.handle_name}, {"silhouette", s.silhouette}};
 }
 void from_json(const nlohmann::json& j, SilhouetteEdit& s) {
-  s.edit = j.at("edit").get<int>();
-  s.handle = j.at("handle").get<int>();
+  s.edit = detail::int_from_json(j.at("edit"));
+  s.handle = detail::int_from_json(j.at("handle"));
   s.handle_name = j.at("handle_name").get<std::string>();
   s.silhouette = j.at("silhouette").get<Silhouette>();
 }
@@ -292,7 +292,7 @@ void to_json(nlohmann::json& j, const PlannedHandle& p) {
   if (!p.provenance.empty()) j["provenance"] = p.provenance;
 }
 void from_json(const nlohmann::json& j, PlannedHandle& p) {
-  p.handle = j.at("handle").get<int>();
+  p.handle = detail::int_from_json(j.at("handle"));
   p.role = handle_role_from_string(j.at("role").get<std::string>());
   p.values = j.at("values").get<std::map<std::string, double>>();
   p.reason = j.value("reason", "");
@@ -314,11 +314,11 @@ void to_json(nlohmann::json& j, const SoftConstraintViolation& v) {
                      {"untouched", v.untouched}};
 }
 void from_json(const nlohmann::json& j, SoftConstraintViolation& v) {
-  v.conditional = j.at("conditional").get<int>();
+  v.conditional = detail::int_from_json(j.at("conditional"));
   v.label = j.value("label", "");
-  v.dependent_handle = j.at("dependent_handle").get<int>();
+  v.dependent_handle = detail::int_from_json(j.at("dependent_handle"));
   v.dependent_dof = dof_from_string(j.at("dependent_dof").get<std::string>());
-  v.source_handle = j.at("source_handle").get<int>();
+  v.source_handle = detail::int_from_json(j.at("source_handle"));
   v.source_dof = dof_from_string(j.at("source_dof").get<std::string>());
   v.value = j.at("value").get<double>();
   v.expected = j.at("expected").get<double>();
@@ -337,8 +337,8 @@ void to_json(nlohmann::json& j, const ResolvedDofValue& v) {
                      {"beyond_range", v.beyond_range}};
 }
 void from_json(const nlohmann::json& j, ResolvedDofValue& v) {
-  v.edit = j.at("edit").get<int>();
-  v.handle = j.at("handle").get<int>();
+  v.edit = detail::int_from_json(j.at("edit"));
+  v.handle = detail::int_from_json(j.at("handle"));
   v.handle_name = j.value("handle_name", "");
   v.dof = dof_from_string(j.at("dof").get<std::string>());
   v.requested = j.value("requested", "");
@@ -374,7 +374,7 @@ void from_json(const nlohmann::json& j, EditPlan& p) {
   p.shape_id = j.at("shape_id").get<std::string>();
   p.handles = j.at("handles").get<std::vector<PlannedHandle>>();
   p.converged = j.at("converged").get<bool>();
-  p.iterations = j.at("iterations").get<int>();
+  p.iterations = detail::int_from_json(j.at("iterations"));
   p.objective = j.at("objective").get<double>();
   p.message = j.value("message", "");
   p.task = j.value("task", -1);

@@ -77,7 +77,7 @@ void from_json(const nlohmann::json& j, DeformResult& r) {
   detail::matrix_from_json(j.at("V"), r.V);
   r.handle_residual = j.at("handle_residual").get<double>();
   r.energy = j.at("energy").get<double>();
-  r.iterations = j.at("iterations").get<int>();
+  r.iterations = detail::int_from_json(j.at("iterations"));
   r.converged = j.at("converged").get<bool>();
   r.precompute_seconds = j.at("precompute_seconds").get<double>();
   r.solve_seconds = j.at("solve_seconds").get<double>();

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "cohandle/plugin/plugin_host.h"
+#include "../model/eigen_json.h"
 
 namespace cohandle {
 
@@ -39,8 +40,8 @@ void from_json(const nlohmann::json& j, PluginInfo& p) {
   p.version = j.at("version").get<std::string>();
   p.description = j.at("description").get<std::string>();
   p.library_path = j.at("library").get<std::string>();
-  p.abi_major = j.at("abi").at("major").get<int>();
-  p.abi_minor = j.at("abi").at("minor").get<int>();
+  p.abi_major = detail::int_from_json(j.at("abi").at("major"));
+  p.abi_minor = detail::int_from_json(j.at("abi").at("minor"));
   p.stages = j.at("stages").get<std::vector<StageInfo>>();
 }
 
