@@ -6,6 +6,7 @@
 #include <map>
 
 #include "cohandle/error.h"
+#include "cohandle/propagate/handle_configuration.h"
 
 namespace cohandle {
 
@@ -62,21 +63,9 @@ HandleModel transfer_statistics(const HandleModel& own, const HandleModel& other
     throw InputError("style transfer: the correspondence does not match the handle model");
   }
   HandleModel out = own;
-  // The model's own DOF values (the mean over its instances of each handle), for its standing.
-  std::vector<std::map<Dof, double>> value(own.handles.size());
-  if (standing_of >= 0) {
-    for (std::size_t h = 0; h < own.handles.size(); ++h) {
-      std::map<Dof, int> count;
-      for (const HandleInstance& i : own.handles[h].instances) {
-        if (i.shape != standing_of) continue;
-        for (const auto& [dof, v] : i.values) {
-          value[h][dof] += v;
-          ++count[dof];
-        }
-      }
-      for (auto& [dof, v] : value[h]) v /= count[dof];
-    }
-  }
+  // The model's own DOF values (per handle, the mean over its instances), for its standing.
+  const HandleConfiguration value =
+      standing_of >= 0 ? handle_configuration(own, standing_of) : HandleConfiguration(own.handles.size());
   std::vector<int> own_of(other.handles.size(), -1);
   for (std::size_t h = 0; h < own.handles.size(); ++h) {
     const int t = correspondence.target_of[h];
