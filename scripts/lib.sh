@@ -51,6 +51,9 @@ cohandle_build() {
   if [ ! -f "$COHANDLE_BUILD/CMakeCache.txt" ]; then
     echo "== configuring in $COHANDLE_BUILD"
     cmake -S "$COHANDLE_ROOT" -B "$COHANDLE_BUILD" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release "$@"
+  elif [ "$#" -gt 0 ]; then
+    # An existing tree takes the caller's settings too (e.g. the sanitizer build's flags).
+    cmake -S "$COHANDLE_ROOT" -B "$COHANDLE_BUILD" "$@" >/dev/null
   fi
   echo "== building"
   # ccache shares results between clones and worktrees when paths are relative to this base.
