@@ -85,6 +85,7 @@ struct Settings {
   std::string host = "127.0.0.1";  ///< serve --host
   int port = 8080;                 ///< serve --port
   std::string shard;        ///< run/sweep --shard i/N
+  std::string phase;        ///< run --phase shapes|learn|tasks
   bool mpi = false;         ///< run/sweep --mpi
   cohandle::cli::SlurmOptions slurm;  ///< run/sweep --emit-slurm DIR and its options
   bool no_report = false;   ///< --emit-slurm: the final job writes no report
@@ -219,7 +220,8 @@ int emit_run_slurm(const Settings& s, const cohandle::Pipeline& pipeline, const 
     steps.push_back(report);
   }
   const int shards = s.slurm.shards > 0 ? s.slurm.shards : 8;
-  for (const std::string& f : cohandle::cli::write_slurm_scripts(s.slurm, pipeline.name, run, steps, shards)) {
+  for (const std::string& f : cohandle::cli::write_slurm_scripts(s.slurm, pipeline.name, run, steps, shards,
+                                                                      cohandle::has_task_phase(pipeline))) {
     std::cout << "wrote " << f << "\n";
   }
   std::cout << "submit with: bash " << std::filesystem::absolute(s.slurm.dir).lexically_normal().string() << "/submit.sh\n";
@@ -238,9 +240,13 @@ int run(const Settings& s, const std::string& executable) {
   options.isolate = s.isolate;
   if (!s.slurm.dir.empty()) return emit_run_slurm(s, pipeline, options, executable);
   if (s.mpi) return cohandle::cli::run_mpi(pipeline, *host, options, nullptr, nullptr);
-  if (!s.shard.empty()) {
-    const cohandle::ShardSummary shard =
-        cohandle::run_shard(pipeline, *host, options, cohandle::parse_shard(s.shard));
+  if (!s.shard.empty() || !s.phase.empty()) {
+    cohandle::ShardSpec spec = s.shard.empty() ? cohandle::ShardSpec{} : cohandle::parse_shard(s.shard);
+    spec.phase = s.phase.empty() ? cohandle::ShardPhase::Shapes : cohandle::parse_shard_phase(s.phase);
+    if (spec.phase != cohandle::ShardPhase::Learn && s.shard.empty()) {
+      throw cohandle::InputError("--phase " + s.phase + " is the work of one shard: give --shard i/N too");
+    }
+    const cohandle::ShardSummary shard = cohandle::run_shard(pipeline, *host, options, spec);
     std::cout << cohandle::format_shard_summary(shard) << "\n";
     return kExitOk;
   }
@@ -653,6 +659,12 @@ int main(int argc, char** argv) {
     cmd->add_flag("--no-report", s.no_report, "with --emit-slurm: the final job writes no HTML report");
   };
   add_scale_options(run_cmd, "the per-shape stages", "8");
+  run_cmd
+      ->add_option("--phase", s.phase,
+                   "with --shard: shapes (the per-shape stages, the default), tasks (the tasks' plans and deformations "
+                   "of the shard's models); learn: the collection-wide stages into the cache, one process")
+      ->excludes("--mpi")
+      ->excludes("--emit-slurm");
 
   CLI::App* serve_cmd = app.add_subcommand(
       "serve", "run a pipeline's analysis, then serve the interactive editor: a web page and its JSON API "

@@ -63,6 +63,15 @@ std::string sbatch_header(const SlurmOptions& o, const std::string& job, const s
   return h;
 }
 
+// The header of a job array of `shards` tasks.
+std::string array_header(const SlurmOptions& o, const std::string& job, const std::string& log, int shards) {
+  return sbatch_header(o, job, log) + "#SBATCH --array=0-" + std::to_string(shards - 1) +
+         (o.throttle > 0 ? "%" + std::to_string(o.throttle) : "") + "\n";
+}
+
+// The lines every script starts its work with: stop at the first error, in the folder of --emit-slurm.
+std::string script_preamble() { return "set -euo pipefail\ncd " + shell_quote(fs::current_path().string()) + "\n"; }
+
 // A job name Slurm and a shell both take: letters, digits, - _ . only.
 std::string job_name(const std::string& name) {
   std::string out;
@@ -135,11 +144,10 @@ int report_error(int rank) {
   }
 }
 
-// An MPI command's two phases: every rank runs its share; when every share succeeded, rank 0
-// runs `gather` (which finds the shares' results in the cache or the output folder); every rank
-// returns rank 0's exit code. `when_a_rank_failed` is what rank 0 says when one did.
-int share_then_gather(const MpiSession& mpi, const std::function<void()>& share, const std::function<int()>& gather,
-                      const std::string& when_a_rank_failed) {
+// Every rank runs its share. Returns 0 on every rank when every share succeeded; else, on every
+// rank, rank 0's exit code (1 when rank 0's share succeeded). `when_a_rank_failed` is what rank 0
+// says when one did.
+int on_every_rank(const MpiSession& mpi, const std::function<void()>& share, const std::string& when_a_rank_failed) {
   int code = 0;
   try {
     share();
@@ -150,14 +158,29 @@ int share_then_gather(const MpiSession& mpi, const std::function<void()>& share,
     if (mpi.rank == 0 && !when_a_rank_failed.empty()) std::cerr << when_a_rank_failed << "\n";
     return mpi.broadcast_from_root(code != 0 ? code : 1);
   }
+  return 0;
+}
+
+// Rank 0 runs `work`; every rank returns its exit code.
+int on_rank_zero(const MpiSession& mpi, const std::function<int()>& work) {
+  int code = 0;
   if (mpi.rank == 0) {
     try {
-      code = gather();
+      code = work();
     } catch (...) {
       code = report_error(0);
     }
   }
   return mpi.broadcast_from_root(code);
+}
+
+// An MPI command's two phases: every rank runs its share; when every share succeeded, rank 0
+// runs `gather` (which finds the shares' results in the cache or the output folder); every rank
+// returns rank 0's exit code.
+int share_then_gather(const MpiSession& mpi, const std::function<void()>& share, const std::function<int()>& gather,
+                      const std::string& when_a_rank_failed) {
+  const int code = on_every_rank(mpi, share, when_a_rank_failed);
+  return code != 0 ? code : on_rank_zero(mpi, gather);
 }
 
 #else
@@ -176,7 +199,7 @@ std::string shell_quote(const std::string& text) {
 }
 
 std::vector<std::string> write_slurm_scripts(const SlurmOptions& o, const std::string& name, const Command& shard_command,
-                                             const std::vector<Command>& final_steps, int shards) {
+                                             const std::vector<Command>& final_steps, int shards, bool task_phase) {
   if (shards < 1) throw InputError("--shards must be >= 1, got " + std::to_string(shards));
   if (o.throttle < 0) throw InputError("--array-throttle must be >= 0, got " + std::to_string(o.throttle));
   if (o.time.empty() || o.time.find_first_of(" \t\n'\"") != std::string::npos) {
@@ -192,19 +215,29 @@ std::vector<std::string> write_slurm_scripts(const SlurmOptions& o, const std::s
   const std::string job = job_name(name);
   const std::string count = std::to_string(shards);
 
-  std::string array = sbatch_header(o, job + "-shards", (dir / "logs" / "shard-%a.log").string());
-  array += "#SBATCH --array=0-" + std::to_string(shards - 1) + (o.throttle > 0 ? "%" + std::to_string(o.throttle) : "") + "\n";
+  const std::string task_id = "shard=\"${SLURM_ARRAY_TASK_ID:?run this script with sbatch, or set SLURM_ARRAY_TASK_ID}\"\n";
+  std::string array = array_header(o, job + "-shards", (dir / "logs" / "shard-%a.log").string(), shards);
   array += "# One shard of the per-shape work per array task, into the shared stage cache (docs/cluster.md).\n";
   array += "# A task that dies leaves the cache consistent: resubmitting redoes only unfinished shapes.\n";
-  array += "set -euo pipefail\n";
-  array += "cd " + shell_quote(fs::current_path().string()) + "\n";
-  array += "shard=\"${SLURM_ARRAY_TASK_ID:?run this script with sbatch, or set SLURM_ARRAY_TASK_ID}\"\n";
+  array += script_preamble() + task_id;
   array += "exec " + join(shard_command) + " --shard \"${shard}/" + count + "\"\n";
 
+  // With tasks: the collection-wide stages once, then a second array of the tasks' work by model.
+  std::string learn = sbatch_header(o, job + "-learn", (dir / "logs" / "learn.log").string());
+  learn += "# After every shard: the collection-wide stages (seeds, cluster, learn) once, into the cache.\n";
+  learn += script_preamble();
+  learn += "exec " + join(shard_command) + " --phase learn\n";
+  std::string tasks = array_header(o, job + "-tasks", (dir / "logs" / "tasks-%a.log").string(), shards);
+  tasks += "# After the learn job: the tasks' edit plans and deformations (the deformer's preparation\n";
+  tasks += "# included) of one shard's models per array task, into the cache. Resubmitting redoes only\n";
+  tasks += "# the edits that are not cached.\n";
+  tasks += script_preamble() + task_id;
+  tasks += "exec " + join(shard_command) + " --shard \"${shard}/" + count + "\" --phase tasks\n";
+
   std::string final = sbatch_header(o, job + "-final", (dir / "logs" / "final.log").string());
-  final += "# After every shard: the collection-wide stages (everything per shape is cached) and the report.\n";
-  final += "set -euo pipefail\n";
-  final += "cd " + shell_quote(fs::current_path().string()) + "\n";
+  final += task_phase ? "# After every task shard: the run, which finds every stage and edit cached, and the report.\n"
+                      : "# After every shard: the collection-wide stages (everything per shape is cached) and the report.\n";
+  final += script_preamble();
   for (const Command& step : final_steps) final += join(step) + "\n";
 
   std::string submit = "#!/bin/bash\n";
@@ -213,13 +246,33 @@ std::vector<std::string> write_slurm_scripts(const SlurmOptions& o, const std::s
   submit += "here=\"$(cd \"$(dirname \"$0\")\" && pwd)\"\n";
   submit += "array=\"$(sbatch --parsable \"$here/shards.sbatch\")\"\n";
   submit += "array=\"${array%%;*}\"\n";
-  submit += "final=\"$(sbatch --parsable --dependency=afterok:\"$array\" \"$here/final.sbatch\")\"\n";
-  submit += "echo \"submitted shards as job $array (" + count + " tasks) and the final job as ${final%%;*}\"\n";
+  if (task_phase) {
+    submit += "learn=\"$(sbatch --parsable --dependency=afterok:\"$array\" \"$here/learn.sbatch\")\"\n";
+    submit += "learn=\"${learn%%;*}\"\n";
+    submit += "tasks=\"$(sbatch --parsable --dependency=afterok:\"$learn\" \"$here/tasks.sbatch\")\"\n";
+    submit += "tasks=\"${tasks%%;*}\"\n";
+    submit += "final=\"$(sbatch --parsable --dependency=afterok:\"$tasks\" \"$here/final.sbatch\")\"\n";
+    submit += "echo \"submitted shards as job $array (" + count + " tasks), the learn job as $learn, the task shards as "
+              "$tasks (" + count + " tasks) and the final job as ${final%%;*}\"\n";
+  } else {
+    submit += "final=\"$(sbatch --parsable --dependency=afterok:\"$array\" \"$here/final.sbatch\")\"\n";
+    submit += "echo \"submitted shards as job $array (" + count + " tasks) and the final job as ${final%%;*}\"\n";
+  }
 
+  std::vector<std::string> written;
   write_script(dir / "shards.sbatch", array);
+  written.push_back((dir / "shards.sbatch").string());
+  if (task_phase) {
+    write_script(dir / "learn.sbatch", learn);
+    write_script(dir / "tasks.sbatch", tasks);
+    written.push_back((dir / "learn.sbatch").string());
+    written.push_back((dir / "tasks.sbatch").string());
+  }
   write_script(dir / "final.sbatch", final);
   write_script(dir / "submit.sh", submit);
-  return {(dir / "shards.sbatch").string(), (dir / "final.sbatch").string(), (dir / "submit.sh").string()};
+  written.push_back((dir / "final.sbatch").string());
+  written.push_back((dir / "submit.sh").string());
+  return written;
 }
 
 bool have_mpi() {
@@ -251,20 +304,33 @@ int run_mpi(const Pipeline& pipeline, PluginHost& host, RunOptions options, int*
   }
   MpiSession mpi(argc, argv);
   options.threads = threads_per_rank(options.threads);
-  // Every rank learns whether all shards finished; a failed one leaves the cache consistent.
-  return share_then_gather(
-      mpi,
-      [&] {
-        const ShardSummary summary = run_shard(pipeline, host, options, ShardSpec{mpi.rank, mpi.size});
-        if (!options.quiet) std::cerr << "rank " << mpi.rank << ": " << format_shard_summary(summary) << "\n";
-      },
-      [&] {
-        RunOptions final_options = options;
-        RunSummary summary = run_pipeline(pipeline, host, final_options);
-        std::cout << "results in " << summary.out_dir << "\n";
-        return 0;
-      },
+  auto shard = [&](ShardPhase phase) {
+    const ShardSummary summary = run_shard(pipeline, host, options, ShardSpec{mpi.rank, mpi.size, phase});
+    if (!options.quiet) std::cerr << "rank " << mpi.rank << ": " << format_shard_summary(summary) << "\n";
+  };
+  // Every rank learns whether all shards of a phase finished; a failed one leaves the cache consistent.
+  int code = on_every_rank(
+      mpi, [&] { shard(ShardPhase::Shapes); },
       "error: a rank failed; the shapes the ranks finished are cached, so running again redoes only the rest");
+  if (code != 0) return code;
+  if (has_task_phase(pipeline)) {
+    // The collection-wide stages once, then the tasks' plans and deformations by model.
+    code = on_rank_zero(mpi, [&] {
+      const ShardSummary summary = run_shard(pipeline, host, options, ShardSpec{0, 1, ShardPhase::Learn});
+      if (!options.quiet) std::cerr << "rank 0: " << format_shard_summary(summary) << "\n";
+      return 0;
+    });
+    if (code != 0) return code;
+    code = on_every_rank(
+        mpi, [&] { shard(ShardPhase::Tasks); },
+        "error: a rank failed; the edits the ranks finished are cached, so running again redoes only the rest");
+    if (code != 0) return code;
+  }
+  return on_rank_zero(mpi, [&] {
+    RunSummary summary = run_pipeline(pipeline, host, options);
+    std::cout << "results in " << summary.out_dir << "\n";
+    return 0;
+  });
 #else
   (void)pipeline;
   (void)host;

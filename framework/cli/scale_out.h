@@ -32,17 +32,22 @@ using Command = std::vector<std::string>;
 /// `text` in single quotes for a POSIX shell (a quote inside becomes '\'').
 std::string shell_quote(const std::string& text);
 
-/// Writes DIR/shards.sbatch (a job array: task i runs `base --shard i/N`), DIR/final.sbatch (the
-/// `final_steps`, one command a line, run after every task succeeded) and DIR/submit.sh (submits
-/// the array, then the final job with --dependency=afterok on it), and DIR/logs/. `name` names the
-/// jobs; `shard_arg` is inserted as "--shard" "${SLURM_ARRAY_TASK_ID}/N". Returns the files
-/// written. Throws InputError when DIR cannot be written or an option is out of range.
+/// Writes DIR/shards.sbatch (a job array: task i runs `shard_command --shard i/N`),
+/// DIR/final.sbatch (the `final_steps`, one command a line, run after every task succeeded) and
+/// DIR/submit.sh (submits the array, then the final job with --dependency=afterok on it), and
+/// DIR/logs/. With `task_phase` (a run whose tasks have per-model work, has_task_phase) also
+/// DIR/learn.sbatch (`shard_command --phase learn`, after the array) and DIR/tasks.sbatch (a
+/// second array, `--shard i/N --phase tasks`, after the learn job), and the final job waits for
+/// that array. `name` names the jobs. Returns the files written. Throws InputError when DIR cannot
+/// be written or an option is out of range.
 std::vector<std::string> write_slurm_scripts(const SlurmOptions& options, const std::string& name, const Command& shard_command,
-                                             const std::vector<Command>& final_steps, int shards);
+                                             const std::vector<Command>& final_steps, int shards, bool task_phase = false);
 
 /// MPI: every rank runs its shard (rank/size) of the per-shape stages into the shared cache of
-/// `options` (required), then rank 0, once every rank succeeded, runs the whole pipeline, which
-/// finds them cached, and writes the outputs. Returns the exit code (the same on every rank).
+/// `options` (required). When the pipeline's tasks have per-model work (has_task_phase), rank 0
+/// then runs the collection-wide stages into the cache and every rank its shard of the tasks'
+/// plans and deformations. Last rank 0, once every rank succeeded, runs the whole pipeline,
+/// which finds them cached, and writes the outputs. Returns the exit code (the same on every rank).
 /// Throws InputError when the build has no MPI.
 int run_mpi(const Pipeline& pipeline, PluginHost& host, RunOptions options, int* argc, char*** argv);
 

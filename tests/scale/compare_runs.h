@@ -20,6 +20,15 @@ inline const char* kScalePipeline =
     "tasks:\n  - edit: { shape: car-01, handle: \"wheel-front-left:radial\", set: { r: \"+10%\" } }\n"
     "output: { segments: true, dir: out/scale }\n";
 
+/// kScalePipeline with a co-deformation too: edits on every model, for the task shards.
+inline const char* kTaskPipeline =
+    "version: 1\nname: tasks\nseed: 1\ncollection: { generate: cars, count: 6, seed: 2, density: 0.5 }\n"
+    "stages:\n  segment: { plugin: given-labels }\n  abstract: { plugin: primitive-fit }\n"
+    "  cluster: { plugin: constrained-mean-shift }\n  propagate: { plugin: lp }\n  deform: { plugin: arap }\n"
+    "tasks:\n  - edit: { shape: car-01, handle: \"wheel-front-left:radial\", set: { r: \"+10%\" } }\n"
+    "  - co-deform: { shape: car-03, handle: \"wheel-front-left:radial\", set: { r: \"+20%\" } }\n"
+    "output: { segments: false, dir: out/tasks }\n";
+
 /// Four small generated cars through the analysis only (no tasks): the pipeline of the sweep tests.
 inline const char* kSweepPipeline =
     "version: 1\nname: sweepbase\nseed: 1\ncollection: { generate: cars, count: 4, seed: 2, density: 0.3 }\n"
@@ -39,8 +48,10 @@ inline std::size_t count_entries(const std::string& cache, const std::string& st
 }
 
 /// The same files in both run folders, and the same bytes in each except the files that carry
-/// timings (results.json, edit_plan.json, deform.json), whose results are compared without them.
-inline void expect_same_outputs(const std::filesystem::path& a, const std::filesystem::path& b) {
+/// timings (results.json, edit_plan.json, deform.json), whose results are compared without them
+/// (and without the keys in `also_ignore`).
+inline void expect_same_outputs(const std::filesystem::path& a, const std::filesystem::path& b,
+                                const std::set<std::string>& also_ignore = {}) {
   std::set<std::string> files_a, files_b;
   for (const auto& e : std::filesystem::recursive_directory_iterator(a)) {
     if (e.is_regular_file()) files_a.insert(std::filesystem::relative(e.path(), a).string());
@@ -62,6 +73,10 @@ inline void expect_same_outputs(const std::filesystem::path& a, const std::files
       for (const char* timing : {"seconds", "solve_seconds", "precompute_seconds", "prepare_seconds"}) {
         jx.erase(timing);
         jy.erase(timing);
+      }
+      for (const std::string& key : also_ignore) {
+        jx.erase(key);
+        jy.erase(key);
       }
       EXPECT_EQ(jx, jy) << f;
       continue;

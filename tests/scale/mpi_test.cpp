@@ -59,6 +59,31 @@ TEST(Mpi, two_ranks_write_the_outputs_of_a_single_process_run) {
   test::expect_same_outputs(dir / "mpi", dir / "single");
 }
 
+TEST(Mpi, ranks_share_the_tasks_deformations_by_model) {
+#ifndef COHANDLE_MPIEXEC
+  GTEST_SKIP() << "built without MPI (COHANDLE_WITH_MPI)";
+#endif
+  TempDir dir;
+  write_file(dir / "p.yaml", test::kTaskPipeline);
+  auto r = run_command(mpirun_prefix() + "'" + COHANDLE_EXE + "' run p.yaml --mpi --cache '" + (dir / "cache") +
+                           "' --out mpi --threads 1",
+                       dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("rank 0: learn: collection-wide stages computed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rank 0: tasks shard 0/2: 3 models"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rank 1: tasks shard 1/2: 3 models"), std::string::npos) << r.err;
+  EXPECT_EQ(test::count_entries(dir / "cache", "deform"), 7u);
+  const nlohmann::json results = nlohmann::json::parse(read_file(dir / "mpi/results.json"));
+  for (const auto& stage : results.at("stages")) {
+    if (stage.at("stage") == "deform" || stage.at("stage") == "propagate") {
+      EXPECT_TRUE(stage.at("cached")) << stage.dump();
+    }
+  }
+  r = run_cohandle("run p.yaml --no-cache --out single --quiet", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  test::expect_same_outputs(dir / "mpi", dir / "single");
+}
+
 TEST(Mpi, without_a_cache_the_ranks_cannot_meet) {
 #ifndef COHANDLE_MPIEXEC
   GTEST_SKIP() << "built without MPI (COHANDLE_WITH_MPI)";

@@ -109,6 +109,69 @@ TEST(Shards, shards_then_a_final_run_give_the_single_process_outputs) {
   test::expect_same_outputs(dir / "final", dir / "single");
 }
 
+// The number in "(N computed" of a shard's summary line.
+std::size_t computed_in(const std::string& line) {
+  const std::size_t at = line.find(" edits (");
+  if (at == std::string::npos) return 0;
+  return static_cast<std::size_t>(std::stoul(line.substr(at + 8)));
+}
+
+TEST(Shards, task_shards_deform_their_models_and_the_final_run_loads_every_edit) {
+  TempDir dir;
+  write_file(dir / "p.yaml", test::kTaskPipeline);
+  const std::string cache = dir / "cache";
+  auto run = [&](const std::string& args) { return run_cohandle("run p.yaml --cache '" + cache + "' " + args, dir.path().string()); };
+  for (const char* shard : {"0/2", "1/2"}) ASSERT_EQ(run("--shard " + std::string(shard)).exit_code, 0);
+  // Task shards before the learn job: refused with the fix, or, with --phase tasks alone, asked for a shard.
+  auto r = run("--phase tasks");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--shard i/N"), std::string::npos) << r.err;
+  r = run("--shard 0/2 --phase learn");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("give no --shard"), std::string::npos) << r.err;
+  r = run("--shard 0/2 --phase edits");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("shapes"), std::string::npos) << r.err;
+
+  r = run("--phase learn");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("learn: collection-wide stages computed"), std::string::npos) << r.out;
+  EXPECT_EQ(test::count_entries(cache, "learn"), 1u);
+  EXPECT_EQ(test::count_entries(cache, "deform"), 0u);  // the learn job runs no task
+  // One edit of car-01 and the co-deformation of all six: 7 edits over the two shards' models.
+  std::size_t computed = 0;
+  for (const char* shard : {"0/2", "1/2"}) {
+    r = run("--shard " + std::string(shard) + " --phase tasks --threads 1");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("tasks shard " + std::string(shard) + ": 3 models"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("learned model cached"), std::string::npos) << r.out;
+    computed += computed_in(r.out);
+    EXPECT_GT(computed_in(r.out), 0u) << r.out;
+  }
+  EXPECT_EQ(computed, 7u);
+  EXPECT_EQ(test::count_entries(cache, "deform"), 7u);
+  EXPECT_EQ(test::count_entries(cache, "propagate"), 7u);
+  EXPECT_FALSE(fs::exists(dir / "out"));  // shards write no output folder
+  // A finished task shard computes nothing on rerun.
+  r = run("--shard 1/2 --phase tasks");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(0 computed, "), std::string::npos) << r.out;
+
+  r = run("--out final --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json results = nlohmann::json::parse(test::read_file(dir / "final/results.json"));
+  for (const auto& stage : results.at("stages")) {
+    if (stage.at("stage") != "collection") {
+      EXPECT_TRUE(stage.at("cached")) << stage.dump();
+    }
+  }
+  // Every plan and deformation, the deformers' preparation with them, was done by the shards.
+  EXPECT_EQ(results.at("metrics").at("deform.edits"), 7);
+  r = run_cohandle("run p.yaml --no-cache --out single --quiet", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  test::expect_same_outputs(dir / "final", dir / "single");
+}
+
 TEST(Shards, a_shard_needs_a_cache_and_a_valid_spec) {
   TempDir dir;
   write_file(dir / "p.yaml", test::kScalePipeline);
@@ -179,6 +242,37 @@ TEST(Shards, a_killed_shard_keeps_its_finished_shapes_and_its_rerun_does_the_res
   r = run_cohandle("run p.yaml --no-cache --out single --quiet", dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   test::expect_same_outputs(dir / "final", dir / "single");
+}
+
+TEST(Shards, a_killed_task_shard_keeps_its_finished_edits_and_its_rerun_does_the_rest) {
+  TempDir dir;
+  write_file(dir / "p.yaml", test::kTaskPipeline);
+  const std::string cache = dir / "cache";
+  auto r = run_cohandle("run p.yaml --phase learn --cache '" + cache + "' --quiet", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Killed as soon as its first deformation is stored (7 edits in all, one model at a time).
+  const bool killed = kill_when({"run", "p.yaml", "--shard", "0/1", "--phase", "tasks", "--cache", cache, "--threads", "1",
+                                 "--quiet"},
+                                dir.path(), [&] { return test::count_entries(cache, "deform") >= 1; },
+                                std::chrono::seconds(60));
+  const std::size_t finished = test::count_entries(cache, "deform");
+  r = run_cohandle("run p.yaml --shard 0/1 --phase tasks --cache '" + cache + "'", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  if (killed) {
+    EXPECT_GE(finished, 1u);
+    EXPECT_NE(r.out.find("7 edits (" + std::to_string(7 - finished) + " computed, " + std::to_string(finished) + " cached)"),
+              std::string::npos)
+        << r.out << " finished before the kill: " << finished;
+  }
+  EXPECT_EQ(test::count_entries(cache, "deform"), 7u);
+  r = run_cohandle("run p.yaml --cache '" + cache + "' --out final --quiet", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cohandle("run p.yaml --no-cache --out single --quiet", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The same vertices; the deformer's message tells its session's history (whether car-01's
+  // second edit found the first one's factorisation), which the resumed shard does not share.
+  test::expect_same_outputs(dir / "final", dir / "single", {"message"});
 }
 
 }  // namespace

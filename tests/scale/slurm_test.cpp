@@ -74,6 +74,20 @@ TEST(Slurm, run_scripts_name_the_array_the_options_and_the_final_job) {
   EXPECT_NE(final.find("'report' '" + (dir / "out/scale") + "'"), std::string::npos) << final;
   EXPECT_EQ(final.find("--shard"), std::string::npos) << final;
   EXPECT_NE(submit.find("sbatch --parsable --dependency=afterok:\"$array\""), std::string::npos) << submit;
+  // The pipeline has an edit: the learn job and the array of task shards come between.
+  const std::string learn = read_file(dir / "slurm/learn.sbatch");
+  const std::string tasks = read_file(dir / "slurm/tasks.sbatch");
+  EXPECT_NE(learn.find("--phase learn"), std::string::npos) << learn;
+  EXPECT_EQ(learn.find("--array"), std::string::npos) << learn;
+  EXPECT_NE(tasks.find("#SBATCH --array=0-3%2\n"), std::string::npos) << tasks;
+  EXPECT_NE(tasks.find("--shard \"${shard}/4\" --phase tasks"), std::string::npos) << tasks;
+  const std::size_t at_learn = submit.find("learn.sbatch"), at_tasks = submit.find("tasks.sbatch"),
+                    at_final = submit.find("final.sbatch");
+  ASSERT_NE(at_learn, std::string::npos) << submit;
+  EXPECT_LT(at_learn, at_tasks);
+  EXPECT_LT(at_tasks, at_final);
+  EXPECT_NE(submit.find("--dependency=afterok:\"$learn\""), std::string::npos) << submit;
+  EXPECT_NE(submit.find("--dependency=afterok:\"$tasks\" \"$here/final.sbatch\""), std::string::npos) << submit;
   EXPECT_TRUE(fs::is_directory(dir / "slurm/logs"));
   EXPECT_FALSE(fs::exists(dir / "cache"));  // emitting runs nothing
 
@@ -92,12 +106,15 @@ TEST(Slurm, the_array_commands_run_by_hand_give_the_single_process_outputs) {
                         dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_file(dir / "slurm/final.sbatch").find("'report'"), std::string::npos);
-  // What Slurm would do: every array task, then the final job.
+  // What Slurm would do: every array task, the learn job, every task shard, then the final job.
   r = run_command("for i in 0 1 2; do SLURM_ARRAY_TASK_ID=$i bash slurm/shards.sbatch || exit 1; done && "
+                  "bash slurm/learn.sbatch && "
+                  "for i in 0 1 2; do SLURM_ARRAY_TASK_ID=$i bash slurm/tasks.sbatch || exit 1; done && "
                   "bash slurm/final.sbatch",
                   dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_EQ(test::count_entries(dir / "cache", "shard"), 3u);
+  EXPECT_EQ(test::count_entries(dir / "cache", "deform"), 1u);  // the edit, deformed by its task shard
   r = run_cohandle("run p.yaml --no-cache --out single --quiet", dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   test::expect_same_outputs(dir / "final", dir / "single");

@@ -170,6 +170,7 @@ EditorUpdate EditorSession::evaluate(int shape, const std::vector<EditedHandle>&
   update.propagate_seconds = seconds_since(propagate_start);
   const auto deform_start = Clock::now();
   update.request = deform_request(a.model, shape, a.co_constrained[index], handle_motions(update.plan));
+  update.request.continues_previous = true;  // successive edits of a model are a drag
   DeformResult result;
   try {
     result = session.deform(update.request, context);

@@ -243,6 +243,7 @@ Mesh abstraction_mesh(const Abstraction& a, const Shape& shape) {
 }
 
 void write_abstractions(const RunState& state, const std::vector<Abstraction>& abstractions, const std::string& folder) {
+  if (!state.write_outputs) return;
   fs::create_directories(state.work_dir / folder);
   parallel_for(abstractions.size(), state.threads, [&](std::size_t i) {
     const Shape& shape = state.collection.shapes[i];
@@ -321,9 +322,9 @@ Segmentation run_segment(RunState& state, StageKey* key_out) {
   record_step(state, record, key, outcome);
   const Segmentation& segmentation = outcome.value;
   segmentation_metrics(collection, segmentation, state.metrics);
-  write_text(state.work_dir / "segmentation.json", nlohmann::json(segmentation).dump(1) + "\n");
+  if (state.write_outputs) write_text(state.work_dir / "segmentation.json", nlohmann::json(segmentation).dump(1) + "\n");
   state.products.push_back("segmentation.json");
-  if (p.output.segments) {
+  if (p.output.segments && state.write_outputs) {
     write_segments(collection, segmentation, state.work_dir / "segments", p.output.format, state.threads, state.quiet);
     state.products.push_back("segments/");
   }
@@ -517,7 +518,7 @@ Clustering run_cluster(RunState& state, const Segmentation& segmentation, const 
     state.metrics["cluster.truth_coverage"] =
         truth.empty() ? 0.0 : static_cast<double>(truth_known.size()) / static_cast<double>(truth.size());
   }
-  write_text(state.work_dir / "clustering.json", nlohmann::json(clustering).dump(1) + "\n");
+  if (state.write_outputs) write_text(state.work_dir / "clustering.json", nlohmann::json(clustering).dump(1) + "\n");
   state.products.push_back("clustering.json");
   return outcome.value;
 }
@@ -596,7 +597,7 @@ LearnResult run_learn(RunState& state, const Segmentation& segmentation, const s
       state.metrics["learn.coupling_rank." + coupling.dependent + "<-" + coupling.source] = recall.rank[i];
     }
   }
-  write_text(state.work_dir / "handles.json", nlohmann::json(learned.model).dump(1) + "\n");
+  if (state.write_outputs) write_text(state.work_dir / "handles.json", nlohmann::json(learned.model).dump(1) + "\n");
   state.products.push_back("handles.json");
   write_abstractions(state, learned.co_constrained, "co-constrained");
   state.products.push_back("co-constrained/");
@@ -670,6 +671,11 @@ class DeformStep {
     if (outcome.cached) {
       ++record_.loaded;
       record_.loaded_seconds += outcome.computed_seconds;
+    }
+    ++(outcome.cached ? state_.edits_loaded : state_.edits_computed);
+    if (!state_.write_outputs) {
+      record_.seconds += seconds_since(start);
+      return;
     }
     // The preparation is counted where it was done, also when its edit is loaded.
     precompute_seconds_ += outcome.info.value("prepare_seconds", 0.0);
@@ -886,6 +892,10 @@ void run_tasks(RunState& state, const LearnResult& learned, const StageKey& lear
   std::size_t reconstructed = 0;
   double reconstruct_distance = 0.0;
   for (const TaskSpec& task : p.tasks) {
+    if (task.task.kind == TaskKind::Reconstruct && state.owned_models != nullptr) {
+      progress.advance();  // not cached: the final run reconstructs
+      continue;
+    }
     if (task.task.kind == TaskKind::Reconstruct) {
       const nlohmann::json r = run_reconstruct(state, task, segmentation, ids);
       ++reconstructed;
@@ -956,6 +966,8 @@ void run_tasks(RunState& state, const LearnResult& learned, const StageKey& lear
     for (std::size_t item = 0; item < items.size(); ++item) {
       const EditTask& edit_task = items[item];
       const bool carried = item > 0;
+      const int item_shape = shape_index(ids, edit_task.shape_id);
+      if (state.owned_models != nullptr && !(*state.owned_models)[static_cast<std::size_t>(item_shape)]) continue;
       const std::string name = std::to_string(task.task.index) + "-" + edit_task.shape_id;
       nlohmann::json c = task_components;
       if (carried) c["carried_to"] = edit_task.shape_id;
@@ -1020,16 +1032,22 @@ void run_tasks(RunState& state, const LearnResult& learned, const StageKey& lear
       for (const SoftConstraintViolation& v : plan.violations_after) after_constrained += v.untouched ? 0 : 1;
       converged += plan.converged ? 1 : 0;
       const std::string folder = "edits/" + name;
-      fs::create_directories(state.work_dir / folder);
-      write_text(state.work_dir / folder / "edit_plan.json", nlohmann::json(plan).dump(1) + "\n");
-      if (!style_summary.is_null()) write_text(state.work_dir / folder / "style_transfer.json", style_summary.dump(1) + "\n");
-      if (deform_step) deform_step->apply(task, shape_index(ids, edit_task.shape_id), plan, key, name, folder);
+      if (state.write_outputs) {
+        fs::create_directories(state.work_dir / folder);
+        write_text(state.work_dir / folder / "edit_plan.json", nlohmann::json(plan).dump(1) + "\n");
+        if (!style_summary.is_null()) write_text(state.work_dir / folder / "style_transfer.json", style_summary.dump(1) + "\n");
+      }
+      if (deform_step) {
+        deform_step->apply(task, item_shape, plan, key, name, folder);
+      } else {
+        ++(outcome->cached ? state.edits_loaded : state.edits_computed);
+      }
       if (task.task.kind == TaskKind::CoDeform) {
         co_models.push_back(edit_task.shape_id);
         ++co_deformed;
       }
     }
-    if (task.task.kind == TaskKind::CoDeform) {
+    if (task.task.kind == TaskKind::CoDeform && state.write_outputs) {
       const nlohmann::json summary = {{"source", task.task.shape_id},
                                       {"models", co_models},
                                       {"skipped", co_skips},
@@ -1088,6 +1106,7 @@ void run_stages(RunState& state) {
     state.analysis->model = learned.model;
   }
   check_semantic_parameters(p.semantic, learned.model);
+  if (!state.run_tasks) return;
   std::vector<std::string> ids;
   for (const Shape& s : state.collection.shapes) ids.push_back(s.id);
   for (const TaskSpec& task : p.tasks) check_semantic_task(task, p.semantic, learned.model, shape_index(ids, task.task.shape_id));
@@ -1106,6 +1125,77 @@ std::vector<std::size_t> shard_shapes(const Collection& collection, const ShardS
   return mine;
 }
 
+// What every shard sets up first: the collection, the cache, a run state and the shapes' keys.
+struct ShardRun {
+  ShardRun(const Pipeline& pipeline, PluginHost& host, const RunOptions& options, const fs::path& work_dir)
+      : threads(resolve_threads(options.threads)),
+        collection(load_collection(pipeline.collection, threads, options.quiet)),
+        cache(fs::absolute(options.cache_dir).lexically_normal().string()),
+        state{pipeline, host, collection, threads, options.quiet, metrics, stage_results,
+              work_dir, {},   nullptr,    nlohmann::json::array(),       {},      {}, {}, options.isolate} {
+    check_task_shapes(pipeline, collection);
+    state.cache = &cache;
+    state.shape_keys.resize(collection.shapes.size());
+    parallel_for(collection.shapes.size(), threads,
+                 [&](std::size_t i) { state.shape_keys[i] = shape_sha256(collection.shapes[i]); });
+  }
+  int threads;
+  nlohmann::json metrics = nlohmann::json::object();
+  nlohmann::json stage_results = nlohmann::json::array();
+  Collection collection;
+  StageCache cache;
+  RunState state;
+};
+
+// The Learn and Tasks phases of run_shard: every stage up to learn from the cache (or computed),
+// then, for Tasks, the task items of the shard's models; no outputs (a scratch folder, removed).
+ShardSummary run_collection_shard(const Pipeline& pipeline, PluginHost& host, const RunOptions& options,
+                                  const ShardSpec& shard) {
+  const auto start = Clock::now();
+  ShardSummary summary;
+  summary.shard = shard;
+  // Nothing is written there; it is where a stray write would land instead of the working folder.
+  const fs::path scratch = fs::temp_directory_path() / ("cohandle-shard-" + std::to_string(getpid()));
+  fs::remove_all(scratch);
+  fs::create_directories(scratch);
+  on_fatal_cleanup([scratch] {
+    std::error_code ec;
+    fs::remove_all(scratch, ec);
+  });
+  struct RemoveScratch {
+    fs::path folder;
+    ~RemoveScratch() {
+      on_fatal_cleanup(nullptr);
+      std::error_code ec;
+      fs::remove_all(folder, ec);
+    }
+  } remove_scratch{scratch};
+  ShardRun run(pipeline, host, options, scratch);
+  RunState& state = run.state;
+  const Collection& collection = run.collection;
+  state.write_outputs = false;
+  state.run_tasks = shard.phase == ShardPhase::Tasks;
+  std::vector<char> owned(collection.shapes.size(), 0);
+  if (shard.phase == ShardPhase::Tasks) {
+    for (std::size_t i : shard_shapes(collection, shard)) {
+      owned[i] = 1;
+      summary.shape_ids.push_back(collection.shapes[i].id);
+    }
+  }
+  summary.shapes = summary.shape_ids.size();
+  state.owned_models = &owned;
+  run_stages(state);
+  for (const auto& stage : run.stage_results) {
+    const bool cached = stage.value("cached", false);
+    if (stage.value("stage", "") == "segment") summary.segment_cached = cached;
+    if (stage.value("stage", "") == "learn") summary.learn_cached = cached;
+  }
+  summary.computed = state.edits_computed;
+  summary.loaded = state.edits_loaded;
+  summary.seconds = seconds_since(start);
+  return summary;
+}
+
 }  // namespace
 
 ShardSummary run_shard(const Pipeline& pipeline, PluginHost& host, const RunOptions& options, const ShardSpec& shard) {
@@ -1117,21 +1207,23 @@ ShardSummary run_shard(const Pipeline& pipeline, PluginHost& host, const RunOpti
     throw InputError("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
                      ": expected 0 <= i < N");
   }
+  if (shard.phase == ShardPhase::Learn && shard.count != 1) {
+    throw InputError("--phase learn runs the collection-wide stages in one process: give no --shard (it is 0/1)");
+  }
+  if (shard.phase != ShardPhase::Shapes) {
+    if (pipeline.stage(StageKind::Cluster) == nullptr) {
+      throw InputError("--phase " + to_string(shard.phase) + ": pipeline '" + pipeline.name +
+                       "' has no cluster stage, so there is no collection-wide phase; its shards are --phase shapes");
+    }
+    return run_collection_shard(pipeline, host, options, shard);
+  }
   const auto start = Clock::now();
-  const int threads = resolve_threads(options.threads);
   ShardSummary summary;
   summary.shard = shard;
-  nlohmann::json metrics = nlohmann::json::object();
-  nlohmann::json stage_results = nlohmann::json::array();
-  Collection collection = load_collection(pipeline.collection, threads, options.quiet);
-  check_task_shapes(pipeline, collection);
-  StageCache cache(fs::absolute(options.cache_dir).lexically_normal().string());
-  RunState state{pipeline, host, collection, threads, options.quiet, metrics, stage_results,
-                 fs::path(), {}, nullptr, nlohmann::json::array(), {}, {}, {}, options.isolate};
-  state.cache = &cache;
-  state.shape_keys.resize(collection.shapes.size());
-  parallel_for(collection.shapes.size(), threads,
-               [&](std::size_t i) { state.shape_keys[i] = shape_sha256(collection.shapes[i]); });
+  ShardRun run(pipeline, host, options, fs::path());
+  RunState& state = run.state;
+  const Collection& collection = run.collection;
+  StageCache& cache = run.cache;
   const std::vector<std::size_t> mine = shard_shapes(collection, shard);
   summary.shapes = mine.size();
   for (std::size_t i : mine) summary.shape_ids.push_back(collection.shapes[i].id);

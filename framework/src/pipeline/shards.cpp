@@ -27,6 +27,29 @@ ShardSpec parse_shard(const std::string& text, const std::string& option) {
   return s;
 }
 
+std::string to_string(ShardPhase phase) {
+  switch (phase) {
+    case ShardPhase::Shapes: return "shapes";
+    case ShardPhase::Learn: return "learn";
+    case ShardPhase::Tasks: return "tasks";
+  }
+  return "shapes";
+}
+
+ShardPhase parse_shard_phase(const std::string& text, const std::string& option) {
+  for (ShardPhase phase : {ShardPhase::Shapes, ShardPhase::Learn, ShardPhase::Tasks}) {
+    if (text == to_string(phase)) return phase;
+  }
+  throw InputError(option + " " + text + ": expected shapes (the per-shape stages, with --shard i/N), learn (the "
+                   "collection-wide stages, one process) or tasks (the tasks' work on the models of --shard i/N)");
+}
+
+bool has_task_phase(const Pipeline& pipeline) {
+  if (pipeline.stage(StageKind::Propagate) == nullptr) return false;
+  return std::any_of(pipeline.tasks.begin(), pipeline.tasks.end(),
+                     [](const TaskSpec& t) { return t.task.kind != TaskKind::Reconstruct; });
+}
+
 std::vector<int> assign_shards(const std::vector<std::size_t>& sizes, int count) {
   if (count < 1) throw InputError("shards: count = " + std::to_string(count) + " must be >= 1");
   std::vector<std::size_t> order(sizes.size());
@@ -51,6 +74,15 @@ std::vector<int> assign_shards(const std::vector<std::size_t>& sizes, int count)
 std::string format_shard_summary(const ShardSummary& s) {
   char seconds[32];
   std::snprintf(seconds, sizeof seconds, "%.1f", s.seconds);
+  if (s.shard.phase == ShardPhase::Learn) {
+    return std::string("learn: collection-wide stages ") + (s.learn_cached ? "cached" : "computed") + ", " + seconds + " s";
+  }
+  if (s.shard.phase == ShardPhase::Tasks) {
+    return "tasks shard " + std::to_string(s.shard.index) + "/" + std::to_string(s.shard.count) + ": " +
+           std::to_string(s.shapes) + " models, " + std::to_string(s.computed + s.loaded) + " edits (" +
+           std::to_string(s.computed) + " computed, " + std::to_string(s.loaded) + " cached), learned model " +
+           (s.learn_cached ? "cached" : "computed") + ", " + seconds + " s";
+  }
   std::string text = "shard " + std::to_string(s.shard.index) + "/" + std::to_string(s.shard.count) + ": " +
                      std::to_string(s.shapes) + " shapes";
   if (s.already_complete) return text + ", already complete (nothing to do), " + seconds + " s";

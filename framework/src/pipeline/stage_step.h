@@ -58,6 +58,12 @@ struct RunState {
   std::vector<std::string> notes;  ///< fallbacks and warnings, also in results.json
   bool isolate = false;            ///< RunOptions::isolate
   AnalysisResult* analysis = nullptr;  ///< RunOptions::analysis
+  // A shard of the collection-wide or task phase (run_shard): it writes no outputs, and with
+  // `owned_models` it plans and deforms only the models marked there.
+  bool write_outputs = true;
+  bool run_tasks = true;                        ///< false: the stages up to learn only
+  const std::vector<char>* owned_models = nullptr;  ///< per shape; nullptr: every model
+  std::size_t edits_computed = 0, edits_loaded = 0;  ///< deformations (plans without a deform stage)
 };
 
 /// A call into plugin `plugin_name`'s stage `spec` under the run's fault policy: the stage's

@@ -30,7 +30,7 @@ struct ArapDeformerOptions {
   double tolerance = 1e-6;       ///< stop when the relative energy change is below this; >= 0
   double match_distance = 0.01;  ///< a surface fixes original vertices within this distance of it (bbox diagonal 1)
   bool hold_untargeted = true;   ///< vertices of segments without targets stay (DeformRequest's contract)
-  bool warm_start = true;        ///< a repeated set of fixed vertices starts from the previous result
+  bool warm_start = true;        ///< a drag (continues_previous) with the same fixed vertices starts from the previous result
 };
 
 class ArapSession : public cohandle::DeformSession {
@@ -92,7 +92,7 @@ class ArapSession : public cohandle::DeformSession {
       result.precompute_seconds = seconds_since(start);
     }
     const auto solve_start = Clock::now();
-    const bool warm = reuse && options_.warm_start && previous_.has_value();
+    const bool warm = reuse && options_.warm_start && request.continues_previous && previous_.has_value();
     const cohandle::ArapSolver::Result solved = solver_->solve(positions, warm ? &*previous_ : nullptr);
     result.solve_seconds = seconds_since(solve_start);
     ++solves_;
@@ -172,7 +172,7 @@ COHANDLE_PLUGIN("arap", "1.0.0", "As-rigid-as-possible deformation of the origin
                     "fraction of the bbox diagonal");
   schema.add_bool("hold_untargeted", d.hold_untargeted, "vertices of segments without targets stay where they are");
   schema.add_bool("warm_start", d.warm_start,
-                  "an edit that fixes the same vertices as the previous one starts from its result (dragging)");
+                  "a drag (an edit that continues the previous one and fixes the same vertices) starts from its result");
   registrar.add<ArapDeformer>("arap",
                               "ARAP (Sorkine & Alexa 2007) on the original mesh's parts, handle targets fixing "
                               "the nearest original vertices; one factorisation per set of fixed vertices",

@@ -44,6 +44,10 @@ struct SurfaceTarget {
 /// user edits the later wins). Segments without targets keep their shape and place.
 struct DeformRequest {
   std::vector<SurfaceTarget> targets;
+  /// This edit continues the session's previous one (a drag in the editor): an iterative deformer
+  /// may start from the previous result. Off (the pipeline's edits, each its own cache entry): the
+  /// result must not depend on the edits the session made before.
+  bool continues_previous = false;
 };
 
 /// A deformer prepared for one shape. Not thread-safe: one edit at a time per session; sessions
