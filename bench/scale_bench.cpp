@@ -1,6 +1,6 @@
 // Scale of the analysis with the number of models: generated cars (100, 300 and 1,000 by
 // default, or the counts given as arguments) through segment (given-labels), abstract
-// (primitive-fit), seeds and features, cluster (constrained-mean-shift) and learn, with the
+// (primitive-fit), seeds, features, cluster (constrained-mean-shift) and learn, with the
 // pipeline's default settings on all cores. Each count runs in a child process of its own so that
 // its peak memory is its own; within it the peak resident set (VmHWM) is reset before each stage
 // (/proc/self/clear_refs), so a stage's peak is the most memory the process held during it.
@@ -35,7 +35,7 @@
 
 namespace {
 
-const std::vector<std::string> kStages = {"load", "segment", "abstract", "seeds", "cluster", "learn"};
+const std::vector<std::string> kStages = {"load", "segment", "abstract", "seeds", "features", "cluster", "learn"};
 
 double seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -102,9 +102,19 @@ int run_one(int models, const BenchOptions& options) {
       abstractions[i] = abstractor->abstract(collection.shapes[i], segmentation.shapes[i], segmentation.segment_names, one);
     });
   });
+  // prepare_clustering in its two steps: the seeds (Eq. 1 between corresponding surfaces), then
+  // the features, whose per-surface part (samples, PCA, normal, curvature histogram) is per shape.
   cohandle::ClusteringInput input;
+  input.collection = &collection;
+  input.segmentation = &segmentation;
+  input.abstractions = &abstractions;
   stage("seeds", [&] {
-    input = cohandle::prepare_clustering(collection, segmentation, abstractions, options.seeds, threads);
+    input.surfaces = cohandle::list_surfaces(abstractions);
+    input.seed = cohandle::seed_clusters(abstractions, input.surfaces, options.seeds, threads, &input.seed_count);
+  });
+  stage("features", [&] {
+    input.features =
+        cohandle::surface_features(abstractions, input.surfaces, input.seed, input.seed_count, options.seeds, threads);
   });
   cohandle::Clustering clustering;
   stage("cluster", [&] {
