@@ -8,7 +8,8 @@
 // scale.exponent= (the log-log slope of the total seconds from the smallest count to the largest;
 // also per stage, and scale.exponent.peak_mb for memory). `--partners=all|nearest|auto` sets
 // SeedOptions::partners (default auto), `--basins=false|true` the constrained-mean-shift
-// parameter `basins` (default true); the accuracy of the clusters against the generator's truth
+// parameter `basins` (default true), `--starts-per-group=K` its `starts_per_group` (default 100;
+// 0: every surface starts); the accuracy of the clusters against the generator's truth
 // (cluster.accuracy of docs/clustering.md) is printed with the counts, outside the timings.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -179,6 +180,9 @@ int main(int argc, char** argv) {
       options.arguments += " " + arg;
     } else if (arg == "--basins=false" || arg == "--basins=true") {
       options.cluster_params["basins"] = arg == "--basins=true";
+      options.arguments += " " + arg;
+    } else if (arg.rfind("--starts-per-group=", 0) == 0) {
+      options.cluster_params["starts_per_group"] = std::atoi(arg.substr(19).c_str());
       options.arguments += " " + arg;
     } else if (arg == "--one" && i + 1 < argc) {
       return run_one(std::atoi(argv[i + 1]), options);

@@ -17,6 +17,7 @@ class ConstrainedMeanShift : public cohandle::Clusterer {
     options_.tolerance = params.value("tolerance", options_.tolerance);
     options_.merge_radius = params.value("merge_radius", options_.merge_radius);
     options_.basins = params.value("basins", options_.basins);
+    options_.starts_per_group = params.value("starts_per_group", options_.starts_per_group);
     std::string why;
     if (!options_.is_valid(&why)) throw cohandle::InputError("constrained-mean-shift: " + why);
   }
@@ -51,6 +52,11 @@ COHANDLE_PLUGIN("constrained-mean-shift", "1.0.0", "YK14 constrained mean-shift 
                   "stop a shift once it enters a certified contraction ball around its seed's first end point "
                   "(end points within (0.9 tolerance + |m(e) - e|) / 0.1 of the full shift's); false shifts every "
                   "start to convergence");
+  schema.add_int("starts_per_group", d.starts_per_group,
+                 "at most this many members of each seed start a shift (farthest-point sampling in feature space; "
+                 "the others end where their nearest start ended); 0: every surface starts, as YK14 (the same "
+                 "when no seed is larger)",
+                 0);
   registrar.add<ConstrainedMeanShift>("constrained-mean-shift",
                                       "mean shift with a Gaussian kernel whose neighbourhoods include whole seed "
                                       "clusters (YK14 Eq. 2); seeds stay together",

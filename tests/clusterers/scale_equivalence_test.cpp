@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -268,6 +270,73 @@ TEST(ScaleEquivalence, mean_shift_basins_keep_the_clusters_of_blobs) {
   EXPECT_GT(expect_basins_keep_the_clusters(X, mixed, options), 0.0);
   options.bandwidth = 0.03;  // points about two bandwidths apart: few shifts enter a basin
   expect_basins_keep_the_clusters(X, blob_groups, options);
+}
+
+TEST(ScaleEquivalence, mean_shift_starts_per_group_above_every_group_changes_nothing) {
+  const Generated& g = cars();
+  const ClusteringInput input = prepare_clustering(g.collection, g.segmentation, g.abstractions, SeedOptions(), 2);
+  std::map<int, int> size;
+  for (int s : input.seed) ++size[s];
+  int largest = 0;
+  for (const auto& entry : size) largest = std::max(largest, entry.second);
+  MeanShiftOptions options;
+  options.starts_per_group = 0;
+  const MeanShiftResult all = constrained_mean_shift(input.features, input.seed, options, 2);
+  options.starts_per_group = largest;
+  const MeanShiftResult limited = constrained_mean_shift(input.features, input.seed, options, 2);
+  EXPECT_EQ(limited.label, all.label);
+  EXPECT_TRUE(limited.end_points == all.end_points);
+}
+
+TEST(ScaleEquivalence, mean_shift_with_few_starts_per_group_keeps_the_clusters) {
+  const Generated& g = cars();
+  const ClusteringInput input = prepare_clustering(g.collection, g.segmentation, g.abstractions, SeedOptions(), 2);
+  std::map<int, std::vector<int>> members;
+  for (std::size_t i = 0; i < input.seed.size(); ++i) members[input.seed[i]].push_back(static_cast<int>(i));
+  MeanShiftOptions options;
+  options.starts_per_group = 0;
+  const MeanShiftResult all = constrained_mean_shift(input.features, input.seed, options, 2);
+  for (int starts : {1, 2}) {
+    SCOPED_TRACE(starts);
+    options.starts_per_group = starts;
+    const MeanShiftResult few = constrained_mean_shift(input.features, input.seed, options, 2);
+    EXPECT_EQ(few.label, all.label);
+    // A group's first member always starts and ends where it ends with every start; the others
+    // end where one of the group's starts ended.
+    for (const auto& [group, m] : members) {
+      EXPECT_TRUE(few.end_points.row(m.front()) == all.end_points.row(m.front())) << group;
+      std::set<std::vector<double>> ends;
+      for (int j : m) {
+        const Eigen::VectorXd e = few.end_points.row(j).transpose();
+        ends.insert(std::vector<double>(e.data(), e.data() + e.size()));
+      }
+      EXPECT_LE(ends.size(), static_cast<std::size_t>(starts)) << group;
+    }
+  }
+  options.starts_per_group = -1;
+  std::string why;
+  EXPECT_FALSE(options.is_valid(&why));
+  EXPECT_NE(why.find("starts_per_group"), std::string::npos) << why;
+}
+
+TEST(ScaleEquivalence, mean_shift_starts_are_the_farthest_members) {
+  // One group of five points on a line; two starts: the first member and the farthest from it.
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(5, 2);
+  X.col(0) << 0.0, 0.1, 0.45, 0.2, 1.0;
+  MeanShiftOptions options;
+  options.bandwidth = 0.05;
+  options.basins = false;
+  options.starts_per_group = 2;
+  const MeanShiftResult r = constrained_mean_shift(X, {7, 7, 7, 7, 7}, options, 1);
+  options.starts_per_group = 0;
+  const MeanShiftResult every = constrained_mean_shift(X, {7, 7, 7, 7, 7}, options, 1);
+  // Starts 0.0 and 1.0; 0.1, 0.2 and 0.45 (0.45 from the first, 0.55 from the second) end with 0.0.
+  EXPECT_TRUE(r.end_points.row(0) == every.end_points.row(0));
+  EXPECT_TRUE(r.end_points.row(4) == every.end_points.row(4));
+  EXPECT_TRUE(r.end_points.row(1) == every.end_points.row(0));
+  EXPECT_TRUE(r.end_points.row(3) == every.end_points.row(0));
+  EXPECT_TRUE(r.end_points.row(2) == every.end_points.row(0));
+  EXPECT_EQ(r.label, every.label);
 }
 
 void expect_same_shift(const Eigen::MatrixXd& X, const std::vector<int>& group, MeanShiftOptions options) {

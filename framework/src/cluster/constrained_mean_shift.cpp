@@ -40,6 +40,9 @@ bool MeanShiftOptions::is_valid(std::string* why) const {
   if (!(merge_radius >= 0.0) || !std::isfinite(merge_radius)) {
     return fail("merge_radius = " + format_number(merge_radius) + " must be finite and >= 0");
   }
+  if (starts_per_group < 0) {
+    return fail("starts_per_group = " + std::to_string(starts_per_group) + " must be >= 0 (0: every point starts)");
+  }
   return true;
 }
 
@@ -271,6 +274,41 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
     end.row(static_cast<Eigen::Index>(start)) = x.transpose();
   };
 
+  // Starts (MeanShiftOptions::starts_per_group): per group larger than the limit, farthest-point
+  // sampling from its first member; `stand_in` is, for every other member, its nearest start.
+  std::vector<int> stand_in(static_cast<std::size_t>(n), -1);
+  if (options.starts_per_group > 0) {
+    const std::size_t limit = static_cast<std::size_t>(options.starts_per_group);
+    for (const std::vector<int>& m : members) {
+      if (m.size() <= limit) continue;
+      std::vector<double> nearest_d2(m.size(), std::numeric_limits<double>::infinity());
+      std::vector<int> nearest(m.size(), -1);
+      std::vector<char> chosen(m.size(), 0);
+      std::size_t next = 0;  // the first member
+      for (std::size_t picked = 0; picked < limit; ++picked) {
+        chosen[next] = 1;
+        const Eigen::VectorXd s = X.row(m[next]).transpose();
+        std::size_t farthest = 0;
+        double farthest_d2 = -1.0;
+        for (std::size_t k = 0; k < m.size(); ++k) {
+          const double d2 = squared_distance(m[k], s);
+          if (d2 < nearest_d2[k]) {
+            nearest_d2[k] = d2;
+            nearest[k] = m[next];
+          }
+          if (!chosen[k] && nearest_d2[k] > farthest_d2) {
+            farthest_d2 = nearest_d2[k];
+            farthest = k;
+          }
+        }
+        next = farthest;
+      }
+      for (std::size_t k = 0; k < m.size(); ++k) {
+        if (!chosen[k]) stand_in[static_cast<std::size_t>(m[k])] = nearest[k];
+      }
+    }
+  }
+
   std::vector<char> is_first(static_cast<std::size_t>(n), 0);
   if (options.basins) {
     std::vector<std::size_t> firsts;
@@ -287,10 +325,16 @@ MeanShiftResult constrained_mean_shift(const Eigen::MatrixXd& X, const std::vect
     });
   }
   parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t start) {
-    if (is_first[start]) return;
+    if (is_first[start] || stand_in[start] >= 0) return;
     Workspace w = new_workspace();
     run_start(start, w, options.basins);
   });
+  for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
+    if (stand_in[j] < 0) continue;
+    const auto s = static_cast<std::size_t>(stand_in[j]);
+    end.row(static_cast<Eigen::Index>(j)) = end.row(static_cast<Eigen::Index>(s));
+    converged[j] = converged[s];
+  }
 
   label_modes(std::move(end), merge, group, &result, options.spatial_index);
   result.max_iterations_used = *std::max_element(iterations.begin(), iterations.end());

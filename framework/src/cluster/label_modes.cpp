@@ -1,5 +1,6 @@
 #include <map>
 #include <numeric>
+#include <vector>
 
 #include "cohandle/cluster/constrained_mean_shift.h"
 #include "cohandle/cluster/clustering_from_labels.h"
@@ -33,14 +34,33 @@ void label_modes(Eigen::MatrixXd end, double merge_radius, const std::vector<int
     }
   };
   if (spatial_index && n > 0) {
-    const cluster_internal::FeatureIndex index(end);
+    // End points are often equal bit for bit (the basins' centres, the stand-ins of
+    // MeanShiftOptions::starts_per_group): the index holds each distinct point once, its first
+    // occurrence, and every copy joins that one, so the components are those of all pairs
+    // without a query per copy (which would return every copy: quadratic in the copies).
+    std::map<std::vector<double>, Eigen::Index> first_of;
+    std::vector<Eigen::Index> distinct;
+    std::vector<Eigen::Index> first(static_cast<std::size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      std::vector<double> key(static_cast<std::size_t>(end.cols()));
+      for (Eigen::Index k = 0; k < end.cols(); ++k) key[static_cast<std::size_t>(k)] = end(i, k);
+      const auto [it, inserted] = first_of.emplace(std::move(key), i);
+      if (inserted) distinct.push_back(i);
+      first[static_cast<std::size_t>(i)] = it->second;
+    }
+    Eigen::MatrixXd points(static_cast<Eigen::Index>(distinct.size()), end.cols());
+    for (std::size_t k = 0; k < distinct.size(); ++k) points.row(static_cast<Eigen::Index>(k)) = end.row(distinct[k]);
+    const cluster_internal::FeatureIndex index(points);
     std::vector<std::pair<unsigned, double>> scratch;
     std::vector<int> candidates;
-    for (Eigen::Index a = 0; a < n; ++a) {
-      index.candidates(end.row(a).transpose(), merge_radius, &scratch, &candidates);
+    for (std::size_t a = 0; a < distinct.size(); ++a) {
+      index.candidates(points.row(static_cast<Eigen::Index>(a)).transpose(), merge_radius, &scratch, &candidates);
       for (int b : candidates) {
-        if (b > a) join(a, b);
+        if (static_cast<std::size_t>(b) > a) join(distinct[a], distinct[static_cast<std::size_t>(b)]);
       }
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (first[static_cast<std::size_t>(i)] != i) join(first[static_cast<std::size_t>(i)], i);
     }
   } else {
     for (Eigen::Index a = 0; a < n; ++a) {

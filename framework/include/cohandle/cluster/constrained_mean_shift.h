@@ -24,6 +24,17 @@ struct COHANDLE_EXPORT MeanShiftOptions {
   /// point is then that end point, within (0.9 tolerance + |m(e) - e|) / 0.1 of where the full
   /// shift would stop. False shifts every start to its own convergence.
   bool basins = true;
+  /// At most this many members of each group start a shift; 0: every point starts (YK14, and
+  /// the same result whenever no group has more members than the limit: a group holds about one
+  /// surface per model, so collections of up to 100 models get every start by default). The
+  /// starts are the group's first member and then, one at a time, the member farthest from the
+  /// starts chosen so far (farthest-point sampling in feature space, ties to the lower index);
+  /// every other member ends where the start nearest to it ended. A group lands in one cluster
+  /// whatever its members' end points, so what can be lost is a join of two groups that only
+  /// an unchosen member's shift would have found (docs/clustering.md, "Starts"). Large
+  /// collections: the shifts then cost (groups x starts) instead of (points), linear in the
+  /// number of models instead of quadratic.
+  int starts_per_group = 100;
   /// False, naming the option, its value and the bound, when an option is out of range.
   bool is_valid(std::string* why) const;
 };
