@@ -21,6 +21,7 @@
 #include "cohandle/geometry/pca.h"
 #include "cohandle/geometry/primitive_mesh.h"
 #include "cohandle/geometry/sample_surface.h"
+#include "cohandle/geometry/segment_pieces.h"
 #include "cohandle/core/fnv1a.h"
 #include "cohandle/plugin/manifest.h"
 
@@ -34,6 +35,8 @@ struct PrimitiveFitOptions {
   std::vector<std::string> primitives = {"box", "cylinder", "sphere"};  ///< kinds to try, non-empty subset
   double tolerance = 0.01;         ///< covered distance outside, fraction of the segment's diagonal, [0, 0.1]
   int surface_samples = 128;       ///< points sampled on each abstraction surface, [16, 4096]
+  bool split_components = false;   ///< one primitive per substantial connected piece of a segment
+  double min_component_share = 0.1;  ///< area share a piece needs for a primitive of its own, [0.01, 0.5]
 
   bool is_valid(std::string* why) const {
     auto fail = [why](const std::string& message) {
@@ -60,6 +63,9 @@ struct PrimitiveFitOptions {
     if (surface_samples < 16 || surface_samples > 4096) {
       return fail("surface_samples is " + cohandle::format_number(surface_samples) + ", must be in [16, 4096]");
     }
+    if (!(min_component_share >= 0.01 && min_component_share <= 0.5)) {
+      return fail("min_component_share is " + cohandle::format_number(min_component_share) + ", must be in [0.01, 0.5]");
+    }
     return true;
   }
 };
@@ -78,6 +84,8 @@ class PrimitiveFit : public cohandle::SegmentAbstractor {
     options_.primitives = params.value("primitives", options_.primitives);
     options_.tolerance = params.value("tolerance", options_.tolerance);
     options_.surface_samples = params.value("surface_samples", options_.surface_samples);
+    options_.split_components = params.value("split_components", options_.split_components);
+    options_.min_component_share = params.value("min_component_share", options_.min_component_share);
     std::string why;
     // The host has checked types and ranges against the schema; what is left (the names in
     // `primitives`) fails construction, which the host reports as a PluginError.
@@ -112,6 +120,43 @@ class PrimitiveFit : public cohandle::SegmentAbstractor {
                                  {shape.source});
     }
     const std::uint64_t seed = cohandle::Fnv1a().add(context.seed).add(shape.id).add(static_cast<std::uint64_t>(segment)).value();
+    // One primitive per substantial connected piece when asked; the first (largest) piece keeps
+    // the segment's seed and surface names, so a one-piece segment is abstracted as without it.
+    std::vector<std::vector<int>> pieces{faces};
+    if (options_.split_components) {
+      pieces = cohandle::segment_pieces(mesh.V, mesh.F, faces, options_.min_component_share);
+      if (pieces.size() == 1) pieces = {faces};
+    }
+    cohandle::SegmentAbstraction result;
+    result.segment = segment;
+    double covered = 0.0, weight = 0.0;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const std::uint64_t piece_seed =
+          k == 0 ? seed : cohandle::Fnv1a().add(seed).add(std::string("piece")).add(static_cast<std::uint64_t>(k)).value();
+      const std::string prefix = k == 0 ? name : name + "#" + std::to_string(k + 1);
+      const std::string piece_what = pieces.size() == 1 ? what
+                                                        : what + " (piece " + std::to_string(k + 1) + " of " +
+                                                              std::to_string(pieces.size()) + ")";
+      const double coverage = add_piece(shape, segment, prefix, piece_what, pieces[k], piece_seed, result);
+      if (pieces.size() == 1) {
+        result.coverage = coverage;
+      } else {
+        // The pieces' coverages weighted by their areas: the share of the segment covered.
+        const double piece_area = cohandle::faces_area(mesh.V, mesh.F, pieces[k]);
+        covered += piece_area * coverage;
+        weight += piece_area;
+        result.coverage = covered / weight;
+      }
+    }
+    return result;
+  }
+
+  // Fits the primitive of one piece of a segment (its faces `faces`), appends its volume to
+  // result.volume and its surfaces, named "<prefix>:<tag>", to result.surfaces; returns the
+  // primitive's coverage of the piece's samples.
+  double add_piece(const cohandle::Shape& shape, int segment, const std::string& prefix, const std::string& what,
+                   const std::vector<int>& faces, std::uint64_t seed, cohandle::SegmentAbstraction& result) const {
+    const cohandle::Mesh& mesh = shape.mesh;
     cohandle::SurfaceSamples samples = cohandle::sample_surface(mesh.V, mesh.F, faces, options_.samples, seed);
     cohandle::Pca spread = cohandle::pca(samples.points);
     if (std::sqrt(spread.sigma[1]) <= 1e-6 * std::sqrt(spread.sigma[0])) {
@@ -125,11 +170,6 @@ class PrimitiveFit : public cohandle::SegmentAbstractor {
     cohandle::PrimitiveMesh volume =
         cohandle::primitive_mesh(primitive, options_.cylinder_segments, options_.sphere_subdivisions);
 
-    cohandle::SegmentAbstraction result;
-    result.segment = segment;
-    result.coverage = choice.chosen.coverage;
-    result.volume = volume.mesh;
-
     const int parts = cohandle::primitive_part_count(primitive.kind);
     std::vector<std::string> tags(static_cast<std::size_t>(parts), "radial");
     if (primitive.kind != cohandle::PrimitiveKind::Sphere) {
@@ -140,24 +180,35 @@ class PrimitiveFit : public cohandle::SegmentAbstractor {
       for (int p = 0; p < planar; ++p) tags[static_cast<std::size_t>(p)] = axis_tags[static_cast<std::size_t>(p)];
     }
 
-    result.surfaces.resize(static_cast<std::size_t>(parts));
+    // The piece's mesh goes after the volume so far: its vertex and face indices shift.
+    const Eigen::Index vertex_base = result.volume.V.rows();
+    const Eigen::Index face_base = result.volume.F.rows();
+    const std::size_t surface_base = result.surfaces.size();
+    cohandle::Mesh& all = result.volume;
+    all.V.conservativeResize(vertex_base + volume.mesh.V.rows(), Eigen::NoChange);
+    all.V.bottomRows(volume.mesh.V.rows()) = volume.mesh.V;
+    all.F.conservativeResize(face_base + volume.mesh.F.rows(), Eigen::NoChange);
+    all.F.bottomRows(volume.mesh.F.rows()) = volume.mesh.F.array() + static_cast<int>(vertex_base);
+
+    result.surfaces.resize(surface_base + static_cast<std::size_t>(parts));
     for (int f = 0; f < volume.mesh.F.rows(); ++f) {
-      result.surfaces[static_cast<std::size_t>(volume.face_part[static_cast<std::size_t>(f)])].faces.push_back(f);
+      result.surfaces[surface_base + static_cast<std::size_t>(volume.face_part[static_cast<std::size_t>(f)])].faces.push_back(
+          static_cast<int>(face_base) + f);
     }
     for (int p = 0; p < parts; ++p) {
-      cohandle::Surface& surface = result.surfaces[static_cast<std::size_t>(p)];
-      surface.name = name + ":" + tags[static_cast<std::size_t>(p)];
+      cohandle::Surface& surface = result.surfaces[surface_base + static_cast<std::size_t>(p)];
+      surface.name = prefix + ":" + tags[static_cast<std::size_t>(p)];
       surface.segment = segment;
       surface.primitive = cohandle::to_string(primitive.kind);
       describe_family(primitive, p, surface);
-      fill_geometry(volume.mesh, cohandle::Fnv1a().add(seed).add(static_cast<std::uint64_t>(p)).value(), surface);
+      fill_geometry(all, cohandle::Fnv1a().add(seed).add(static_cast<std::uint64_t>(p)).value(), surface);
     }
     for (int f : faces) {
       Eigen::Vector3d centroid = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))).transpose() / 3.0;
-      result.surfaces[static_cast<std::size_t>(cohandle::nearest_primitive_part(primitive, centroid))]
+      result.surfaces[surface_base + static_cast<std::size_t>(cohandle::nearest_primitive_part(primitive, centroid))]
           .support_faces.push_back(f);
     }
-    return result;
+    return choice.chosen.coverage;
   }
 
   // Family and parameters in the layout documented in surface.h.
@@ -226,6 +277,12 @@ COHANDLE_PLUGIN("primitive-fit", "1.0.0", "Segment abstraction by fitted boxes, 
                     "fraction of the segment's bbox diagonal");
   schema.add_int("surface_samples", defaults.surface_samples, "points sampled on each abstraction surface", 16,
                  4096);
+  schema.add_bool("split_components", defaults.split_components,
+                  "one primitive per connected piece of a segment with at least min_component_share of its area "
+                  "(smaller pieces join the nearest); surfaces of the second largest are named <segment>#2:<tag>, ...");
+  schema.add_double("min_component_share", defaults.min_component_share,
+                    "area share a connected piece needs for a primitive of its own (with split_components)", 0.01, 0.5,
+                    "fraction of the segment's area");
   registrar.add<PrimitiveFit>("primitive-fit",
                               "each segment becomes the box, cylinder or sphere that fits it best while covering "
                               "`coverage` of it; box faces and cylinder caps are planes, the rest radial",

@@ -116,7 +116,10 @@ void expect_valid(const Abstraction& a, const Labelled& l, double coverage) {
     std::set<std::string> names;
     for (const Surface& surface : s.surfaces) {
       EXPECT_TRUE(names.insert(surface.name).second) << "repeated name " << surface.name;
-      EXPECT_EQ(surface.name.rfind(l.names[static_cast<std::size_t>(s.segment)] + ":", 0), 0u) << surface.name;
+      // "<segment>:<tag>", or "<segment>#<k>:<tag>" for the k-th piece of a split segment.
+      const std::string& segment_name = l.names[static_cast<std::size_t>(s.segment)];
+      EXPECT_TRUE(surface.name.rfind(segment_name + ":", 0) == 0 || surface.name.rfind(segment_name + "#", 0) == 0)
+          << surface.name;
       EXPECT_EQ(surface.segment, s.segment);
       EXPECT_GT(surface.area, 0.0);
       EXPECT_GE(surface.samples.rows(), 16);
@@ -256,6 +259,93 @@ TEST(PrimitiveFitAbstractor, generated_cars_get_cylinder_wheels_across_and_a_box
         EXPECT_NE(find_surface(s, "body:+y"), nullptr);
       }
     }
+  }
+}
+
+// A body of two closed meshes (a lower body and a smaller cabin on it, sunk into it) and a
+// small separate knob on the cabin's roof, under one label.
+Labelled two_piece_body() {
+  Shape shape;
+  shape.id = "two-piece";
+  shape.source = "generated:test";
+  OrientedBox lower;
+  lower.center = Eigen::Vector3d(0, 0.1, 0);
+  lower.half_extents = Eigen::Vector3d(0.15, 0.08, 0.4);
+  append(shape.mesh, box_mesh(lower).mesh, "body");
+  OrientedBox cabin;
+  cabin.center = Eigen::Vector3d(0, 0.22, -0.05);
+  cabin.half_extents = Eigen::Vector3d(0.12, 0.06, 0.2);
+  append(shape.mesh, box_mesh(cabin).mesh, "body");
+  OrientedBox knob;
+  knob.center = Eigen::Vector3d(0, 0.29, -0.05);
+  knob.half_extents = Eigen::Vector3d(0.01, 0.01, 0.01);
+  append(shape.mesh, box_mesh(knob).mesh, "body");
+  return segment_by_labels(std::move(shape));
+}
+
+TEST(PrimitiveFitAbstractor, split_components_gives_each_piece_of_a_segment_its_primitive) {
+  Labelled body = two_piece_body();
+  // Without the option the segment is one box around both pieces.
+  Abstraction whole = make_abstractor()->abstract(body.shape, body.segmentation, body.names, context());
+  ASSERT_EQ(whole.segments.size(), 1u);
+  EXPECT_EQ(whole.segments[0].surfaces.size(), 6u);
+
+  Abstraction a = make_abstractor({{"split_components", true}})->abstract(body.shape, body.segmentation, body.names, context());
+  expect_valid(a, body, 0.9);
+  ASSERT_EQ(a.segments.size(), 1u);
+  const SegmentAbstraction& s = a.segments[0];
+  ASSERT_EQ(s.surfaces.size(), 12u);
+  EXPECT_EQ(s.volume.F.rows(), 24);  // two boxes, one volume of two closed pieces
+  const Surface* top = find_surface(s, "body:+y");
+  const Surface* roof = find_surface(s, "body#2:+y");
+  ASSERT_NE(top, nullptr);
+  ASSERT_NE(roof, nullptr);
+  EXPECT_NEAR(top->parameters[3], 0.18, 0.005);   // the lower body's top
+  EXPECT_NEAR(roof->parameters[3], 0.28, 0.006);  // the cabin's roof (the knob stays outside the 90 %)
+  const Surface* cabin_side = find_surface(s, "body#2:+x");
+  ASSERT_NE(cabin_side, nullptr);
+  EXPECT_NEAR(cabin_side->parameters[3], 0.12, 0.005);
+  // Support faces: the lower body's faces support its box only, the cabin's and the knob's
+  // (joined to the nearest piece, the cabin) the cabin's box only.
+  for (const Surface& surface : s.surfaces) {
+    const bool cabin = surface.name.rfind("body#2:", 0) == 0;
+    for (int f : surface.support_faces) EXPECT_EQ(f >= 12, cabin) << surface.name << " face " << f;
+  }
+  // The same call gives the same result; a pieceless segment is abstracted as without the option.
+  EXPECT_EQ(nlohmann::json(a).dump(),
+            nlohmann::json(make_abstractor({{"split_components", true}})
+                               ->abstract(body.shape, body.segmentation, body.names, context()))
+                .dump());
+  Labelled toy = toy_shape();
+  EXPECT_EQ(nlohmann::json(make_abstractor()->abstract(toy.shape, toy.segmentation, toy.names, context())).dump(),
+            nlohmann::json(make_abstractor({{"split_components", true}})
+                               ->abstract(toy.shape, toy.segmentation, toy.names, context()))
+                .dump());
+  EXPECT_THROW(make_abstractor({{"min_component_share", 0.7}}), PluginError);
+}
+
+TEST(PrimitiveFitAbstractor, split_components_gives_generated_cars_a_cabin_box) {
+  GenerateOptions g;
+  g.count = 3;
+  g.seed = 21;
+  g.threads = 1;
+  Collection cars = generate_collection(g);
+  std::shared_ptr<Abstractor> abstractor = make_abstractor({{"split_components", true}});
+  for (const Shape& shape : cars.shapes) {
+    Labelled car = segment_by_labels(shape);
+    Abstraction a = abstractor->abstract(car.shape, car.segmentation, car.names, context());
+    expect_valid(a, car, 0.9);
+    const SegmentAbstraction& body = segment_named(a, car, "body");
+    ASSERT_EQ(body.surfaces.size(), 12u) << shape.id;
+    const Surface* deck = find_surface(body, "body:+y");
+    const Surface* roof = find_surface(body, "body#2:+y");
+    const Surface* front = find_surface(body, "body:+z");
+    const Surface* windshield = find_surface(body, "body#2:+z");
+    ASSERT_TRUE(deck && roof && front && windshield) << shape.id;
+    EXPECT_GT(roof->parameters[3], deck->parameters[3] + 0.02) << shape.id;          // the cabin sits on top
+    EXPECT_LT(windshield->parameters[3], front->parameters[3] - 0.05) << shape.id;   // and is shorter
+    // Wheels stay one cylinder each.
+    EXPECT_EQ(segment_named(a, car, "wheel-front-left").surfaces.size(), 3u) << shape.id;
   }
 }
 
