@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cohandle/error.h"
 #include "cohandle/learn/dof_statistics.h"
 
 using namespace cohandle;
@@ -153,4 +154,127 @@ TEST(RelationForest, learned_list_keeps_forest_edges_beyond_the_cap) {
   const std::vector<Conditional> c = learn_conditionals(handles, o, 1);
   const RelationForest f = relation_forest(c, o.identity_tolerance);
   EXPECT_EQ(f.significant.size() + f.identities.size(), 5u);
+}
+
+TEST(RelationForest, mirror_images_orientations_and_shared_primitive_axes_are_identities) {
+  // Handles 0 and 1 are mirror images (left and right wheels); 2 and 3 are planar faces of one
+  // box, 2 facing +x, 3 facing +y, so both planes contain z; 4 faces +z.
+  std::vector<Conditional> c = {
+      edge(1, Dof::Tx, 0, Dof::Tx, -0.99),  // 0: mirrored tx, sign flipped: one quantity
+      edge(2, Dof::Rz, 2, Dof::Tx, 0.97),   // 1: within one part, a rotation on one side
+      edge(3, Dof::Tz, 2, Dof::Tz, 0.96),   // 2: both faces' centres along z, an axis in both planes
+      edge(4, Dof::Sx, 2, Dof::Sz, 0.95),   // 3: different DOFs: a relation
+      edge(4, Dof::Tz, 3, Dof::Tz, 0.94),   // 4: z is not in the plane of 4 (it faces +z): a relation
+      edge(1, Dof::R, 0, Dof::Sy, 0.93),    // 5: mirror images but different DOFs: a relation
+  };
+  for (int k : {1, 2, 3, 4}) c[static_cast<std::size_t>(k)].same_segment = true;
+  for (int k : {2, 3, 4}) c[static_cast<std::size_t>(k)].same_primitive = true;
+  RelationForestOptions none;
+  const RelationForest plain = relation_forest(c, none);
+  EXPECT_TRUE(plain.identities.empty());
+  EXPECT_EQ(plain.significant, (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  // The plain overload is the options one without the rules.
+  EXPECT_EQ(relation_forest(c, 0.01).significant, plain.significant);
+
+  RelationForestOptions rules;
+  rules.symmetric_pair = {1, 0, -1, -1, -1};
+  rules.orientation_within_segment = true;
+  rules.plane_normal = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(),
+                        Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  const RelationForest f = relation_forest(c, rules);
+  EXPECT_EQ(f.identities, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(f.significant, (std::vector<int>{3, 4, 5}));
+  // A face turned by more than in_plane_deg out of the axis no longer shares it.
+  rules.plane_normal[3] = Eigen::Vector3d(0, std::cos(0.3), std::sin(0.3));  // 17 degrees towards z
+  EXPECT_EQ(relation_forest(c, rules).identities, (std::vector<int>{0, 1}));
+  rules.in_plane_deg = 20.0;
+  EXPECT_EQ(relation_forest(c, rules).identities, (std::vector<int>{0, 1, 2}));
+  // Only the same primitive counts: two boxes of one segment have different centres.
+  c[2].same_primitive = false;
+  EXPECT_EQ(relation_forest(c, rules).identities, (std::vector<int>{0, 1}));
+  rules.in_plane_deg = 90.0;
+  EXPECT_THROW(relation_forest(c, rules), InputError);
+}
+
+TEST(Conditionals, same_primitive_needs_one_volume_piece_in_every_shared_model) {
+  // Two handles whose faces lie on one segment of each model: on one box in every model, or, in
+  // the second setting, on two separate boxes of that segment's volume in one model.
+  auto box_volume = [](int boxes) {
+    Mesh volume;
+    volume.V.resize(8 * boxes, 3);
+    volume.F.resize(12 * boxes, 3);
+    const int quad[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+    for (int b = 0; b < boxes; ++b) {
+      for (int v = 0; v < 8; ++v) volume.V.row(8 * b + v) = Eigen::RowVector3d((v & 1) + 3 * b, (v >> 1) & 1, (v >> 2) & 1);
+      for (int q = 0; q < 6; ++q) {
+        volume.F.row(12 * b + 2 * q) = Eigen::RowVector3i(quad[q][0], quad[q][1], quad[q][2]).array() + 8 * b;
+        volume.F.row(12 * b + 2 * q + 1) = Eigen::RowVector3i(quad[q][0], quad[q][2], quad[q][3]).array() + 8 * b;
+      }
+    }
+    return volume;
+  };
+  const int models = 8;
+  auto run = [&](bool split_last) {
+    std::vector<Abstraction> abstractions(models);
+    std::vector<Handle> handles(2);
+    for (int m = 0; m < models; ++m) {
+      const bool two = split_last && m == models - 1;
+      SegmentAbstraction seg;
+      seg.segment = 0;
+      seg.volume = box_volume(two ? 2 : 1);
+      for (int s = 0; s < 2; ++s) {
+        Surface surface;
+        surface.faces = {two && s == 1 ? 12 : 2 * s, two && s == 1 ? 13 : 2 * s + 1};
+        seg.surfaces.push_back(surface);
+      }
+      abstractions[static_cast<std::size_t>(m)].segments.push_back(seg);
+      for (int h = 0; h < 2; ++h) {
+        HandleInstance inst;
+        inst.shape = m;
+        inst.segment = 0;
+        inst.surface = h;
+        inst.values[Dof::Tz] = 0.1 * m + (h == 0 ? 0.0 : 0.01 * std::sin(3.0 * m));
+        handles[static_cast<std::size_t>(h)].instances.push_back(inst);
+      }
+    }
+    for (Handle& h : handles) compute_handle_dofs(h, LearnOptions{});
+    const std::vector<Conditional> c = learn_conditionals(handles, LearnOptions{}, 1, &abstractions);
+    EXPECT_FALSE(c.empty());
+    for (const Conditional& k : c) EXPECT_TRUE(k.same_segment);
+    return c.empty() ? false : c.front().same_primitive;
+  };
+  EXPECT_TRUE(run(false));
+  EXPECT_FALSE(run(true));
+  // Without abstractions the flag is never set.
+  std::vector<Handle> plain{handle_with(Dof::Tx, {1, 2, 3, 4, 5, 6}), handle_with(Dof::Tx, {1, 2, 3, 4, 5, 6.5})};
+  for (const Conditional& k : learn_conditionals(plain, LearnOptions{}, 1)) EXPECT_FALSE(k.same_primitive);
+}
+
+TEST(RelationForest, options_of_a_learn_run_follow_the_learn_options) {
+  std::vector<Handle> handles(3);
+  handles[0].symmetric_pair = 1;
+  handles[1].symmetric_pair = 0;
+  handles[0].family = SurfaceFamily::Plane;
+  handles[0].normal = Eigen::Vector3d::UnitY();
+  handles[1].family = SurfaceFamily::Cylinder;
+  handles[1].normal = Eigen::Vector3d::UnitX();  // not a plane: no normal for the rule
+  handles[2].family = SurfaceFamily::Plane;
+  handles[2].normal = Eigen::Vector3d::UnitZ();
+  LearnOptions o;
+  o.rotation_std_deg = 5.0;
+  const RelationForestOptions on = relation_forest_options(o, handles);
+  EXPECT_EQ(on.identity_tolerance, o.identity_tolerance);
+  EXPECT_EQ(on.within_segment_tolerance, o.identity_tolerance_within_segment);
+  EXPECT_EQ(on.symmetric_pair, (std::vector<int>{1, 0, -1}));
+  EXPECT_TRUE(on.orientation_within_segment);
+  ASSERT_EQ(on.plane_normal.size(), 3u);
+  EXPECT_EQ(on.plane_normal[0], Eigen::Vector3d::UnitY());
+  EXPECT_EQ(on.plane_normal[1], Eigen::Vector3d::Zero());
+  EXPECT_EQ(on.plane_normal[2], Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(on.in_plane_deg, 5.0);
+  o.mirror_identities = o.orientation_identities = o.primitive_identities = false;
+  const RelationForestOptions off = relation_forest_options(o, handles);
+  EXPECT_TRUE(off.symmetric_pair.empty());
+  EXPECT_FALSE(off.orientation_within_segment);
+  EXPECT_TRUE(off.plane_normal.empty());
 }

@@ -299,19 +299,32 @@ TEST(LearnHandles, significant_statistics_are_forest_edges_between_distinct_quan
     return c.same_segment ? std::max(defaults.identity_tolerance, defaults.identity_tolerance_within_segment)
                           : defaults.identity_tolerance;
   };
+  const auto restates = [&](const Conditional& c) {
+    const auto rotation = [](Dof d) { return d == Dof::Rx || d == Dof::Ry || d == Dof::Rz; };
+    const bool mirrored = c.dependent_dof == c.source_dof &&
+                          m.handles.at(static_cast<std::size_t>(c.dependent_handle)).symmetric_pair == c.source_handle;
+    return mirrored || (c.same_segment && (rotation(c.dependent_dof) || rotation(c.source_dof)));
+  };
   for (int k : m.significant) {
     ASSERT_GE(k, 0);
     ASSERT_LT(k, static_cast<int>(m.conditionals.size()));
     const Conditional& c = m.conditionals[k];
     EXPECT_GT(1.0 - c.correlation * c.correlation, tolerance(c));
+    EXPECT_FALSE(restates(c));
   }
+  int by_rule = 0;
   for (int k : m.identities) {
     const Conditional& c = m.conditionals.at(k);
-    EXPECT_LE(1.0 - c.correlation * c.correlation, tolerance(c));
+    // Within the tolerance, or a restatement by rule: a mirror image, an orientation, or a
+    // primitive's centre or extent seen on two of its faces.
+    if (1.0 - c.correlation * c.correlation > tolerance(c)) {
+      ++by_rule;
+      EXPECT_TRUE(restates(c) || (c.same_primitive && c.dependent_dof == c.source_dof))
+          << m.handles.at(static_cast<std::size_t>(c.dependent_handle)).name << " " << to_string(c.dependent_dof);
+    }
   }
   // The stored lists are the forest of the stored conditionals.
-  const RelationForest again =
-      relation_forest(m.conditionals, defaults.identity_tolerance, defaults.identity_tolerance_within_segment);
+  const RelationForest again = relation_forest(m.conditionals, relation_forest_options(defaults, m.handles));
   EXPECT_EQ(again.significant, m.significant);
   EXPECT_EQ(again.identities, m.identities);
 }

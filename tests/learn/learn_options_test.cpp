@@ -45,7 +45,7 @@ TEST(LearnOptions, schema_mirrors_the_options) {
   const ParamSchema schema = learn_options_schema();
   std::string why;
   EXPECT_TRUE(schema.is_valid(&why)) << why;
-  EXPECT_EQ(schema.params.size(), 19u);
+  EXPECT_EQ(schema.params.size(), 22u);
   ASSERT_NE(schema.find("rotation_std_deg"), nullptr);
   EXPECT_EQ(schema.find("rotation_std_deg")->unit, "deg");
   ASSERT_NE(schema.find("dof_mode"), nullptr);
@@ -59,6 +59,9 @@ TEST(LearnOptions, schema_mirrors_the_options) {
   EXPECT_EQ(from_schema.planarity, defaults.planarity);
   EXPECT_EQ(from_schema.min_shared_models, defaults.min_shared_models);
   EXPECT_EQ(from_schema.cubic_gain, defaults.cubic_gain);
+  EXPECT_TRUE(from_schema.mirror_identities);
+  EXPECT_TRUE(from_schema.orientation_identities);
+  EXPECT_TRUE(from_schema.primitive_identities);
 }
 
 TEST(LearnOptions, parameters_are_read_by_field_name) {
@@ -69,4 +72,9 @@ TEST(LearnOptions, parameters_are_read_by_field_name) {
   EXPECT_EQ(o.max_conditionals_per_dof, 3);
   EXPECT_EQ(o.planarity, "printed");
   EXPECT_EQ(o.rotation_std_deg, 10.0);
+  const LearnOptions off = learn_options_from_json(
+      {{"mirror_identities", false}, {"orientation_identities", false}, {"primitive_identities", false}});
+  EXPECT_FALSE(off.mirror_identities);
+  EXPECT_FALSE(off.orientation_identities);
+  EXPECT_FALSE(off.primitive_identities);
 }

@@ -144,6 +144,8 @@ TEST(ModelJson, handle_model_round_trips) {
   h.instances.push_back({4, "car-04", 1, 0, {{Dof::R, 0.31}, {Dof::Rx, -12.5}}});
   m.handles = {h, h};
   m.conditionals.push_back({1, Dof::R, 0, Dof::R, 0.3, 0.3, 1.0, 0.01, 0.97, 12});
+  m.conditionals.back().same_segment = true;
+  m.conditionals.back().same_primitive = true;
   m.contacts = {{0, 1, 7, true}};
   m.anchors = {1, 0};
   HandleModel copy = round_trip(m);
@@ -155,6 +157,8 @@ TEST(ModelJson, handle_model_round_trips) {
   EXPECT_EQ(copy.handles.at(1).centroid, h.centroid);
   EXPECT_EQ(copy.conditionals.at(0).correlation, 0.97);
   EXPECT_EQ(copy.conditionals.at(0).count, 12);
+  EXPECT_TRUE(copy.conditionals.at(0).same_segment);
+  EXPECT_TRUE(copy.conditionals.at(0).same_primitive);
   EXPECT_TRUE(copy.contacts.at(0).same_segment);
   EXPECT_EQ(copy.contacts.at(0).count, 7);
 }

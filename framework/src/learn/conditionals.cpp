@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
+#include <utility>
 
 #include "cohandle/core/parallel.h"
+#include "cohandle/error.h"
 
 namespace cohandle {
 namespace {
@@ -14,11 +17,76 @@ namespace {
 struct ModelValues {
   int shape = -1;
   int segment = -1;  ///< the segment of the handle's instances in this model, -2 when they differ
+  int piece = -1;    ///< the volume piece of those instances (piece_of), -2 when they differ, -1 unknown
   std::array<double, kDofCount> value{};
   std::array<bool, kDofCount> defined{};
 };
 
-std::vector<ModelValues> per_model_values(const Handle& handle) {
+// Per face of `volume`, its connected piece (faces sharing a vertex index or a vertex position,
+// so that a volume written with split vertices stays one piece), numbered from 0 in order of
+// first face.
+std::vector<int> volume_pieces(const Mesh& volume) {
+  const Eigen::Index nv = volume.V.rows();
+  std::vector<int> parent(static_cast<std::size_t>(nv));
+  for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
+  const auto root = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  };
+  std::map<std::array<double, 3>, int> at_position;
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    const auto seen = at_position.emplace(std::array<double, 3>{volume.V(v, 0), volume.V(v, 1), volume.V(v, 2)}, static_cast<int>(v));
+    if (!seen.second) {
+      const int a = root(static_cast<int>(v)), b = root(seen.first->second);
+      if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+  }
+  for (Eigen::Index f = 0; f < volume.F.rows(); ++f) {
+    for (int k = 1; k < 3; ++k) {
+      const int a = root(volume.F(f, 0)), b = root(volume.F(f, k));
+      if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+  }
+  std::vector<int> id(static_cast<std::size_t>(nv), -1), out(static_cast<std::size_t>(volume.F.rows()));
+  int next = 0;
+  for (Eigen::Index f = 0; f < volume.F.rows(); ++f) {
+    int& slot = id[static_cast<std::size_t>(root(volume.F(f, 0)))];
+    if (slot < 0) slot = next++;
+    out[static_cast<std::size_t>(f)] = slot;
+  }
+  return out;
+}
+
+// The volume piece of an instance's surface (the piece of its first face), -1 without faces or
+// abstractions. `pieces` caches volume_pieces per (shape, segment).
+int piece_of(const HandleInstance& inst, const std::vector<Abstraction>* abstractions,
+             std::map<std::pair<int, int>, std::vector<int>>& pieces) {
+  if (abstractions == nullptr) return -1;
+  const bool known = inst.shape >= 0 && static_cast<std::size_t>(inst.shape) < abstractions->size() &&
+                     inst.segment >= 0 &&
+                     static_cast<std::size_t>(inst.segment) < (*abstractions)[static_cast<std::size_t>(inst.shape)].segments.size() &&
+                     inst.surface >= 0 &&
+                     static_cast<std::size_t>(inst.surface) <
+                         (*abstractions)[static_cast<std::size_t>(inst.shape)].segments[static_cast<std::size_t>(inst.segment)].surfaces.size();
+  if (!known) {
+    throw InputError("conditionals: a handle instance refers to surface " + std::to_string(inst.surface) + " of segment " +
+                     std::to_string(inst.segment) + " of shape " + std::to_string(inst.shape) +
+                     ", which the abstractions do not have");
+  }
+  const SegmentAbstraction& seg = (*abstractions)[static_cast<std::size_t>(inst.shape)].segments[static_cast<std::size_t>(inst.segment)];
+  const Surface& surface = seg.surfaces[static_cast<std::size_t>(inst.surface)];
+  if (surface.faces.empty()) return -1;
+  auto it = pieces.find({inst.shape, inst.segment});
+  if (it == pieces.end()) it = pieces.emplace(std::make_pair(inst.shape, inst.segment), volume_pieces(seg.volume)).first;
+  const int f = surface.faces.front();
+  return f >= 0 && static_cast<std::size_t>(f) < it->second.size() ? it->second[static_cast<std::size_t>(f)] : -1;
+}
+
+std::vector<ModelValues> per_model_values(const Handle& handle, const std::vector<Abstraction>* abstractions) {
+  std::map<std::pair<int, int>, std::vector<int>> pieces;
   std::vector<ModelValues> out;
   std::vector<std::array<int, kDofCount>> counts;
   std::vector<HandleInstance> instances = handle.instances;
@@ -29,7 +97,10 @@ std::vector<ModelValues> per_model_values(const Handle& handle) {
       out.push_back({});
       out.back().shape = inst.shape;
       out.back().segment = inst.segment;
+      out.back().piece = piece_of(inst, abstractions, pieces);
       counts.push_back({});
+    } else if (out.back().piece != piece_of(inst, abstractions, pieces)) {
+      out.back().piece = -2;
     }
     if (out.back().segment != inst.segment) out.back().segment = -2;
     for (const auto& [dof, v] : inst.values) {
@@ -90,14 +161,70 @@ int find_root(std::vector<int>& parent, int x) {
 
 int variable_id(int handle, Dof dof) { return handle * kDofCount + static_cast<int>(dof); }
 
+bool is_rotation(Dof dof) { return dof == Dof::Rx || dof == Dof::Ry || dof == Dof::Rz; }
+
+// The world axis (0 x, 1 y, 2 z) of a centre or span DOF, -1 for the others.
+int translation_or_span_axis(Dof dof) {
+  switch (dof) {
+    case Dof::Tx:
+    case Dof::Sx:
+      return 0;
+    case Dof::Ty:
+    case Dof::Sy:
+      return 1;
+    case Dof::Tz:
+    case Dof::Sz:
+      return 2;
+    default:
+      return -1;
+  }
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
 }  // namespace
 
 RelationForest relation_forest(const std::vector<Conditional>& conditionals, double identity_tolerance,
                                double within_segment_tolerance) {
+  RelationForestOptions options;
+  options.identity_tolerance = identity_tolerance;
+  options.within_segment_tolerance = within_segment_tolerance;
+  return relation_forest(conditionals, options);
+}
+
+RelationForest relation_forest(const std::vector<Conditional>& conditionals, const RelationForestOptions& options) {
+  for (double t : {options.identity_tolerance, options.within_segment_tolerance}) {
+    if (!(t >= 0.0 && t < 1.0)) throw InputError("relation forest: identity tolerances must be in [0, 1)");
+  }
+  if (!(options.in_plane_deg >= 0.0 && options.in_plane_deg < 90.0)) {
+    throw InputError("relation forest: in_plane_deg must be in [0, 90)");
+  }
   int max_handle = -1;
   for (const Conditional& c : conditionals) max_handle = std::max({max_handle, c.dependent_handle, c.source_handle});
   std::vector<int> parent(static_cast<std::size_t>((max_handle + 1) * kDofCount));
   for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
+  const auto mirrored = [&](const Conditional& c) {
+    return c.dependent_dof == c.source_dof && c.dependent_handle != c.source_handle &&
+           static_cast<std::size_t>(c.dependent_handle) < options.symmetric_pair.size() &&
+           options.symmetric_pair[static_cast<std::size_t>(c.dependent_handle)] == c.source_handle;
+  };
+  const auto orientation = [&](const Conditional& c) {
+    return options.orientation_within_segment && c.same_segment && (is_rotation(c.dependent_dof) || is_rotation(c.source_dof));
+  };
+  const double in_plane = std::sin(options.in_plane_deg * kPi / 180.0);
+  const auto normal_of = [&](int handle) -> const Eigen::Vector3d* {
+    if (static_cast<std::size_t>(handle) >= options.plane_normal.size()) return nullptr;
+    const Eigen::Vector3d& n = options.plane_normal[static_cast<std::size_t>(handle)];
+    return n.squaredNorm() > 0.0 ? &n : nullptr;
+  };
+  const auto same_primitive_axis = [&](const Conditional& c) {
+    if (!c.same_primitive || c.dependent_dof != c.source_dof) return false;
+    const int axis = translation_or_span_axis(c.dependent_dof);
+    const Eigen::Vector3d* ni = normal_of(c.dependent_handle);
+    const Eigen::Vector3d* nj = normal_of(c.source_handle);
+    return axis >= 0 && ni != nullptr && nj != nullptr && std::abs((*ni)[axis]) <= in_plane &&
+           std::abs((*nj)[axis]) <= in_plane;
+  };
   RelationForest forest;
   for (std::size_t k = 0; k < conditionals.size(); ++k) {
     const Conditional& c = conditionals[k];
@@ -106,21 +233,40 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, dou
     const int b = find_root(parent, variable_id(c.source_handle, c.source_dof));
     if (a == b) continue;
     parent[static_cast<std::size_t>(a)] = b;
-    const double tolerance = c.same_segment ? std::max(identity_tolerance, within_segment_tolerance) : identity_tolerance;
-    (strength_key(c) <= tolerance ? forest.identities : forest.significant).push_back(static_cast<int>(k));
+    const double tolerance = c.same_segment ? std::max(options.identity_tolerance, options.within_segment_tolerance)
+                                            : options.identity_tolerance;
+    const bool identity = strength_key(c) <= tolerance || mirrored(c) || orientation(c) || same_primitive_axis(c);
+    (identity ? forest.identities : forest.significant).push_back(static_cast<int>(k));
   }
   return forest;
 }
 
+RelationForestOptions relation_forest_options(const LearnOptions& options, const std::vector<Handle>& handles) {
+  RelationForestOptions out;
+  out.identity_tolerance = options.identity_tolerance;
+  out.within_segment_tolerance = options.identity_tolerance_within_segment;
+  if (options.mirror_identities) {
+    for (const Handle& h : handles) out.symmetric_pair.push_back(h.symmetric_pair);
+  }
+  out.orientation_within_segment = options.orientation_identities;
+  if (options.primitive_identities) {
+    for (const Handle& h : handles) {
+      out.plane_normal.push_back(h.family == SurfaceFamily::Plane ? h.normal : Eigen::Vector3d::Zero());
+    }
+    out.in_plane_deg = std::min(options.rotation_std_deg, 89.0);
+  }
+  return out;
+}
+
 std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, const LearnOptions& options,
-                                            int threads) {
+                                            int threads, const std::vector<Abstraction>* abstractions) {
   std::vector<std::vector<ModelValues>> values(handles.size());
   // With condition_on "varying", variation below a DOF's fixing threshold (what YK14 deem too
   // limited to be a degree of freedom) is not conditioned on.
   const bool only_varying = options.condition_on == "varying";
   std::vector<std::array<bool, kDofCount>> varies(handles.size());
   for (std::size_t h = 0; h < handles.size(); ++h) {
-    values[h] = per_model_values(handles[h]);
+    values[h] = per_model_values(handles[h], abstractions);
     varies[h].fill(false);
     for (const DofStatistics& d : handles[h].dofs) {
       varies[h][static_cast<int>(d.dof)] = d.std > 0 && (!only_varying || d.std >= d.threshold);
@@ -146,8 +292,11 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
         }
       }
       if (shared.size() < min_models) continue;
-      bool same_segment = true;
-      for (const auto& [vi, vj] : shared) same_segment = same_segment && vi->segment >= 0 && vi->segment == vj->segment;
+      bool same_segment = true, same_primitive = true;
+      for (const auto& [vi, vj] : shared) {
+        same_segment = same_segment && vi->segment >= 0 && vi->segment == vj->segment;
+        same_primitive = same_primitive && same_segment && vi->piece >= 0 && vi->piece == vj->piece;
+      }
       for (int di = 0; di < kDofCount; ++di) {
         for (int dj = 0; dj < kDofCount; ++dj) {
           if (!varies[i][di] || !varies[j][dj] || (i == j && di == dj)) continue;
@@ -187,6 +336,7 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
           c.correlation = rho;
           c.count = static_cast<int>(xy.size());
           c.same_segment = same_segment;
+          c.same_primitive = same_primitive;
           out.push_back(c);
         }
       }
@@ -209,7 +359,7 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
 
   // The cap keeps handles.json small; the relation forest's edges stay whatever the cap, so that
   // the most significant statistics are never cut (the forest of the kept list is the same).
-  const RelationForest forest = relation_forest(all, options.identity_tolerance, options.identity_tolerance_within_segment);
+  const RelationForest forest = relation_forest(all, relation_forest_options(options, handles));
   std::vector<char> keep(all.size(), 0);
   for (int k : forest.significant) keep[static_cast<std::size_t>(k)] = 1;
   for (int k : forest.identities) keep[static_cast<std::size_t>(k)] = 1;

@@ -215,9 +215,8 @@ LearnResult learn_handle_model(const Collection& collection, const Segmentation&
 
   const std::vector<int> pairs = symmetric_handle_pairs(result.co_constrained, segmentation, handles);
   for (std::size_t h = 0; h < handles.size(); ++h) handles[h].symmetric_pair = pairs[h];
-  result.model.conditionals = learn_conditionals(handles, options, threads);
-  const RelationForest forest = relation_forest(result.model.conditionals, options.identity_tolerance,
-                                                options.identity_tolerance_within_segment);
+  result.model.conditionals = learn_conditionals(handles, options, threads, &result.co_constrained);
+  const RelationForest forest = relation_forest(result.model.conditionals, relation_forest_options(options, handles));
   result.model.significant = forest.significant;
   result.model.identities = forest.identities;
   result.model.contacts = contact_graph(result.co_constrained, handles, options.contact_distance, threads);

@@ -94,6 +94,14 @@ ParamSchema learn_options_schema() {
                "two DOFs with 1 - rho^2 at or below this measure one quantity (an identity, not a relation)", 0.0, 1.0);
   s.add_double("identity_tolerance_within_segment", d.identity_tolerance_within_segment,
                "the identity tolerance for two DOFs of one part", 0.0, 1.0);
+  s.add_bool("mirror_identities", d.mirror_identities,
+             "a DOF and the same DOF of its handle's mirror image are one quantity in the relation forest");
+  s.add_bool("orientation_identities", d.orientation_identities,
+             "within one part, conditionals with a rotation DOF are identities (restatements of the part's "
+             "orientation) in the relation forest");
+  s.add_bool("primitive_identities", d.primitive_identities,
+             "the same centre or extent DOF of two planar faces of one primitive, along an axis in both their "
+             "planes, is an identity in the relation forest");
   s.add_enum("statistics_frame", d.statistics_frame, {"collection", "unit"},
              "length DOFs in the collection's frame (sizes comparable across models) or in each model's unit box");
   s.add_enum("translation_origin", d.translation_origin, {"floor", "center"},
@@ -124,6 +132,9 @@ LearnOptions learn_options_from_json(const nlohmann::json& params) {
       params.value("identity_tolerance_within_segment", o.identity_tolerance_within_segment);
   o.statistics_frame = params.value("statistics_frame", o.statistics_frame);
   o.within_handle = params.value("within_handle", o.within_handle);
+  o.mirror_identities = params.value("mirror_identities", o.mirror_identities);
+  o.orientation_identities = params.value("orientation_identities", o.orientation_identities);
+  o.primitive_identities = params.value("primitive_identities", o.primitive_identities);
   o.translation_origin = params.value("translation_origin", o.translation_origin);
   o.contact_distance = params.value("contact_distance", o.contact_distance);
   o.cubic_gain = params.value("cubic_gain", o.cubic_gain);

@@ -176,7 +176,8 @@ void to_json(nlohmann::json& j, const Conditional& c) {
                      {"residual_std", c.residual_std},
                      {"correlation", c.correlation},
                      {"count", c.count},
-                     {"same_segment", c.same_segment}};
+                     {"same_segment", c.same_segment},
+                     {"same_primitive", c.same_primitive}};
 }
 void from_json(const nlohmann::json& j, Conditional& c) {
   c.dependent_handle = detail::int_from_json(j.at("dependent_handle"));
@@ -190,6 +191,7 @@ void from_json(const nlohmann::json& j, Conditional& c) {
   c.correlation = j.at("correlation").get<double>();
   c.count = j.value("count", 0);
   c.same_segment = j.value("same_segment", false);
+  c.same_primitive = j.value("same_primitive", false);
 }
 
 void to_json(nlohmann::json& j, const ContactEdge& e) {

@@ -2,6 +2,8 @@
 // Pairwise conditional statistics among handles (YK14 §4.4, Eq. 3).
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "cohandle/learn/learn_handles.h"
 
 namespace cohandle {
@@ -23,6 +25,48 @@ struct RelationForest {
 COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& conditionals, double identity_tolerance,
                                                double within_segment_tolerance = 0.0);
 
+/// What makes a forest edge an identity (two measurements of one quantity) in the overload below.
+struct RelationForestOptions {
+  double identity_tolerance = 0.01;        ///< 1 − ρ² at or below this: one quantity; [0, 1)
+  double within_segment_tolerance = 0.0;   ///< the same for two DOFs of one part (Conditional::same_segment); [0, 1)
+  /// Per handle its mirror image (Handle::symmetric_pair, −1 for none), or empty for none: a DOF
+  /// and the same DOF of the handle's mirror image are one quantity measured on the two copies of
+  /// a mirrored part (tx with its sign flipped), whatever their ρ, which only measures the
+  /// tessellation noise between the copies.
+  std::vector<int> symmetric_pair;
+  /// Within one part (Conditional::same_segment), a conditional with a rotation DOF (rx, ry, rz)
+  /// on either side is an identity: the faces of a primitive share its orientation, so their
+  /// angles restate it, and a face's centre or span correlates with that orientation through the
+  /// primitive's own geometry (a box turned about y moves its side faces' centres in x and widens
+  /// its spans), not through a relation between quantities.
+  bool orientation_within_segment = false;
+  /// Per handle the outward normal of its faces when it is a plane (Handle::normal), the zero
+  /// vector otherwise; or empty for none. Two planar faces of one primitive
+  /// (Conditional::same_primitive) whose planes both contain the world axis a, within
+  /// `in_plane_deg` (|n·e_a| ≤ sin in_plane_deg for both normals), both measure the primitive's
+  /// centre and extent along a: their conditional of ta on ta, or of sa on sa, is an identity,
+  /// whatever the ρ left by the primitive's small turns between models.
+  std::vector<Eigen::Vector3d> plane_normal;
+  double in_plane_deg = 10.0;  ///< [0, 90)
+};
+
+/// The relation forest as above (same order, same Kruskal walk) with the identity rules of
+/// `options`: an edge is an identity when it is within its tolerance, joins a DOF with the same
+/// DOF of its handle's mirror image, (orientation_within_segment) relates a rotation within one
+/// part, or joins the same centre or extent DOF of two faces of one primitive along an axis in
+/// both their planes. Throws InputError for a tolerance outside [0, 1) or in_plane_deg outside
+/// [0, 90).
+COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& conditionals,
+                                               const RelationForestOptions& options);
+
+/// The RelationForestOptions of a learn run: LearnOptions' tolerances, the handles' mirror
+/// images when options.mirror_identities, orientation_within_segment =
+/// options.orientation_identities, and with options.primitive_identities the planar handles'
+/// normals and in_plane_deg = options.rotation_std_deg (a face turned less than the rotation
+/// threshold counts as aligned).
+COHANDLE_EXPORT RelationForestOptions relation_forest_options(const LearnOptions& options,
+                                                              const std::vector<Handle>& handles);
+
 /// For every ordered pair of distinct handles (i, j) present together in at least
 /// options.min_shared_models models and every pair of DOFs with variance on both (with
 /// condition_on "varying", only DOFs at or above their fixing threshold), a bivariate Gaussian
@@ -33,7 +77,12 @@ COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& c
 /// same DOF of its symmetric pair (Handle::symmetric_pair) and every edge of the
 /// relation forest of all kept ones (so relation_forest of the result is that forest); sorted by
 /// 1 - ρ² (strongest first), ties by (dependent, dependent dof, source, source dof).
+/// With `abstractions` (the ones the handles' instances refer to: HandleInstance::shape,
+/// segment, surface), Conditional::same_primitive is set for pairs whose instances lie on one
+/// connected piece of one segment's volume in every shared model; without, it is false.
+/// Throws InputError when an instance refers to a surface `abstractions` does not have.
 COHANDLE_EXPORT std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles,
-                                                            const LearnOptions& options, int threads);
+                                                            const LearnOptions& options, int threads,
+                                                            const std::vector<Abstraction>* abstractions = nullptr);
 
 }  // namespace cohandle

@@ -44,6 +44,16 @@ struct COHANDLE_EXPORT LearnOptions {
   /// parameters restates each of them in many DOFs (an arch's length is twice its height), up to
   /// its tessellation; [0, 1).
   double identity_tolerance_within_segment = 0.04;
+  /// A DOF and the same DOF of its handle's mirror image (Handle::symmetric_pair) are one
+  /// quantity in the relation forest, whatever their correlation (RelationForestOptions).
+  bool mirror_identities = true;
+  /// Within one part, conditionals with a rotation DOF on either side are identities in the
+  /// relation forest: restatements of the part's orientation (RelationForestOptions).
+  bool orientation_identities = true;
+  /// Two planar faces of one primitive whose planes contain the same world axis (within
+  /// rotation_std_deg) measure its centre and extent along that axis: the same t or s DOF of both
+  /// is an identity in the relation forest (RelationForestOptions).
+  bool primitive_identities = true;
   /// "collection": length DOFs in the collection's frame (each model's unit-diagonal frame scaled
   /// by its size over the mean size, so that sizes stay comparable); "unit": each model's own
   /// unit-diagonal frame (YK14 §4.2's normalisation).

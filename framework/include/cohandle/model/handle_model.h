@@ -76,6 +76,10 @@ struct Conditional {
   /// In every one of those models, both handles' instances lie on one and the same segment: a
   /// relation within one part.
   bool same_segment = false;
+  /// In every one of those models, both handles' instances are surfaces of one and the same
+  /// primitive: one connected piece of that segment's abstraction volume (a segment abstracted by
+  /// a primitive per piece has several).
+  bool same_primitive = false;
 };
 
 /// Handles whose surfaces touch in at least one model (YK14 Fig. 10a).
