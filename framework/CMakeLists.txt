@@ -96,7 +96,8 @@ set(COHANDLE_SDK_HEADERS
   geometry/primitive_mesh.h
   geometry/sample_surface.h
   geometry/arap.h
-  geometry/triangle_distance.h)
+  geometry/triangle_distance.h
+  geometry/segment_pieces.h)
 set(COHANDLE_SDK_HEADERS ${COHANDLE_SDK_HEADERS} PARENT_SCOPE)
 foreach(header ${COHANDLE_SDK_HEADERS})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include/cohandle/${header})
