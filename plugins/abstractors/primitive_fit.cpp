@@ -2,7 +2,8 @@
 // best while covering a share of it (YK14 §4.1 "segment abstraction", coverage 90 %). A box
 // gives 6 planar surfaces, a cylinder 2 planar caps and a radial surface, a sphere one radial
 // surface; each is named "<segment>:<tag>", the tag being the dominant axis of its outward
-// normal ("+x", "-z", ...) or "radial".
+// normal ("+x", "-z", ...) or "radial". With split_components, each substantial connected piece
+// of a segment gets its own primitive ("<segment>#2:<tag>", ... after the largest).
 #include <cmath>
 #include <cstdint>
 #include <limits>
