@@ -1,5 +1,6 @@
-# YK14 §4.4 on 19 generated cars: the analysis of yk14-cars.yaml, then an edit of the front-left
-# wheel's radius (+20 %) propagated by SQP (YK14 Eq. 4), a style transfer of another car toward
+# YK14 §4.4 on 19 generated cars: the analysis of yk14-cars.yaml (but one box for the whole body,
+# without split_components, so that the body's faces are the edited handles), then an edit of the
+# front-left wheel's radius (+20 %) propagated by SQP (YK14 Eq. 4), a style transfer of another car toward
 # the collection (Eq. 6), and a free-form edit: the body's top, seen from the side, redrawn rising
 # toward the front by 3 % of its length (docs/deformation.md, "Silhouette edits"). Each task writes
 # edits/<task>-<shape>/edit_plan.json, and the fem deformer applies it to the model: deformed.obj

@@ -312,14 +312,16 @@ TEST(Fem, invalid_volume_is_an_input_error_naming_shape_and_segment) {
 
 TEST(Fem, self_intersecting_volume_is_an_input_error) {
   Fixture fx = box_fixture();
-  // Two interpenetrating boxes in one volume: closed and oriented, but TetGen refuses it.
+  // Two interpenetrating boxes with one corner at exactly the same position: one piece of the
+  // volume, closed and oriented, but TetGen refuses it.
   OrientedBox other;
   other.center = Eigen::Vector3d(0.1, 0.05, 0.02);
   other.half_extents = Eigen::Vector3d(0.3, 0.2, 0.1);
   other.axes = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   SegmentAbstraction& s = fx.abstraction.segments[0];
   const int f0 = static_cast<int>(s.volume.F.rows());
-  append(s.volume, box_mesh(other).mesh);
+  const int v0 = append(s.volume, box_mesh(other).mesh);
+  s.volume.V.row(v0) = s.volume.V.row(7);
   for (int f = f0; f < s.volume.F.rows(); ++f) s.surfaces[0].faces.push_back(f);
   try {
     prepare(fx);
@@ -507,4 +509,38 @@ TEST(Fem, a_separate_piece_of_a_volume_without_constraints_is_an_input_error) {
   const DeformResult r = run(*session, {{translate(kPlusY, {0, 0.05, 0}), anchor(kMinusY), anchor(6)}});
   EXPECT_TRUE(r.V.allFinite());
   EXPECT_LT(r.handle_residual, 1e-12);
+}
+
+TEST(Fem, overlapping_pieces_of_a_volume_are_meshed_apart_and_each_follows_its_constraints) {
+  // A segment abstracted by a primitive per piece (primitive-fit's split_components): a lower box
+  // and a cabin box that reaches into it. As one volume the two intersect; each piece is meshed on
+  // its own.
+  Fixture fx = box_fixture();
+  const Eigen::Vector3d lo(-0.1, 0.1, -0.05), hi(0.1, 0.35, 0.05);
+  append(fx.shape.mesh, grid_box(Eigen::Vector3d(-0.1, 0.2, -0.05), hi, 4));
+  fx.segmentation.face_segment.resize(static_cast<std::size_t>(fx.shape.mesh.F.rows()), 0);
+  SegmentAbstraction& s = fx.abstraction.segments[0];
+  const SegmentAbstraction cabin = box_abstraction(0, "body#2", lo, hi);
+  const int f0 = static_cast<int>(s.volume.F.rows());
+  append(s.volume, cabin.volume);
+  for (Surface surface : cabin.surfaces) {
+    for (int& f : surface.faces) f += f0;
+    s.surfaces.push_back(surface);
+  }
+  auto session = prepare(fx);
+  const int cabin_top = 6 + kPlusY, cabin_bottom = 6 + kMinusY;
+  const DeformResult r =
+      run(*session, {{translate(cabin_top, {0, 0.05, 0}), anchor(cabin_bottom), anchor(kMinusY)}});
+  ASSERT_TRUE(r.V.allFinite());
+  EXPECT_LT(r.handle_residual, 1e-9);
+  // The cabin's roof rises with its handle; the lower box's floor stays.
+  for (Eigen::Index v = 0; v < fx.shape.mesh.V.rows(); ++v) {
+    const Eigen::RowVector3d p = fx.shape.mesh.V.row(v);
+    if (std::abs(p.y() - 0.35) < 1e-12) {
+      EXPECT_NEAR(r.V(v, 1), 0.40, 1e-6) << "roof vertex " << v;
+    }
+    if (std::abs(p.y() + 0.2) < 1e-12) {
+      EXPECT_NEAR((r.V.row(v) - p).norm(), 0.0, 1e-9) << "floor vertex " << v;
+    }
+  }
 }

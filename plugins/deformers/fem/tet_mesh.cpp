@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <numeric>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
@@ -15,6 +16,7 @@
 
 #include "cohandle/error.h"
 #include "cohandle/geometry/check_closed_volume.h"
+#include "cohandle/geometry/segment_pieces.h"
 
 namespace cohandle::fem {
 
@@ -78,27 +80,18 @@ bool self_intersects(const Mesh& volume) {
   return CGAL::Polygon_mesh_processing::does_self_intersect(mesh);
 }
 
+// A connected piece of a volume with at least this share of its area is meshed on its own; only
+// pieces without area (which no closed volume has) join their nearest.
+constexpr double kPieceAreaShare = 1e-9;
+
 std::string number(double x) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.9g", x);
   return buffer;
 }
 
-}  // namespace
-
-TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options, const std::string& where) {
-  // TetGen is given only checked input: on its error path it may crash the process.
-  const VolumeCheck check = check_closed_volume(volume);
-  if (!check.ok) {
-    throw InputError(where + ": the abstraction volume cannot be tetrahedralised: " + check.problem +
-                     "; fix the abstraction (a closed, outward-oriented triangle volume is needed)");
-  }
-  if (!volume.V.allFinite()) throw InputError(where + ": the abstraction volume has non-finite vertices");
-  if (self_intersects(volume)) {
-    throw InputError(where + ": the abstraction volume intersects itself, which TetGen cannot mesh; fix the "
-                     "abstraction or re-wrap the segment");
-  }
-
+// TetGen's mesh of one closed, checked volume whose tetrahedra are at most `max_volume`.
+TetMesh tetgen_volume(const Mesh& volume, double max_volume, const TetMeshOptions& options, const std::string& where) {
   // Heap objects: leaked if TetGen throws (see the header).
   auto* in = new tetgenio;
   auto* out = new tetgenio;
@@ -123,7 +116,6 @@ TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options,
     // Marker f + 1 (0 means "no facet" to TetGen): the output boundary faces name their facet.
     in->facetmarkerlist[f] = static_cast<int>(f) + 1;
   }
-  const double max_volume = options.max_tet_volume * std::abs(check.signed_volume);
   // p: piecewise linear complex; z: zero-based; Q: quiet; M: keep coplanar facets apart, so that
   // every output boundary face names one input triangle.
   std::string switches = "pzQMq" + number(options.quality_ratio) + "a" + number(max_volume);
@@ -195,6 +187,92 @@ TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options,
     throw InputError(where + ": TetGen returned no boundary faces for the abstraction volume");
   }
   for (std::vector<int>& faces : mesh.boundary_faces) std::sort(faces.begin(), faces.end());
+  return mesh;
+}
+
+
+}  // namespace
+
+TetMesh tetrahedralize_volume(const Mesh& volume, const TetMeshOptions& options, const std::string& where) {
+  // TetGen is given only checked input: on its error path it may crash the process.
+  const VolumeCheck check = check_closed_volume(volume);
+  if (!check.ok) {
+    throw InputError(where + ": the abstraction volume cannot be tetrahedralised: " + check.problem +
+                     "; fix the abstraction (a closed, outward-oriented triangle volume is needed)");
+  }
+  if (!volume.V.allFinite()) throw InputError(where + ": the abstraction volume has non-finite vertices");
+  // Every piece is meshed to the same tetrahedron size, a fraction of the whole volume.
+  const double max_volume = options.max_tet_volume * std::abs(check.signed_volume);
+  std::vector<int> all(static_cast<std::size_t>(volume.F.rows()));
+  std::iota(all.begin(), all.end(), 0);
+  const std::vector<std::vector<int>> pieces = segment_pieces(volume.V, volume.F, all, kPieceAreaShare);
+  if (pieces.size() == 1) {
+    if (self_intersects(volume)) {
+      throw InputError(where + ": the abstraction volume intersects itself, which TetGen cannot mesh; fix the "
+                       "abstraction or re-wrap the segment");
+    }
+    return tetgen_volume(volume, max_volume, options, where);
+  }
+
+  // Several closed pieces (a primitive per piece of the segment), which may overlap: each is
+  // meshed on its own, and the meshes are put side by side. Rows [0, #volume.V) stay the volume's
+  // vertices; each piece's Steiner points follow.
+  TetMesh mesh;
+  mesh.V = volume.V;
+  mesh.boundary_faces.assign(static_cast<std::size_t>(volume.V.rows()), {});
+  std::vector<Eigen::Vector4i> tets;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const std::string piece_where = where + ", piece " + std::to_string(k + 1) + " of " + std::to_string(pieces.size());
+    // The piece as a volume of its own: its faces, its vertices renumbered in order of first use.
+    std::vector<int> local_of(static_cast<std::size_t>(volume.V.rows()), -1), global_of;
+    Mesh piece;
+    piece.F.resize(static_cast<Eigen::Index>(pieces[k].size()), 3);
+    for (std::size_t f = 0; f < pieces[k].size(); ++f) {
+      for (int c = 0; c < 3; ++c) {
+        const int v = volume.F(pieces[k][f], c);
+        int& local = local_of[static_cast<std::size_t>(v)];
+        if (local < 0) {
+          local = static_cast<int>(global_of.size());
+          global_of.push_back(v);
+        }
+        piece.F(static_cast<Eigen::Index>(f), c) = local;
+      }
+    }
+    piece.V.resize(static_cast<Eigen::Index>(global_of.size()), 3);
+    for (std::size_t v = 0; v < global_of.size(); ++v) piece.V.row(static_cast<Eigen::Index>(v)) = volume.V.row(global_of[v]);
+    const VolumeCheck piece_check = check_closed_volume(piece);
+    if (!piece_check.ok) {
+      throw InputError(piece_where + ": the abstraction volume's piece cannot be tetrahedralised: " +
+                       piece_check.problem + "; fix the abstraction (each piece must be a closed, outward-oriented "
+                       "triangle volume)");
+    }
+    if (self_intersects(piece)) {
+      throw InputError(piece_where + ": a piece of the abstraction volume intersects itself, which TetGen cannot "
+                       "mesh; fix the abstraction or re-wrap the segment");
+    }
+    const TetMesh part = tetgen_volume(piece, max_volume, options, piece_where);
+    // The piece's vertices: its input points keep their rows, its Steiner points are appended.
+    const Eigen::Index base = mesh.V.rows();
+    const Eigen::Index steiner = part.V.rows() - piece.V.rows();
+    mesh.V.conservativeResize(base + steiner, Eigen::NoChange);
+    mesh.boundary_faces.resize(static_cast<std::size_t>(base + steiner));
+    const auto row_of = [&](int local) {
+      return local < piece.V.rows() ? global_of[static_cast<std::size_t>(local)]
+                                    : static_cast<int>(base + (local - piece.V.rows()));
+    };
+    for (Eigen::Index v = piece.V.rows(); v < part.V.rows(); ++v) mesh.V.row(row_of(static_cast<int>(v))) = part.V.row(v);
+    for (Eigen::Index t = 0; t < part.T.rows(); ++t) {
+      tets.emplace_back(row_of(part.T(t, 0)), row_of(part.T(t, 1)), row_of(part.T(t, 2)), row_of(part.T(t, 3)));
+    }
+    for (Eigen::Index v = 0; v < part.V.rows(); ++v) {
+      std::vector<int>& faces = mesh.boundary_faces[static_cast<std::size_t>(row_of(static_cast<int>(v)))];
+      for (int f : part.boundary_faces[static_cast<std::size_t>(v)]) faces.push_back(pieces[k][static_cast<std::size_t>(f)]);
+      std::sort(faces.begin(), faces.end());
+    }
+    mesh.dropped_flat_tets += part.dropped_flat_tets;
+  }
+  mesh.T.resize(static_cast<Eigen::Index>(tets.size()), 4);
+  for (std::size_t t = 0; t < tets.size(); ++t) mesh.T.row(static_cast<Eigen::Index>(t)) = tets[t].transpose();
   return mesh;
 }
 

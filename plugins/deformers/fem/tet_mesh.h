@@ -43,10 +43,16 @@ struct TetMesh {
 };
 
 /// Tetrahedralises `volume` (closed, outward oriented; check_closed_volume passes) with TetGen's
-/// switches "pzQM" + q<ratio> + a<volume> (+ Y). `where` names the shape and segment for
-/// messages. Throws InputError naming `where` when the volume is not a valid closed volume, when
-/// two of its triangles intersect (CGAL's test; TetGen would crash on it) or when TetGen refuses it. TetGen 1.5 may free memory twice on
-/// its error path, so its input and output objects are deliberately leaked when it fails.
+/// switches "pzQM" + q<ratio> + a<volume> (+ Y), the volume bound a fraction of the whole
+/// volume. A volume made of several connected closed pieces (primitive-fit's split_components: a
+/// primitive per piece of a segment, e.g. a car's lower body and cabin, which overlap) is meshed
+/// piece by piece and the meshes are put side by side: the rows of the volume's vertices come
+/// first, then each piece's Steiner points, and the tetrahedra of two pieces share no vertex.
+/// `where` names the shape and segment for messages. Throws InputError naming `where` (and the
+/// piece) when the volume or a piece is not a valid closed volume, when two triangles of one
+/// piece intersect (CGAL's test; TetGen would crash on it) or when TetGen refuses it. TetGen 1.5
+/// may free memory twice on its error path, so its input and output objects are deliberately
+/// leaked when it fails.
 ///
 /// Flat tetrahedra (shape_quality < kFlatTetQuality) are left out of the mesh: TetGen returns
 /// them where the Steiner points it puts on a planar face of the volume are rounded slightly off
