@@ -196,6 +196,55 @@ TEST(RelationForest, mirror_images_orientations_and_shared_primitive_axes_are_id
   EXPECT_THROW(relation_forest(c, rules), InputError);
 }
 
+TEST(RelationForest, cross_axis_placements_between_parts_enter_and_rank_last) {
+  // Handle 0's sz is a size along z; the other handles belong to other parts unless marked.
+  std::vector<Conditional> c = {
+      edge(7, Dof::Tx, 0, Dof::Sz, 0.9999),  // 0: cross-axis, but an identity: first pass
+      edge(1, Dof::Tx, 0, Dof::Sz, 0.99),    // 1: centre along x with a span along z: deferred
+      edge(2, Dof::Sx, 0, Dof::Sz, 0.97),    // 2: two sizes
+      edge(1, Dof::Tx, 2, Dof::Sx, 0.96),    // 3: centre and span along one axis
+      edge(3, Dof::Tz, 0, Dof::R, 0.95),     // 4: a radius has no axis: first pass
+      edge(4, Dof::Ty, 0, Dof::Sz, 0.94),    // 5: within one part: first pass
+      edge(5, Dof::Tx, 0, Dof::Ry, 0.90),    // 6: a centre with an angle: deferred
+      edge(6, Dof::Sy, 0, Dof::Sz, 0.85),    // 7: two sizes
+  };
+  c[5].same_segment = true;
+  RelationForestOptions o;
+  const RelationForest plain = relation_forest(c, o);
+  EXPECT_EQ(plain.identities, (std::vector<int>{0}));
+  EXPECT_EQ(plain.significant, (std::vector<int>{1, 2, 4, 5, 6, 7}));  // 3 implied by 1 and 2
+  o.cross_axis_placements_last = true;
+  const RelationForest last = relation_forest(c, o);
+  EXPECT_EQ(last.identities, (std::vector<int>{0}));
+  // 1 is implied by 2 and 3 once it comes last; 6 still links 5tx, after every other relation.
+  EXPECT_EQ(last.significant, (std::vector<int>{2, 3, 4, 5, 7, 6}));
+}
+
+TEST(Conditionals, spans_along_a_planar_handles_normal_are_not_conditioned_on) {
+  std::vector<double> x, y;
+  for (int m = 0; m < 10; ++m) {
+    x.push_back(0.5 + 0.1 * m + 0.01 * std::sin(3.0 * m));
+    y.push_back(2.0 * x.back() + 1.0);
+  }
+  Handle face = handle_with(Dof::Sy, x);  // a face whose normal is +y: sy is its thickness
+  face.family = SurfaceFamily::Plane;
+  face.normal = Eigen::Vector3d::UnitY();
+  const Handle other = handle_with(Dof::Tx, y);
+  LearnOptions o;
+  EXPECT_TRUE(o.skip_normal_spans);
+  EXPECT_TRUE(learn_conditionals({face, other}, o, 1).empty());
+  // Turned by more than rotation_std_deg (20 degrees towards z), the span is a size again.
+  Handle turned = face;
+  turned.normal = Eigen::Vector3d(0.0, std::cos(0.35), std::sin(0.35));
+  EXPECT_EQ(learn_conditionals({turned, other}, o, 1).size(), 2u);
+  // Not a plane: a normal does not make a thickness.
+  Handle curved = face;
+  curved.family = SurfaceFamily::Cylinder;
+  EXPECT_EQ(learn_conditionals({curved, other}, o, 1).size(), 2u);
+  o.skip_normal_spans = false;
+  EXPECT_EQ(learn_conditionals({face, other}, o, 1).size(), 2u);
+}
+
 TEST(Conditionals, same_primitive_needs_one_volume_piece_in_every_shared_model) {
   // Two handles whose faces lie on one segment of each model: on one box in every model, or, in
   // the second setting, on two separate boxes of that segment's volume in one model.
@@ -272,9 +321,12 @@ TEST(RelationForest, options_of_a_learn_run_follow_the_learn_options) {
   EXPECT_EQ(on.plane_normal[1], Eigen::Vector3d::Zero());
   EXPECT_EQ(on.plane_normal[2], Eigen::Vector3d::UnitZ());
   EXPECT_EQ(on.in_plane_deg, 5.0);
+  EXPECT_TRUE(on.cross_axis_placements_last);
   o.mirror_identities = o.orientation_identities = o.primitive_identities = false;
+  o.cross_axis_placements_last = false;
   const RelationForestOptions off = relation_forest_options(o, handles);
   EXPECT_TRUE(off.symmetric_pair.empty());
   EXPECT_FALSE(off.orientation_within_segment);
   EXPECT_TRUE(off.plane_normal.empty());
+  EXPECT_FALSE(off.cross_axis_placements_last);
 }

@@ -162,6 +162,8 @@ int find_root(std::vector<int>& parent, int x) {
 int variable_id(int handle, Dof dof) { return handle * kDofCount + static_cast<int>(dof); }
 
 bool is_rotation(Dof dof) { return dof == Dof::Rx || dof == Dof::Ry || dof == Dof::Rz; }
+bool is_translation(Dof dof) { return dof == Dof::Tx || dof == Dof::Ty || dof == Dof::Tz; }
+bool is_radius_or_length(Dof dof) { return dof == Dof::R || dof == Dof::L; }
 
 // The world axis (0 x, 1 y, 2 z) of a centre or span DOF, -1 for the others.
 int translation_or_span_axis(Dof dof) {
@@ -225,18 +227,30 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, con
     return axis >= 0 && ni != nullptr && nj != nullptr && std::abs((*ni)[axis]) <= in_plane &&
            std::abs((*nj)[axis]) <= in_plane;
   };
-  RelationForest forest;
-  for (std::size_t k = 0; k < conditionals.size(); ++k) {
-    const Conditional& c = conditionals[k];
-    if (c.dependent_handle < 0 || c.source_handle < 0) continue;
-    const int a = find_root(parent, variable_id(c.dependent_handle, c.dependent_dof));
-    const int b = find_root(parent, variable_id(c.source_handle, c.source_dof));
-    if (a == b) continue;
-    parent[static_cast<std::size_t>(a)] = b;
+  const auto identity = [&](const Conditional& c) {
     const double tolerance = c.same_segment ? std::max(options.identity_tolerance, options.within_segment_tolerance)
                                             : options.identity_tolerance;
-    const bool identity = strength_key(c) <= tolerance || mirrored(c) || orientation(c) || same_primitive_axis(c);
-    (identity ? forest.identities : forest.significant).push_back(static_cast<int>(k));
+    return strength_key(c) <= tolerance || mirrored(c) || orientation(c) || same_primitive_axis(c);
+  };
+  // A centre along one axis related to a centre, span or angle along another, between two parts.
+  const auto cross_axis_placement = [&](const Conditional& c) {
+    if (!options.cross_axis_placements_last || c.same_segment) return false;
+    if (!is_translation(c.dependent_dof) && !is_translation(c.source_dof)) return false;
+    if (is_radius_or_length(c.dependent_dof) || is_radius_or_length(c.source_dof)) return false;
+    return translation_or_span_axis(c.dependent_dof) != translation_or_span_axis(c.source_dof) && !identity(c);
+  };
+  RelationForest forest;
+  for (int pass = 0; pass < (options.cross_axis_placements_last ? 2 : 1); ++pass) {
+    for (std::size_t k = 0; k < conditionals.size(); ++k) {
+      const Conditional& c = conditionals[k];
+      if (c.dependent_handle < 0 || c.source_handle < 0) continue;
+      if (cross_axis_placement(c) != (pass == 1)) continue;
+      const int a = find_root(parent, variable_id(c.dependent_handle, c.dependent_dof));
+      const int b = find_root(parent, variable_id(c.source_handle, c.source_dof));
+      if (a == b) continue;
+      parent[static_cast<std::size_t>(a)] = b;
+      (identity(c) ? forest.identities : forest.significant).push_back(static_cast<int>(k));
+    }
   }
   return forest;
 }
@@ -255,6 +269,7 @@ RelationForestOptions relation_forest_options(const LearnOptions& options, const
     }
     out.in_plane_deg = std::min(options.rotation_std_deg, 89.0);
   }
+  out.cross_axis_placements_last = options.cross_axis_placements_last;
   return out;
 }
 
@@ -270,6 +285,15 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
     varies[h].fill(false);
     for (const DofStatistics& d : handles[h].dofs) {
       varies[h][static_cast<int>(d.dof)] = d.std > 0 && (!only_varying || d.std >= d.threshold);
+    }
+    // A face's extent along its own normal is its thickness: zero for a flat face, measured only
+    // through the face's small turns between models, so it relates to nothing but its own tilt.
+    if (options.skip_normal_spans && handles[h].family == SurfaceFamily::Plane) {
+      const double aligned = std::cos(std::min(options.rotation_std_deg, 89.0) * kPi / 180.0);
+      const std::array<Dof, 3> spans{Dof::Sx, Dof::Sy, Dof::Sz};
+      for (int axis = 0; axis < 3; ++axis) {
+        if (std::abs(handles[h].normal[axis]) >= aligned) varies[h][static_cast<int>(spans[axis])] = false;
+      }
     }
   }
   const std::size_t min_models = static_cast<std::size_t>(std::max(2, options.min_shared_models));

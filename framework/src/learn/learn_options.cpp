@@ -102,6 +102,12 @@ ParamSchema learn_options_schema() {
   s.add_bool("primitive_identities", d.primitive_identities,
              "the same centre or extent DOF of two planar faces of one primitive, along an axis in both their "
              "planes, is an identity in the relation forest");
+  s.add_bool("skip_normal_spans", d.skip_normal_spans,
+             "no conditionals on a planar handle's span along the world axis of its normal (its thickness, "
+             "non-zero only through its small turns)");
+  s.add_bool("cross_axis_placements_last", d.cross_axis_placements_last,
+             "relations between two parts that pair a centre along one axis with a centre, span or angle along "
+             "another enter the relation forest, and its ranking, after every other statistic");
   s.add_enum("statistics_frame", d.statistics_frame, {"collection", "unit"},
              "length DOFs in the collection's frame (sizes comparable across models) or in each model's unit box");
   s.add_enum("translation_origin", d.translation_origin, {"floor", "center"},
@@ -135,6 +141,8 @@ LearnOptions learn_options_from_json(const nlohmann::json& params) {
   o.mirror_identities = params.value("mirror_identities", o.mirror_identities);
   o.orientation_identities = params.value("orientation_identities", o.orientation_identities);
   o.primitive_identities = params.value("primitive_identities", o.primitive_identities);
+  o.skip_normal_spans = params.value("skip_normal_spans", o.skip_normal_spans);
+  o.cross_axis_placements_last = params.value("cross_axis_placements_last", o.cross_axis_placements_last);
   o.translation_origin = params.value("translation_origin", o.translation_origin);
   o.contact_distance = params.value("contact_distance", o.contact_distance);
   o.cubic_gain = params.value("cubic_gain", o.cubic_gain);

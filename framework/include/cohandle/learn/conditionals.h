@@ -48,14 +48,21 @@ struct RelationForestOptions {
   /// whatever the ρ left by the primitive's small turns between models.
   std::vector<Eigen::Vector3d> plane_normal;
   double in_plane_deg = 10.0;  ///< [0, 90)
+  /// Walk in two passes: first every conditional except the cross-axis placements, then those. A
+  /// cross-axis placement is a conditional between two parts (not Conditional::same_segment) that
+  /// is no identity by the rules above and pairs a centre DOF (tx, ty, tz) along one world axis
+  /// with a centre or span along another axis or with an angle (not with r or l, which have no
+  /// world axis). `significant` then lists the first pass's relations, strongest first, followed
+  /// by the second pass's, strongest first.
+  bool cross_axis_placements_last = false;
 };
 
-/// The relation forest as above (same order, same Kruskal walk) with the identity rules of
-/// `options`: an edge is an identity when it is within its tolerance, joins a DOF with the same
-/// DOF of its handle's mirror image, (orientation_within_segment) relates a rotation within one
-/// part, or joins the same centre or extent DOF of two faces of one primitive along an axis in
-/// both their planes. Throws InputError for a tolerance outside [0, 1) or in_plane_deg outside
-/// [0, 90).
+/// The relation forest as above (same order, same Kruskal walk; with
+/// cross_axis_placements_last, two walks) with the identity rules of `options`: an edge is an
+/// identity when it is within its tolerance, joins a DOF with the same DOF of its handle's mirror
+/// image, (orientation_within_segment) relates a rotation within one part, or joins the same
+/// centre or extent DOF of two faces of one primitive along an axis in both their planes. Throws
+/// InputError for a tolerance outside [0, 1) or in_plane_deg outside [0, 90).
 COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& conditionals,
                                                const RelationForestOptions& options);
 
@@ -63,7 +70,7 @@ COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& c
 /// images when options.mirror_identities, orientation_within_segment =
 /// options.orientation_identities, and with options.primitive_identities the planar handles'
 /// normals and in_plane_deg = options.rotation_std_deg (a face turned less than the rotation
-/// threshold counts as aligned).
+/// threshold counts as aligned); cross_axis_placements_last = options.cross_axis_placements_last.
 COHANDLE_EXPORT RelationForestOptions relation_forest_options(const LearnOptions& options,
                                                               const std::vector<Handle>& handles);
 
@@ -72,7 +79,9 @@ COHANDLE_EXPORT RelationForestOptions relation_forest_options(const LearnOptions
 /// condition_on "varying", only DOFs at or above their fixing threshold), a bivariate Gaussian
 /// of (k_i, k_j) over those models (a handle with several instances in a model contributes their
 /// mean) gives P(k_i | k_j): mean μ_i + ρ σ_i/σ_j (x - μ_j), variance σ_i²(1 - ρ²). Pairs with zero
-/// variance on either side are skipped. Kept: |ρ| >= min_correlation and significant (Bonferroni),
+/// variance on either side are skipped; with options.skip_normal_spans, so are the spans of a
+/// planar handle along the world axis of its normal (Handle::normal within
+/// options.rotation_std_deg of the axis). Kept: |ρ| >= min_correlation and significant (Bonferroni),
 /// then per dependent (handle, DOF) its max_conditionals_per_dof strongest, its conditional on the
 /// same DOF of its symmetric pair (Handle::symmetric_pair) and every edge of the
 /// relation forest of all kept ones (so relation_forest of the result is that forest); sorted by

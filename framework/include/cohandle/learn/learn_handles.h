@@ -54,6 +54,17 @@ struct COHANDLE_EXPORT LearnOptions {
   /// rotation_std_deg) measure its centre and extent along that axis: the same t or s DOF of both
   /// is an identity in the relation forest (RelationForestOptions).
   bool primitive_identities = true;
+  /// A planar handle's span along the world axis of its own normal (mean normal within
+  /// rotation_std_deg of that axis: a face's thickness, which only its small turns between models
+  /// make non-zero) is not a size: no conditional is learned on it (false: conditioned on like
+  /// every other DOF with variance).
+  bool skip_normal_spans = true;
+  /// In the relation forest, a relation between two parts that pairs a centre along one world
+  /// axis with a centre, span or angle along another (an engine's spanwise position with the
+  /// fuselage's length) enters after every other statistic and is ranked after them: a part is
+  /// placed along an axis by sizes along the same axis, so such a relation is the parts' common
+  /// scale, not a coupling (RelationForestOptions::cross_axis_placements_last).
+  bool cross_axis_placements_last = true;
   /// "collection": length DOFs in the collection's frame (each model's unit-diagonal frame scaled
   /// by its size over the mean size, so that sizes stay comparable); "unit": each model's own
   /// unit-diagonal frame (YK14 §4.2's normalisation).
