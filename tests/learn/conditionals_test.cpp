@@ -220,29 +220,40 @@ TEST(RelationForest, cross_axis_placements_between_parts_enter_and_rank_last) {
   EXPECT_EQ(last.significant, (std::vector<int>{2, 3, 4, 5, 7, 6}));
 }
 
-TEST(Conditionals, spans_along_a_planar_handles_normal_are_not_conditioned_on) {
-  std::vector<double> x, y;
-  for (int m = 0; m < 10; ++m) {
-    x.push_back(0.5 + 0.1 * m + 0.01 * std::sin(3.0 * m));
-    y.push_back(2.0 * x.back() + 1.0);
-  }
-  Handle face = handle_with(Dof::Sy, x);  // a face whose normal is +y: sy is its thickness
-  face.family = SurfaceFamily::Plane;
-  face.normal = Eigen::Vector3d::UnitY();
-  const Handle other = handle_with(Dof::Tx, y);
+TEST(RelationForest, spans_along_a_planar_handles_normal_are_no_edges) {
+  // Handle 0 faces +y: its sy is its thickness. Handle 1 faces +z.
+  const std::vector<Conditional> c = {
+      edge(0, Dof::Sy, 2, Dof::Sx, 0.99),  // 0: 0's thickness: left out
+      edge(2, Dof::Sx, 1, Dof::Sz, 0.98),  // 1: 1's thickness, on the source side: left out
+      edge(0, Dof::Sx, 2, Dof::Sx, 0.97),  // 2: 0's span in its plane: an edge
+      edge(0, Dof::Ty, 1, Dof::Tz, 0.96),  // 3: centres along the normals are positions: an edge
+      edge(0, Dof::Sy, 1, Dof::Sy, 0.95),  // 4: left out (0's thickness)
+  };
+  RelationForestOptions o;
+  EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{0, 1, 2, 3, 4}));
+  o.thickness_axis = {1, 2};  // handle 2 is not listed: no thickness
+  EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{2, 3}));
+  o.thickness_axis = {-1, -1, -1};
+  EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{0, 1, 2, 3, 4}));
+}
+
+TEST(RelationForest, thickness_axes_of_a_learn_run_come_from_planar_normals) {
+  std::vector<Handle> handles(4);
+  handles[0].family = SurfaceFamily::Plane;
+  handles[0].normal = Eigen::Vector3d::UnitY();
+  handles[1].family = SurfaceFamily::Plane;
+  handles[1].normal = Eigen::Vector3d(0.0, std::cos(0.35), std::sin(0.35));  // 20 degrees off y
+  handles[2].family = SurfaceFamily::Cylinder;                               // not a plane
+  handles[2].normal = Eigen::Vector3d::UnitZ();
+  handles[3].family = SurfaceFamily::Plane;
+  handles[3].normal = -Eigen::Vector3d::UnitX();
   LearnOptions o;
   EXPECT_TRUE(o.skip_normal_spans);
-  EXPECT_TRUE(learn_conditionals({face, other}, o, 1).empty());
-  // Turned by more than rotation_std_deg (20 degrees towards z), the span is a size again.
-  Handle turned = face;
-  turned.normal = Eigen::Vector3d(0.0, std::cos(0.35), std::sin(0.35));
-  EXPECT_EQ(learn_conditionals({turned, other}, o, 1).size(), 2u);
-  // Not a plane: a normal does not make a thickness.
-  Handle curved = face;
-  curved.family = SurfaceFamily::Cylinder;
-  EXPECT_EQ(learn_conditionals({curved, other}, o, 1).size(), 2u);
+  EXPECT_EQ(relation_forest_options(o, handles).thickness_axis, (std::vector<int>{1, -1, -1, 0}));
+  o.rotation_std_deg = 25.0;  // the turned face now counts as facing y
+  EXPECT_EQ(relation_forest_options(o, handles).thickness_axis, (std::vector<int>{1, 1, -1, 0}));
   o.skip_normal_spans = false;
-  EXPECT_EQ(learn_conditionals({face, other}, o, 1).size(), 2u);
+  EXPECT_TRUE(relation_forest_options(o, handles).thickness_axis.empty());
 }
 
 TEST(Conditionals, same_primitive_needs_one_volume_piece_in_every_shared_model) {

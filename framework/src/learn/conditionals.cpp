@@ -239,11 +239,18 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, con
     if (is_radius_or_length(c.dependent_dof) || is_radius_or_length(c.source_dof)) return false;
     return translation_or_span_axis(c.dependent_dof) != translation_or_span_axis(c.source_dof) && !identity(c);
   };
+  // A span along the axis the handle's faces are thin in (RelationForestOptions::thickness_axis).
+  const auto thickness = [&](int handle, Dof dof) {
+    if (static_cast<std::size_t>(handle) >= options.thickness_axis.size()) return false;
+    const int axis = options.thickness_axis[static_cast<std::size_t>(handle)];
+    return axis >= 0 && !is_translation(dof) && translation_or_span_axis(dof) == axis;
+  };
   RelationForest forest;
   for (int pass = 0; pass < (options.cross_axis_placements_last ? 2 : 1); ++pass) {
     for (std::size_t k = 0; k < conditionals.size(); ++k) {
       const Conditional& c = conditionals[k];
       if (c.dependent_handle < 0 || c.source_handle < 0) continue;
+      if (thickness(c.dependent_handle, c.dependent_dof) || thickness(c.source_handle, c.source_dof)) continue;
       if (cross_axis_placement(c) != (pass == 1)) continue;
       const int a = find_root(parent, variable_id(c.dependent_handle, c.dependent_dof));
       const int b = find_root(parent, variable_id(c.source_handle, c.source_dof));
@@ -270,6 +277,18 @@ RelationForestOptions relation_forest_options(const LearnOptions& options, const
     out.in_plane_deg = std::min(options.rotation_std_deg, 89.0);
   }
   out.cross_axis_placements_last = options.cross_axis_placements_last;
+  if (options.skip_normal_spans) {
+    // A face's extent along its own normal is its thickness: zero for a flat face, measured only
+    // through the face's small turns between models, so it relates to nothing but its own tilt.
+    const double aligned = std::cos(std::min(options.rotation_std_deg, 89.0) * kPi / 180.0);
+    for (const Handle& h : handles) {
+      int axis = -1;
+      for (int a = 0; a < 3 && h.family == SurfaceFamily::Plane; ++a) {
+        if (std::abs(h.normal[a]) >= aligned) axis = a;
+      }
+      out.thickness_axis.push_back(axis);
+    }
+  }
   return out;
 }
 
@@ -286,15 +305,7 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
     for (const DofStatistics& d : handles[h].dofs) {
       varies[h][static_cast<int>(d.dof)] = d.std > 0 && (!only_varying || d.std >= d.threshold);
     }
-    // A face's extent along its own normal is its thickness: zero for a flat face, measured only
-    // through the face's small turns between models, so it relates to nothing but its own tilt.
-    if (options.skip_normal_spans && handles[h].family == SurfaceFamily::Plane) {
-      const double aligned = std::cos(std::min(options.rotation_std_deg, 89.0) * kPi / 180.0);
-      const std::array<Dof, 3> spans{Dof::Sx, Dof::Sy, Dof::Sz};
-      for (int axis = 0; axis < 3; ++axis) {
-        if (std::abs(handles[h].normal[axis]) >= aligned) varies[h][static_cast<int>(spans[axis])] = false;
-      }
-    }
+
   }
   const std::size_t min_models = static_cast<std::size_t>(std::max(2, options.min_shared_models));
 

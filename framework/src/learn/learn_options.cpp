@@ -103,8 +103,8 @@ ParamSchema learn_options_schema() {
              "the same centre or extent DOF of two planar faces of one primitive, along an axis in both their "
              "planes, is an identity in the relation forest");
   s.add_bool("skip_normal_spans", d.skip_normal_spans,
-             "no conditionals on a planar handle's span along the world axis of its normal (its thickness, "
-             "non-zero only through its small turns)");
+             "a planar handle's span along the world axis of its normal (its thickness, non-zero only through "
+             "its small turns) is left out of the relation forest");
   s.add_bool("cross_axis_placements_last", d.cross_axis_placements_last,
              "relations between two parts that pair a centre along one axis with a centre, span or angle along "
              "another enter the relation forest, and its ranking, after every other statistic");

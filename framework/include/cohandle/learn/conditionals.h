@@ -55,6 +55,11 @@ struct RelationForestOptions {
   /// world axis). `significant` then lists the first pass's relations, strongest first, followed
   /// by the second pass's, strongest first.
   bool cross_axis_placements_last = false;
+  /// Per handle the world axis (0 x, 1 y, 2 z) along which its faces are thin — a planar handle's
+  /// normal axis — or −1; empty for none. A conditional with that handle's span along that axis
+  /// (sx, sy or sz) on either side is no edge of the forest: the span is the face's thickness,
+  /// which only its small turns make non-zero.
+  std::vector<int> thickness_axis;
 };
 
 /// The relation forest as above (same order, same Kruskal walk; with
@@ -70,7 +75,9 @@ COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& c
 /// images when options.mirror_identities, orientation_within_segment =
 /// options.orientation_identities, and with options.primitive_identities the planar handles'
 /// normals and in_plane_deg = options.rotation_std_deg (a face turned less than the rotation
-/// threshold counts as aligned); cross_axis_placements_last = options.cross_axis_placements_last.
+/// threshold counts as aligned); cross_axis_placements_last = options.cross_axis_placements_last;
+/// with options.skip_normal_spans, per planar handle the world axis within
+/// options.rotation_std_deg of its normal (Handle::normal) as thickness_axis.
 COHANDLE_EXPORT RelationForestOptions relation_forest_options(const LearnOptions& options,
                                                               const std::vector<Handle>& handles);
 
@@ -79,9 +86,7 @@ COHANDLE_EXPORT RelationForestOptions relation_forest_options(const LearnOptions
 /// condition_on "varying", only DOFs at or above their fixing threshold), a bivariate Gaussian
 /// of (k_i, k_j) over those models (a handle with several instances in a model contributes their
 /// mean) gives P(k_i | k_j): mean μ_i + ρ σ_i/σ_j (x - μ_j), variance σ_i²(1 - ρ²). Pairs with zero
-/// variance on either side are skipped; with options.skip_normal_spans, so are the spans of a
-/// planar handle along the world axis of its normal (Handle::normal within
-/// options.rotation_std_deg of the axis). Kept: |ρ| >= min_correlation and significant (Bonferroni),
+/// variance on either side are skipped. Kept: |ρ| >= min_correlation and significant (Bonferroni),
 /// then per dependent (handle, DOF) its max_conditionals_per_dof strongest, its conditional on the
 /// same DOF of its symmetric pair (Handle::symmetric_pair) and every edge of the
 /// relation forest of all kept ones (so relation_forest of the result is that forest); sorted by

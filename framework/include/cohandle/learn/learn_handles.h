@@ -56,8 +56,8 @@ struct COHANDLE_EXPORT LearnOptions {
   bool primitive_identities = true;
   /// A planar handle's span along the world axis of its own normal (mean normal within
   /// rotation_std_deg of that axis: a face's thickness, which only its small turns between models
-  /// make non-zero) is not a size: no conditional is learned on it (false: conditioned on like
-  /// every other DOF with variance).
+  /// make non-zero) is not a size: its conditionals are learned (propagation uses them) but are no
+  /// edges of the relation forest (RelationForestOptions::thickness_axis).
   bool skip_normal_spans = true;
   /// In the relation forest, a relation between two parts that pairs a centre along one world
   /// axis with a centre, span or angle along another (an engine's spanwise position with the
