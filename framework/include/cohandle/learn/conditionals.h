@@ -48,14 +48,26 @@ struct RelationForestOptions {
   /// whatever the ρ left by the primitive's small turns between models.
   std::vector<Eigen::Vector3d> plane_normal;
   double in_plane_deg = 10.0;  ///< [0, 90)
+  /// Walk in two passes: first every conditional except the cross-axis placements, then those. A
+  /// cross-axis placement is a conditional between two parts (not Conditional::same_segment) that
+  /// is no identity by the rules above and pairs a centre DOF (tx, ty, tz) along one world axis
+  /// with a centre or span along another axis or with an angle (not with r or l, which have no
+  /// world axis). `significant` then lists the first pass's relations, strongest first, followed
+  /// by the second pass's, strongest first.
+  bool cross_axis_placements_last = false;
+  /// Per handle the world axis (0 x, 1 y, 2 z) along which its faces are thin — a planar handle's
+  /// normal axis — or −1; empty for none. A conditional with that handle's span along that axis
+  /// (sx, sy or sz) on either side is no edge of the forest: the span is the face's thickness,
+  /// which only its small turns make non-zero.
+  std::vector<int> thickness_axis;
 };
 
-/// The relation forest as above (same order, same Kruskal walk) with the identity rules of
-/// `options`: an edge is an identity when it is within its tolerance, joins a DOF with the same
-/// DOF of its handle's mirror image, (orientation_within_segment) relates a rotation within one
-/// part, or joins the same centre or extent DOF of two faces of one primitive along an axis in
-/// both their planes. Throws InputError for a tolerance outside [0, 1) or in_plane_deg outside
-/// [0, 90).
+/// The relation forest as above (same order, same Kruskal walk; with
+/// cross_axis_placements_last, two walks) with the identity rules of `options`: an edge is an
+/// identity when it is within its tolerance, joins a DOF with the same DOF of its handle's mirror
+/// image, (orientation_within_segment) relates a rotation within one part, or joins the same
+/// centre or extent DOF of two faces of one primitive along an axis in both their planes. Throws
+/// InputError for a tolerance outside [0, 1) or in_plane_deg outside [0, 90).
 COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& conditionals,
                                                const RelationForestOptions& options);
 
@@ -63,7 +75,9 @@ COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& c
 /// images when options.mirror_identities, orientation_within_segment =
 /// options.orientation_identities, and with options.primitive_identities the planar handles'
 /// normals and in_plane_deg = options.rotation_std_deg (a face turned less than the rotation
-/// threshold counts as aligned).
+/// threshold counts as aligned); cross_axis_placements_last = options.cross_axis_placements_last;
+/// with options.skip_normal_spans, per planar handle the world axis within
+/// options.rotation_std_deg of its normal (Handle::normal) as thickness_axis.
 COHANDLE_EXPORT RelationForestOptions relation_forest_options(const LearnOptions& options,
                                                               const std::vector<Handle>& handles);
 
