@@ -305,7 +305,6 @@ std::vector<Conditional> learn_conditionals(const std::vector<Handle>& handles, 
     for (const DofStatistics& d : handles[h].dofs) {
       varies[h][static_cast<int>(d.dof)] = d.std > 0 && (!only_varying || d.std >= d.threshold);
     }
-
   }
   const std::size_t min_models = static_cast<std::size_t>(std::max(2, options.min_shared_models));
 
