@@ -7,19 +7,11 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "../core/disjoint_sets.h"
+
 namespace cohandle {
 
-namespace {
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[static_cast<std::size_t>(x)] != x) {
-    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    x = parent[static_cast<std::size_t>(x)];
-  }
-  return x;
-}
-
-}  // namespace
+using detail::find_root;
 
 Eigen::VectorXd hausdorff_thresholds(const Eigen::MatrixXd& h) {
   if (h.rows() != h.cols()) throw std::invalid_argument("hausdorff_thresholds: the distance matrix is not square");

@@ -5,20 +5,11 @@
 #include "cohandle/cluster/constrained_mean_shift.h"
 #include "cohandle/cluster/clustering_from_labels.h"
 #include "feature_index.h"
+#include "../core/disjoint_sets.h"
 
 namespace cohandle {
 
-namespace {
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[static_cast<std::size_t>(x)] != x) {
-    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    x = parent[static_cast<std::size_t>(x)];
-  }
-  return x;
-}
-
-}  // namespace
+using detail::find_root;
 
 void label_modes(Eigen::MatrixXd end, double merge_radius, const std::vector<int>& group, MeanShiftResult* result,
                  bool spatial_index) {

@@ -8,19 +8,10 @@
 #include <stdexcept>
 
 #include "cohandle/geometry/face_set_moments.h"
+#include "../core/disjoint_sets.h"
 
 namespace cohandle {
-namespace {
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[static_cast<std::size_t>(x)] != x) {
-    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    x = parent[static_cast<std::size_t>(x)];
-  }
-  return x;
-}
-
-}  // namespace
+using detail::find_root;
 
 std::vector<std::vector<int>> segment_pieces(const MatrixX3d& V, const MatrixX3i& F, const std::vector<int>& faces,
                                              double min_area_share) {

@@ -5,10 +5,13 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <utility>
 
 #include "cohandle/core/parallel.h"
 #include "cohandle/error.h"
+#include "cohandle/geometry/segment_pieces.h"
+#include "../core/disjoint_sets.h"
 
 namespace cohandle {
 namespace {
@@ -22,40 +25,19 @@ struct ModelValues {
   std::array<bool, kDofCount> defined{};
 };
 
-// Per face of `volume`, its connected piece (faces sharing a vertex index or a vertex position,
-// so that a volume written with split vertices stays one piece), numbered from 0 in order of
-// first face.
+// Per face of `volume`, its connected piece (segment_pieces: faces sharing a vertex index or a
+// vertex position, so that a volume written with split vertices stays one piece); the numbers
+// only tell the pieces apart.
 std::vector<int> volume_pieces(const Mesh& volume) {
-  const Eigen::Index nv = volume.V.rows();
-  std::vector<int> parent(static_cast<std::size_t>(nv));
-  for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
-  const auto root = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) {
-      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-      x = parent[static_cast<std::size_t>(x)];
-    }
-    return x;
-  };
-  std::map<std::array<double, 3>, int> at_position;
-  for (Eigen::Index v = 0; v < nv; ++v) {
-    const auto seen = at_position.emplace(std::array<double, 3>{volume.V(v, 0), volume.V(v, 1), volume.V(v, 2)}, static_cast<int>(v));
-    if (!seen.second) {
-      const int a = root(static_cast<int>(v)), b = root(seen.first->second);
-      if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-    }
-  }
-  for (Eigen::Index f = 0; f < volume.F.rows(); ++f) {
-    for (int k = 1; k < 3; ++k) {
-      const int a = root(volume.F(f, 0)), b = root(volume.F(f, k));
-      if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-    }
-  }
-  std::vector<int> id(static_cast<std::size_t>(nv), -1), out(static_cast<std::size_t>(volume.F.rows()));
-  int next = 0;
-  for (Eigen::Index f = 0; f < volume.F.rows(); ++f) {
-    int& slot = id[static_cast<std::size_t>(root(volume.F(f, 0)))];
-    if (slot < 0) slot = next++;
-    out[static_cast<std::size_t>(f)] = slot;
+  std::vector<int> all(static_cast<std::size_t>(volume.F.rows()));
+  std::iota(all.begin(), all.end(), 0);
+  std::vector<int> out(all.size(), 0);
+  if (all.empty()) return out;
+  // Every piece with area is its own (as the fem deformer meshes them); none without area exists
+  // in a closed volume.
+  const std::vector<std::vector<int>> pieces = segment_pieces(volume.V, volume.F, all, 1e-9);
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    for (int f : pieces[p]) out[static_cast<std::size_t>(f)] = static_cast<int>(p);
   }
   return out;
 }
@@ -150,14 +132,7 @@ double fisher_z(double rho, int n) {
 // Zero variance up to rounding: relative to the magnitude of the values.
 bool has_variance(double std, double mean) { return std > 1e-9 * std::max(1.0, std::abs(mean)); }
 
-// Union-find over variable ids, path halving.
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[static_cast<std::size_t>(x)] != x) {
-    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    x = parent[static_cast<std::size_t>(x)];
-  }
-  return x;
-}
+using detail::find_root;
 
 int variable_id(int handle, Dof dof) { return handle * kDofCount + static_cast<int>(dof); }
 
