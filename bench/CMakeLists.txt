@@ -3,12 +3,10 @@ file(GLOB COHANDLE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 foreach(source ${COHANDLE_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE cohandle::core)
+  target_link_libraries(${name} PRIVATE cohandle::core cohandle_build_paths)
   # Benchmarks may share the seeded problem generators of the tests (tests/<concept>/*.h).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  # Lets a benchmark find the shared data next to the source tree when run without arguments.
-  target_compile_definitions(${name} PRIVATE COHANDLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    COHANDLE_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data" COHANDLE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # A benchmark finds the shared data, the source and the build tree through support/build_paths.h.
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
 # The deformation benchmark runs the given-labels, primitive-fit and fem plugins, and compares with CGAL's

@@ -16,6 +16,7 @@
 #include "cohandle/evaluate/evaluate_edits.h"
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
+#include "support/build_paths.h"
 
 int main() {
   namespace fs = std::filesystem;

@@ -26,6 +26,7 @@
 #include "cohandle/editor/editor_server.h"
 #include "cohandle/pipeline/pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
+#include "support/build_paths.h"
 
 // After Eigen: httplib.h brings in <resolv.h>, whose `_res` macro breaks Eigen's headers.
 #include <httplib.h>

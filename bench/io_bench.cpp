@@ -13,6 +13,7 @@
 
 #include "cohandle/error.h"
 #include "cohandle/io/mesh_io.h"
+#include "support/build_paths.h"
 
 
 using namespace cohandle;
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
   const char* shared = std::getenv("COHANDLE_SHARED_DATA_DIR");
   const std::string kenney = argc > 3 ? std::string(argv[3])
                                       : (shared != nullptr ? std::string(shared)
-                                                           : std::string(COHANDLE_SOURCE_DIR "/../shared/data")) +
+                                                           : std::string(COHANDLE_SHARED_DATA_DIR)) +
                                             "/kenney-cars";
   std::vector<Row> rows;
   try {

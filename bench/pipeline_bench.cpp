@@ -9,6 +9,7 @@
 #include "cohandle/pipeline/run_pipeline.h"
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/segmenter.h"
+#include "support/build_paths.h"
 
 namespace {
 
@@ -28,7 +29,7 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string data = argc > 1 ? argv[1] : std::string(COHANDLE_BENCH_DATA_DIR) + "/kenney-cars";
+  std::string data = argc > 1 ? argv[1] : std::string(COHANDLE_SHARED_DATA_DIR) + "/kenney-cars";
   cohandle::PluginHost::Options host_options;
   host_options.search_path = cohandle::plugin_search_path({});
   cohandle::PluginHost host(host_options);

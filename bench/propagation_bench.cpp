@@ -19,6 +19,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/build_paths.h"
+
 namespace fs = std::filesystem;
 
 namespace {

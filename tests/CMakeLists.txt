@@ -1,18 +1,10 @@
 # One GoogleTest executable per concept folder: tests/<concept>/*_test.cpp -> test_<concept>.
 include(GoogleTest)
-set(COHANDLE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
-    "Folder with the shared real data sets (kenney-cars)")
-
+# The build's paths (COHANDLE_SOURCE_DIR, COHANDLE_EXE, ...) come from support/build_paths.h,
+# which test_support.h includes (cmake/cohandle_build_paths.cmake).
 add_library(cohandle_test_support INTERFACE)
-target_compile_definitions(cohandle_test_support INTERFACE
-  COHANDLE_SHARED_DATA_DIR="${COHANDLE_SHARED_DATA_DIR}"
-  COHANDLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COHANDLE_BINARY_DIR="${PROJECT_BINARY_DIR}"
-  COHANDLE_EXE="$<TARGET_FILE:cohandle_cli>"
-  COHANDLE_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins"
-  COHANDLE_BUILD_PLUGIN_DIR="${COHANDLE_BUILD_PLUGIN_DIR}")
 target_include_directories(cohandle_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cohandle_test_support INTERFACE cohandle::core GTest::gtest GTest::gtest_main)
+target_link_libraries(cohandle_test_support INTERFACE cohandle_build_paths cohandle::core GTest::gtest GTest::gtest_main)
 
 # Concepts whose tests must not run alongside each other: sdk installs the build tree, and
 # every installation rewrites the one install_manifest.txt of the build tree.

@@ -17,6 +17,7 @@
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/abstractor.h"
 #include "support/plugin_stages.h"
+#include "support/build_paths.h"
 
 using namespace cohandle;
 

@@ -8,6 +8,7 @@
 #include "cohandle/evaluate/evaluate_edits.h"
 #include "cohandle/io/mesh_io.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 using namespace cohandle;

@@ -18,6 +18,7 @@
 
 #include "support/child_process.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 using cohandle::test::read_file;

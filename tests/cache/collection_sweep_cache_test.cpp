@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "cache_runs.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 using namespace cohandle::test;

@@ -6,6 +6,7 @@
 
 #include "cohandle/version.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 using cohandle::test::read_file;

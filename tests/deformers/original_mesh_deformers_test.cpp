@@ -22,6 +22,7 @@
 #include "cohandle/stages/abstractor.h"
 #include "cohandle/stages/deformer.h"
 #include "support/plugin_stages.h"
+#include "support/build_paths.h"
 
 using namespace cohandle;
 

@@ -10,11 +10,12 @@
 #include "cohandle/plugin/plugin_host.h"
 #include "support/plugin_stages.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 namespace cohandle::test {
 
 /// The pipeline text of tests/editor/editor.yaml, which the browser test runs too.
-inline const std::string kEditorPipeline = read_file(COHANDLE_SOURCE_DIR "/tests/editor/editor.yaml");
+inline const std::string kEditorPipeline = read_file(std::string(COHANDLE_SOURCE_DIR) + "/tests/editor/editor.yaml");
 
 inline PluginHost& editor_host() { return build_plugin_host(); }
 

@@ -15,6 +15,7 @@
 #include "../../fuzz/fuzz_targets.h"
 #include "support/child_process.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 

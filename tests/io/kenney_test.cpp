@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "cohandle/io/mesh_io.h"
+#include "support/build_paths.h"
 
 using namespace cohandle;
 
@@ -50,7 +51,7 @@ std::vector<ManifestRow> read_manifest(const std::string& path) {
 }  // namespace
 
 TEST(KenneyCars, every_model_matches_the_parts_manifest) {
-  const std::string folder = COHANDLE_SHARED_DATA_DIR "/kenney-cars";
+  const std::string folder = std::string(COHANDLE_SHARED_DATA_DIR) + "/kenney-cars";
   const std::vector<ManifestRow> rows = read_manifest(folder + "/parts_manifest.tsv");
   ASSERT_EQ(rows.size(), 20u) << "manifest not found or incomplete in " << folder;
   for (const ManifestRow& row : rows) {

@@ -8,6 +8,7 @@
 #include "cohandle/stages/segmenter.h"
 #include "cohandle/version.h"
 #include "plugin/plugin_test_support.h"
+#include "support/build_paths.h"
 
 using namespace cohandle;
 using cohandle::test::fixture_dir;

@@ -4,6 +4,7 @@
 
 #include "cohandle/plugin/plugin_host.h"
 #include "plugin/plugin_test_support.h"
+#include "support/build_paths.h"
 
 using namespace cohandle;
 

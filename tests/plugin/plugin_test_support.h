@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cohandle/model/collection.h"
+#include "support/build_paths.h"
 
 namespace cohandle::test {
 

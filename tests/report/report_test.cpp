@@ -10,6 +10,7 @@
 #include "cohandle/report/mesh_payload.h"
 #include "cohandle/report/report.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 using namespace cohandle;

@@ -9,6 +9,7 @@
 
 #include "scale/compare_runs.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 

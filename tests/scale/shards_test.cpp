@@ -18,6 +18,7 @@
 #include "cohandle/pipeline/shards.h"
 #include "scale/compare_runs.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 

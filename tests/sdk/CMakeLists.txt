@@ -3,8 +3,6 @@ get_property(cohandle_plugin_targets GLOBAL PROPERTY COHANDLE_PLUGIN_TARGETS)
 add_dependencies(test_sdk cohandle_cli ${cohandle_plugin_targets})
 target_compile_definitions(test_sdk PRIVATE
   COHANDLE_CMAKE_COMMAND="${CMAKE_COMMAND}"
-  COHANDLE_SDK_HEADER_LIST="${PROJECT_BINARY_DIR}/sdk_headers.txt"
-  COHANDLE_SOURCE_INCLUDE_DIR="${PROJECT_SOURCE_DIR}/framework/include"
   COHANDLE_INSTALL_INCLUDEDIR="${CMAKE_INSTALL_INCLUDEDIR}"
   COHANDLE_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"
   COHANDLE_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"

@@ -9,6 +9,7 @@
 
 #include "sdk/sdk_test_support.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 using cohandle::test::cohandle_includes;
@@ -29,7 +30,7 @@ class InstallLayout : public ::testing::Test {
     const fs::path manifest = fs::path(COHANDLE_BINARY_DIR) / "install_manifest.txt";
     const bool had_manifest = fs::exists(manifest);
     const std::string saved = had_manifest ? cohandle::test::read_file(manifest.string()) : std::string();
-    install_ = run_command("'" COHANDLE_CMAKE_COMMAND "' --install '" COHANDLE_BINARY_DIR "' --prefix '" + prefix_ + "'");
+    install_ = run_command("'" COHANDLE_CMAKE_COMMAND "' --install '" + std::string(COHANDLE_BINARY_DIR) + "' --prefix '" + prefix_ + "'");
     std::error_code ec;
     if (had_manifest) {
       cohandle::test::write_file(manifest.string(), saved);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sdk/sdk_test_support.h"
+#include "support/build_paths.h"
 
 namespace fs = std::filesystem;
 using cohandle::test::cohandle_includes;
@@ -13,7 +14,7 @@ using cohandle::test::sdk_headers;
 TEST(SdkHeaders, every_listed_header_exists) {
   for (const std::string& h : sdk_headers()) {
     if (h == "export.h") continue;  // generated into the build tree
-    EXPECT_TRUE(fs::is_regular_file(fs::path(COHANDLE_SOURCE_INCLUDE_DIR) / "cohandle" / h)) << h;
+    EXPECT_TRUE(fs::is_regular_file((fs::path(COHANDLE_SOURCE_DIR) / "framework" / "include") / "cohandle" / h)) << h;
   }
 }
 
@@ -21,7 +22,7 @@ TEST(SdkHeaders, include_only_sdk_headers) {
   const std::set<std::string> sdk = sdk_headers();
   for (const std::string& h : sdk) {
     if (h == "export.h") continue;
-    for (const std::string& inc : cohandle_includes((fs::path(COHANDLE_SOURCE_INCLUDE_DIR) / "cohandle" / h).string())) {
+    for (const std::string& inc : cohandle_includes(((fs::path(COHANDLE_SOURCE_DIR) / "framework" / "include") / "cohandle" / h).string())) {
       EXPECT_TRUE(sdk.count(inc)) << "SDK header cohandle/" << h << " includes cohandle/" << inc
                                   << ", which is not an SDK header (framework/CMakeLists.txt)";
     }

@@ -6,13 +6,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "support/build_paths.h"
+
 namespace cohandle::test {
 
 /// The SDK headers (paths below cohandle/, e.g. "model/mesh.h"), as framework/CMakeLists.txt
 /// lists them, plus the generated export.h.
 inline std::set<std::string> sdk_headers() {
-  std::ifstream in(COHANDLE_SDK_HEADER_LIST);
-  if (!in) throw std::runtime_error("cannot read " COHANDLE_SDK_HEADER_LIST);
+  const std::string list = std::string(COHANDLE_BINARY_DIR) + "/sdk_headers.txt";
+  std::ifstream in(list);
+  if (!in) throw std::runtime_error("cannot read " + list);
   std::set<std::string> headers;
   std::string line;
   while (std::getline(in, line)) {

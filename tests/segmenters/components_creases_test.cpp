@@ -10,6 +10,7 @@
 #include "cohandle/plugin/plugin_host.h"
 #include "cohandle/stages/segmenter.h"
 #include "support/plugin_stages.h"
+#include "support/build_paths.h"
 
 using namespace cohandle;
 
@@ -51,7 +52,7 @@ TEST(ComponentsCreasesPlugin, finds_and_pairs_the_four_wheels_of_kenney_cars) {
   for (const char* name : kKenneyCars) {
     Shape shape;
     shape.id = name;
-    shape.source = std::string(COHANDLE_SHARED_DATA_DIR "/kenney-cars/") + name + ".obj";
+    shape.source = std::string(COHANDLE_SHARED_DATA_DIR) + "/kenney-cars/" + name + ".obj";
     shape.mesh = read_mesh(shape.source);
     shape.frame = normalize(shape.mesh);
     truth.push_back(shape.mesh.labels);

@@ -14,6 +14,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "build_paths.h"
+
 namespace cohandle::test {
 
 /// How start_cohandle sets up the child.

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cohandle/plugin/plugin_host.h"
+#include "build_paths.h"
 
 namespace cohandle::test {
 

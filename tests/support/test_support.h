@@ -8,6 +8,8 @@
 
 #include <unistd.h>
 
+#include "build_paths.h"
+
 namespace cohandle::test {
 
 /// A fresh folder under the system temp dir, removed with its content on destruction.

@@ -10,6 +10,7 @@
 #include "cohandle/sweep/run_sweep.h"
 #include "cohandle/sweep/sweep.h"
 #include "support/test_support.h"
+#include "support/build_paths.h"
 
 using cohandle::test::read_file;
 using cohandle::test::run_cohandle;
