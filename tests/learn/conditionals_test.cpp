@@ -237,6 +237,43 @@ TEST(RelationForest, spans_along_a_planar_handles_normal_are_no_edges) {
   EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{0, 1, 2, 3, 4}));
 }
 
+TEST(RelationForest, centres_along_a_planar_handles_normal_are_no_edges) {
+  // Handle 0 faces +y: its ty is its box's centre plus half the box's height. Handle 1 faces +z.
+  const std::vector<Conditional> c = {
+      edge(0, Dof::Ty, 2, Dof::Sy, 0.99),  // 0: 0's centre along its normal: left out
+      edge(2, Dof::Sx, 1, Dof::Tz, 0.98),  // 1: 1's centre along its normal, as the source: left out
+      edge(0, Dof::Tx, 2, Dof::Sx, 0.97),  // 2: 0's centre in its plane: an edge
+      edge(0, Dof::Sx, 1, Dof::Ty, 0.96),  // 3: 1's centre in its plane: an edge
+      edge(0, Dof::Sy, 1, Dof::Sz, 0.95),  // 4: spans along the normals stay (thickness_axis is empty)
+  };
+  RelationForestOptions o;
+  EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{0, 1, 2, 3, 4}));
+  o.normal_centre_axis = {1, 2};  // handle 2 is not listed
+  EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{2, 3, 4}));
+  o.thickness_axis = {1, 2};  // both rules together
+  EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{2, 3}));
+}
+
+TEST(RelationForest, geometric_identities_are_mirror_images_and_one_primitives_in_plane_dofs) {
+  RelationForestOptions o;
+  o.symmetric_pair = {1, 0, -1, -1};
+  o.plane_normal = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                    Eigen::Vector3d::UnitZ()};
+  Conditional mirror = edge(0, Dof::Sz, 1, Dof::Sz, 0.5);
+  EXPECT_TRUE(geometric_identity(mirror, o));  // whatever the correlation
+  mirror.source_dof = Dof::Sy;
+  EXPECT_FALSE(geometric_identity(mirror, o));  // not the same DOF
+  Conditional box = edge(2, Dof::Tx, 3, Dof::Tx, 0.9);  // +y and +z faces: x lies in both planes
+  EXPECT_FALSE(geometric_identity(box, o));             // not known to be one primitive
+  box.same_primitive = true;
+  EXPECT_TRUE(geometric_identity(box, o));
+  box.dependent_dof = box.source_dof = Dof::Ty;  // y is the +y face's normal
+  EXPECT_FALSE(geometric_identity(box, o));
+  Conditional strong = edge(2, Dof::Sx, 3, Dof::Sz, 0.9999);  // within any tolerance, yet two DOFs
+  strong.same_primitive = true;
+  EXPECT_FALSE(geometric_identity(strong, o));
+}
+
 TEST(RelationForest, thickness_axes_of_a_learn_run_come_from_planar_normals) {
   std::vector<Handle> handles(4);
   handles[0].family = SurfaceFamily::Plane;
@@ -252,8 +289,12 @@ TEST(RelationForest, thickness_axes_of_a_learn_run_come_from_planar_normals) {
   EXPECT_EQ(relation_forest_options(o, handles).thickness_axis, (std::vector<int>{1, -1, -1, 0}));
   o.rotation_std_deg = 25.0;  // the turned face now counts as facing y
   EXPECT_EQ(relation_forest_options(o, handles).thickness_axis, (std::vector<int>{1, 1, -1, 0}));
+  EXPECT_EQ(relation_forest_options(o, handles).normal_centre_axis, (std::vector<int>{1, 1, -1, 0}));
   o.skip_normal_spans = false;
   EXPECT_TRUE(relation_forest_options(o, handles).thickness_axis.empty());
+  EXPECT_EQ(relation_forest_options(o, handles).normal_centre_axis, (std::vector<int>{1, 1, -1, 0}));
+  o.skip_normal_centres = false;
+  EXPECT_TRUE(relation_forest_options(o, handles).normal_centre_axis.empty());
 }
 
 TEST(Conditionals, same_primitive_needs_one_volume_piece_in_every_shared_model) {

@@ -66,6 +66,37 @@ TEST(CouplingRecall, needs_a_dof_of_the_witness) {
   EXPECT_EQ(r.recalled_by, (std::vector<int>{-1, 2}));
 }
 
+TEST(CouplingRecall, a_dof_stands_for_the_dofs_the_geometry_makes_one_quantity_with_it) {
+  RecallFixture f;
+  // Handle 4 is the mirror image of the housing (1), handle 5 a face of the body's box whose
+  // plane contains z, like the body's front (3): neither witnesses anything itself.
+  f.surfaces.push_back({});
+  f.surfaces.push_back({});
+  f.model.handles.resize(6);
+  f.model.handles[1].symmetric_pair = 4;
+  f.model.handles[4].symmetric_pair = 1;
+  for (int h : {3, 5}) f.model.handles[h].family = cohandle::SurfaceFamily::Plane;
+  f.model.handles[3].normal = Eigen::Vector3d::UnitX();
+  f.model.handles[5].normal = Eigen::Vector3d::UnitY();
+  Conditional same_box = link(5, Dof::Tz, 3, Dof::Tz);
+  same_box.same_primitive = true;
+  f.model.conditionals = {link(4, Dof::R, 1, Dof::R), same_box, link(4, Dof::R, 0, Dof::Sy),
+                          link(2, Dof::Tx, 5, Dof::Tz)};
+  f.model.identities = {0, 1};
+  f.model.significant = {2, 3};
+  cohandle::CouplingRecall r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {});
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{2, 3}));
+  CouplingRecallOptions own;
+  own.through_geometric_identities = false;
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, own);
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{-1, -1}));
+  // An identity by tolerance alone (no mirror image, not one primitive) credits nothing.
+  f.model.handles[1].symmetric_pair = f.model.handles[4].symmetric_pair = -1;
+  f.model.conditionals[1].same_primitive = false;
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {});
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{-1, -1}));
+}
+
 TEST(CouplingRecall, searches_only_the_strongest_conditionals) {
   RecallFixture f;
   for (int k = 0; k < 30; ++k) f.model.conditionals.push_back(link(3, Dof::Tz, 0, Dof::R));
@@ -86,6 +117,10 @@ TEST(CouplingRecall, rejects_bad_options_and_sizes) {
   RecallFixture f;
   CouplingRecallOptions options;
   options.min_top = 0;
+  EXPECT_THROW(cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options),
+               cohandle::InputError);
+  options.min_top = 20;
+  options.in_plane_deg = 90.0;
   EXPECT_THROW(cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options),
                cohandle::InputError);
   f.surfaces.pop_back();

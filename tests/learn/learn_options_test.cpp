@@ -45,7 +45,7 @@ TEST(LearnOptions, schema_mirrors_the_options) {
   const ParamSchema schema = learn_options_schema();
   std::string why;
   EXPECT_TRUE(schema.is_valid(&why)) << why;
-  EXPECT_EQ(schema.params.size(), 24u);
+  EXPECT_EQ(schema.params.size(), 25u);
   ASSERT_NE(schema.find("rotation_std_deg"), nullptr);
   EXPECT_EQ(schema.find("rotation_std_deg")->unit, "deg");
   ASSERT_NE(schema.find("dof_mode"), nullptr);
@@ -63,6 +63,7 @@ TEST(LearnOptions, schema_mirrors_the_options) {
   EXPECT_TRUE(from_schema.orientation_identities);
   EXPECT_TRUE(from_schema.primitive_identities);
   EXPECT_TRUE(from_schema.skip_normal_spans);
+  EXPECT_TRUE(from_schema.skip_normal_centres);
   EXPECT_TRUE(from_schema.cross_axis_placements_last);
 }
 
@@ -80,8 +81,9 @@ TEST(LearnOptions, parameters_are_read_by_field_name) {
   EXPECT_FALSE(off.orientation_identities);
   EXPECT_FALSE(off.primitive_identities);
   const LearnOptions plain =
-      learn_options_from_json({{"skip_normal_spans", false}, {"cross_axis_placements_last", false}});
+      learn_options_from_json({{"skip_normal_spans", false}, {"skip_normal_centres", false}, {"cross_axis_placements_last", false}});
   EXPECT_FALSE(plain.skip_normal_spans);
+  EXPECT_FALSE(plain.skip_normal_centres);
   EXPECT_FALSE(plain.cross_axis_placements_last);
   EXPECT_TRUE(plain.primitive_identities);
 }

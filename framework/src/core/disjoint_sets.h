@@ -1,7 +1,7 @@
 #pragma once
 // Union-find over the integers [0, parent.size()) kept in a parent array (parent[x] == x for a
 // root), for the connected components of the core's graphs: segment pieces, mode merges,
-// Hausdorff sub-clusters, the relation forest.
+// Hausdorff sub-clusters, the relation forest and coupling recall's identity classes.
 #include <cstddef>
 #include <vector>
 

@@ -169,6 +169,22 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, dou
   return relation_forest(conditionals, options);
 }
 
+bool geometric_identity(const Conditional& c, const RelationForestOptions& options) {
+  if (c.dependent_dof != c.source_dof || c.dependent_handle == c.source_handle) return false;
+  if (c.dependent_handle < 0 || c.source_handle < 0) return false;
+  const auto i = static_cast<std::size_t>(c.dependent_handle), j = static_cast<std::size_t>(c.source_handle);
+  // Mirror images: the two copies of a mirrored part.
+  if (i < options.symmetric_pair.size() && options.symmetric_pair[i] == c.source_handle) return true;
+  // One primitive's centre or extent along an axis in both faces' planes.
+  if (!c.same_primitive || i >= options.plane_normal.size() || j >= options.plane_normal.size()) return false;
+  const int axis = translation_or_span_axis(c.dependent_dof);
+  const Eigen::Vector3d& ni = options.plane_normal[i];
+  const Eigen::Vector3d& nj = options.plane_normal[j];
+  const double in_plane = std::sin(options.in_plane_deg * kPi / 180.0);
+  return axis >= 0 && ni.squaredNorm() > 0.0 && nj.squaredNorm() > 0.0 && std::abs(ni[axis]) <= in_plane &&
+         std::abs(nj[axis]) <= in_plane;
+}
+
 RelationForest relation_forest(const std::vector<Conditional>& conditionals, const RelationForestOptions& options) {
   for (double t : {options.identity_tolerance, options.within_segment_tolerance}) {
     if (!(t >= 0.0 && t < 1.0)) throw InputError("relation forest: identity tolerances must be in [0, 1)");
@@ -180,32 +196,13 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, con
   for (const Conditional& c : conditionals) max_handle = std::max({max_handle, c.dependent_handle, c.source_handle});
   std::vector<int> parent(static_cast<std::size_t>((max_handle + 1) * kDofCount));
   for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
-  const auto mirrored = [&](const Conditional& c) {
-    return c.dependent_dof == c.source_dof && c.dependent_handle != c.source_handle &&
-           static_cast<std::size_t>(c.dependent_handle) < options.symmetric_pair.size() &&
-           options.symmetric_pair[static_cast<std::size_t>(c.dependent_handle)] == c.source_handle;
-  };
   const auto orientation = [&](const Conditional& c) {
     return options.orientation_within_segment && c.same_segment && (is_rotation(c.dependent_dof) || is_rotation(c.source_dof));
-  };
-  const double in_plane = std::sin(options.in_plane_deg * kPi / 180.0);
-  const auto normal_of = [&](int handle) -> const Eigen::Vector3d* {
-    if (static_cast<std::size_t>(handle) >= options.plane_normal.size()) return nullptr;
-    const Eigen::Vector3d& n = options.plane_normal[static_cast<std::size_t>(handle)];
-    return n.squaredNorm() > 0.0 ? &n : nullptr;
-  };
-  const auto same_primitive_axis = [&](const Conditional& c) {
-    if (!c.same_primitive || c.dependent_dof != c.source_dof) return false;
-    const int axis = translation_or_span_axis(c.dependent_dof);
-    const Eigen::Vector3d* ni = normal_of(c.dependent_handle);
-    const Eigen::Vector3d* nj = normal_of(c.source_handle);
-    return axis >= 0 && ni != nullptr && nj != nullptr && std::abs((*ni)[axis]) <= in_plane &&
-           std::abs((*nj)[axis]) <= in_plane;
   };
   const auto identity = [&](const Conditional& c) {
     const double tolerance = c.same_segment ? std::max(options.identity_tolerance, options.within_segment_tolerance)
                                             : options.identity_tolerance;
-    return strength_key(c) <= tolerance || mirrored(c) || orientation(c) || same_primitive_axis(c);
+    return strength_key(c) <= tolerance || orientation(c) || geometric_identity(c, options);
   };
   // A centre along one axis related to a centre, span or angle along another, between two parts.
   const auto cross_axis_placement = [&](const Conditional& c) {
@@ -220,12 +217,19 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, con
     const int axis = options.thickness_axis[static_cast<std::size_t>(handle)];
     return axis >= 0 && !is_translation(dof) && translation_or_span_axis(dof) == axis;
   };
+  // A centre along the handle's own normal (RelationForestOptions::normal_centre_axis).
+  const auto normal_centre = [&](int handle, Dof dof) {
+    if (static_cast<std::size_t>(handle) >= options.normal_centre_axis.size()) return false;
+    const int axis = options.normal_centre_axis[static_cast<std::size_t>(handle)];
+    return axis >= 0 && is_translation(dof) && translation_or_span_axis(dof) == axis;
+  };
   RelationForest forest;
   for (int pass = 0; pass < (options.cross_axis_placements_last ? 2 : 1); ++pass) {
     for (std::size_t k = 0; k < conditionals.size(); ++k) {
       const Conditional& c = conditionals[k];
       if (c.dependent_handle < 0 || c.source_handle < 0) continue;
       if (thickness(c.dependent_handle, c.dependent_dof) || thickness(c.source_handle, c.source_dof)) continue;
+      if (normal_centre(c.dependent_handle, c.dependent_dof) || normal_centre(c.source_handle, c.source_dof)) continue;
       if (cross_axis_placement(c) != (pass == 1)) continue;
       const int a = find_root(parent, variable_id(c.dependent_handle, c.dependent_dof));
       const int b = find_root(parent, variable_id(c.source_handle, c.source_dof));
@@ -252,17 +256,21 @@ RelationForestOptions relation_forest_options(const LearnOptions& options, const
     out.in_plane_deg = std::min(options.rotation_std_deg, 89.0);
   }
   out.cross_axis_placements_last = options.cross_axis_placements_last;
-  if (options.skip_normal_spans) {
+  if (options.skip_normal_spans || options.skip_normal_centres) {
     // A face's extent along its own normal is its thickness: zero for a flat face, measured only
     // through the face's small turns between models, so it relates to nothing but its own tilt.
+    // Its centre along that normal mixes its primitive's centre and extent (skip_normal_centres).
     const double aligned = std::cos(std::min(options.rotation_std_deg, 89.0) * kPi / 180.0);
+    std::vector<int> axes;
     for (const Handle& h : handles) {
       int axis = -1;
       for (int a = 0; a < 3 && h.family == SurfaceFamily::Plane; ++a) {
         if (std::abs(h.normal[a]) >= aligned) axis = a;
       }
-      out.thickness_axis.push_back(axis);
+      axes.push_back(axis);
     }
+    if (options.skip_normal_spans) out.thickness_axis = axes;
+    if (options.skip_normal_centres) out.normal_centre_axis = axes;
   }
   return out;
 }

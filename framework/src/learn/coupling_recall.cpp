@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <set>
 
 #include "cohandle/error.h"
+#include "cohandle/learn/conditionals.h"
 #include "cohandle/learn/surface_truth.h"
+#include "../core/disjoint_sets.h"
 
 namespace cohandle {
 
@@ -18,6 +21,7 @@ bool CouplingRecallOptions::is_valid(std::string* why) const {
   if (!(top_fraction >= 0.0 && top_fraction <= 1.0)) return fail("top_fraction must be in [0, 1]");
   if (min_top < 1) return fail("min_top must be >= 1");
   if (!(min_instance_share > 0.0 && min_instance_share <= 1.0)) return fail("min_instance_share must be in (0, 1]");
+  if (!(in_plane_deg >= 0.0 && in_plane_deg < 90.0)) return fail("in_plane_deg must be in [0, 90)");
   return true;
 }
 
@@ -74,9 +78,40 @@ CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::
       for (Dof d : w.dofs) witnessed[w.parameter].insert({static_cast<int>(h), d});
     }
   }
+  // Classes of DOF variables that the geometry says measure one quantity (forest identity edges).
+  const std::size_t variables = model.handles.size() * static_cast<std::size_t>(kDofCount);
+  const auto variable = [](int handle, Dof dof) { return handle * kDofCount + static_cast<int>(dof); };
+  std::vector<int> parent(variables);
+  std::iota(parent.begin(), parent.end(), 0);
+  if (options.through_geometric_identities) {
+    RelationForestOptions geometry;
+    geometry.in_plane_deg = options.in_plane_deg;
+    for (const Handle& h : model.handles) {
+      geometry.symmetric_pair.push_back(h.symmetric_pair);
+      geometry.plane_normal.push_back(h.family == SurfaceFamily::Plane ? h.normal : Eigen::Vector3d::Zero());
+    }
+    for (int k : model.identities) {
+      if (k < 0 || static_cast<std::size_t>(k) >= model.conditionals.size()) continue;
+      const Conditional& c = model.conditionals[static_cast<std::size_t>(k)];
+      if (c.dependent_handle < 0 || c.source_handle < 0 ||
+          static_cast<std::size_t>(std::max(c.dependent_handle, c.source_handle)) >= model.handles.size() ||
+          !geometric_identity(c, geometry)) {
+        continue;
+      }
+      const int a = detail::find_root(parent, variable(c.dependent_handle, c.dependent_dof));
+      const int b = detail::find_root(parent, variable(c.source_handle, c.source_dof));
+      if (a != b) parent[static_cast<std::size_t>(a)] = b;
+    }
+  }
+  // Per parameter, the classes (roots) holding a witnessing DOF.
+  std::map<std::string, std::set<int>> witnessed_class;
+  for (const auto& [parameter, pairs] : witnessed) {
+    for (const auto& [handle, dof] : pairs) witnessed_class[parameter].insert(detail::find_root(parent, variable(handle, dof)));
+  }
   auto witnesses_of = [&](const std::string& parameter, int handle, Dof dof) {
-    auto it = witnessed.find(parameter);
-    return it != witnessed.end() && it->second.count({handle, dof}) > 0;
+    if (handle < 0 || static_cast<std::size_t>(handle) >= model.handles.size()) return false;
+    auto it = witnessed_class.find(parameter);
+    return it != witnessed_class.end() && it->second.count(detail::find_root(parent, variable(handle, dof))) > 0;
   };
 
   CouplingRecall result;

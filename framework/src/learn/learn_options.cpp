@@ -105,6 +105,9 @@ ParamSchema learn_options_schema() {
   s.add_bool("skip_normal_spans", d.skip_normal_spans,
              "a planar handle's span along the world axis of its normal (its thickness, non-zero only through "
              "its small turns) is left out of the relation forest");
+  s.add_bool("skip_normal_centres", d.skip_normal_centres,
+             "a planar handle's centre along the world axis of its normal (its box's centre plus or minus half "
+             "its extent) is left out of the relation forest");
   s.add_bool("cross_axis_placements_last", d.cross_axis_placements_last,
              "relations between two parts that pair a centre along one axis with a centre, span or angle along "
              "another enter the relation forest, and its ranking, after every other statistic");
@@ -142,6 +145,7 @@ LearnOptions learn_options_from_json(const nlohmann::json& params) {
   o.orientation_identities = params.value("orientation_identities", o.orientation_identities);
   o.primitive_identities = params.value("primitive_identities", o.primitive_identities);
   o.skip_normal_spans = params.value("skip_normal_spans", o.skip_normal_spans);
+  o.skip_normal_centres = params.value("skip_normal_centres", o.skip_normal_centres);
   o.cross_axis_placements_last = params.value("cross_axis_placements_last", o.cross_axis_placements_last);
   o.translation_origin = params.value("translation_origin", o.translation_origin);
   o.contact_distance = params.value("contact_distance", o.contact_distance);

@@ -582,7 +582,9 @@ LearnResult run_learn(RunState& state, const Segmentation& segmentation, const s
   const std::vector<std::string> families = family_names();
   if (collection.truth && !collection.truth->couplings.empty() &&
       std::find(families.begin(), families.end(), collection.truth->family) != families.end()) {
-    const CouplingRecall recall = coupling_recall(collection, abstractions, learned.model, CouplingRecallOptions{});
+    CouplingRecallOptions recall_options;
+    recall_options.in_plane_deg = std::min(learn_options_from_json(p.learn).rotation_std_deg, 89.0);
+    const CouplingRecall recall = coupling_recall(collection, abstractions, learned.model, recall_options);
     state.metrics["learn.coupling_recall"] = recall.recall;
     state.metrics["learn.couplings_recalled"] = recall.recalled;
     state.metrics["learn.coupling_top"] = recall.top;

@@ -60,7 +60,21 @@ struct RelationForestOptions {
   /// (sx, sy or sz) on either side is no edge of the forest: the span is the face's thickness,
   /// which only its small turns make non-zero.
   std::vector<int> thickness_axis;
+  /// Per handle the world axis along which its centre is left out of the forest — a planar
+  /// handle's normal axis — or −1; empty for none. A conditional with that handle's centre along
+  /// that axis (tx, ty or tz) on either side is no edge of the forest: a face of a box sits at the
+  /// box's centre plus or minus half its extent along its normal, a mixture of a placement and a
+  /// size that the box's other faces measure apart (their centre and span along that axis, which
+  /// lies in their planes).
+  std::vector<int> normal_centre_axis;
 };
+
+/// Whether the geometry alone says that the two DOFs of `c` measure one quantity, whatever their
+/// ρ: a DOF and the same DOF of its handle's mirror image (`symmetric_pair`), or the same centre
+/// or extent DOF of two planar faces of one primitive along an axis in both their planes
+/// (`plane_normal`, `in_plane_deg`). The tolerance and orientation rules are not part of it: they
+/// relate different quantities that follow each other.
+COHANDLE_EXPORT bool geometric_identity(const Conditional& c, const RelationForestOptions& options);
 
 /// The relation forest as above (same order, same Kruskal walk; with
 /// cross_axis_placements_last, two walks) with the identity rules of `options`: an edge is an
@@ -77,7 +91,8 @@ COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& c
 /// normals and in_plane_deg = options.rotation_std_deg (a face turned less than the rotation
 /// threshold counts as aligned); cross_axis_placements_last = options.cross_axis_placements_last;
 /// with options.skip_normal_spans, per planar handle the world axis within
-/// options.rotation_std_deg of its normal (Handle::normal) as thickness_axis.
+/// options.rotation_std_deg of its normal (Handle::normal) as thickness_axis, and with
+/// options.skip_normal_centres the same axes as normal_centre_axis.
 COHANDLE_EXPORT RelationForestOptions relation_forest_options(const LearnOptions& options,
                                                               const std::vector<Handle>& handles);
 

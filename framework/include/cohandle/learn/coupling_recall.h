@@ -19,6 +19,16 @@ struct COHANDLE_EXPORT CouplingRecallOptions {
   /// A handle stands for a truth surface when at least this share of its instances map to it
   /// (so a handle of four wheel treads stands for each of them); (0, 1].
   double min_instance_share = 0.1;
+  /// A DOF of a ranked statistic also stands for every DOF it is one quantity with by the
+  /// geometry (geometric_identity in cohandle/learn/conditionals.h): the forest's identity edges
+  /// between mirror images, or between faces of one primitive along an axis in both their planes,
+  /// join classes of DOFs whose values are the same quantity in every model, and which member the
+  /// forest's edge happens to name is tessellation noise (the cabin box's floor or its roof for
+  /// the cabin's length).
+  bool through_geometric_identities = true;
+  /// The angle within which a plane contains an axis, for those identities: the learn stage's
+  /// rotation_std_deg; [0, 90).
+  double in_plane_deg = 10.0;
   bool is_valid(std::string* why) const;
 };
 
@@ -50,7 +60,9 @@ COHANDLE_EXPORT std::vector<std::vector<std::string>> handle_truth_surfaces(
 /// conditionals links, in either direction (Eq. 3 conditionals are ranked by 1 − ρ², symmetric in
 /// the pair), a handle and DOF witnessing the dependent with a handle and DOF witnessing the
 /// source. A handle witnesses parameter p with DOF k when it stands for a surface of a witness
-/// of p (`handle_surfaces[h]`, see handle_truth_surfaces) and k is among that witness's DOFs.
+/// of p (`handle_surfaces[h]`, see handle_truth_surfaces) and k is among that witness's DOFs;
+/// with options.through_geometric_identities, a DOF witnesses p also when a DOF joined to it by
+/// the geometric identities among `model.identities` does.
 /// `handle_surfaces` has one entry per handle. Throws InputError for invalid options, a size
 /// mismatch, or a conditional naming a missing handle.
 COHANDLE_EXPORT CouplingRecall coupling_recall(const HandleModel& model,

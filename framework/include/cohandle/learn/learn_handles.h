@@ -59,6 +59,11 @@ struct COHANDLE_EXPORT LearnOptions {
   /// make non-zero) is not a size: its conditionals are learned (propagation uses them) but are no
   /// edges of the relation forest (RelationForestOptions::thickness_axis).
   bool skip_normal_spans = true;
+  /// A planar handle's centre along the world axis of its own normal (within rotation_std_deg)
+  /// is no edge of the relation forest either: a box face sits at the box's centre ± half its
+  /// extent, a mixture of a placement and a size that the box's other faces measure apart (their
+  /// in-plane centre and span). Its conditionals are learned (RelationForestOptions::normal_centre_axis).
+  bool skip_normal_centres = true;
   /// In the relation forest, a relation between two parts that pairs a centre along one world
   /// axis with a centre, span or angle along another (an engine's spanwise position with the
   /// fuselage's length) enters after every other statistic and is ranked after them: a part is
