@@ -88,12 +88,16 @@ TEST(CrashSafety, a_killed_run_leaves_nothing_partial_and_the_next_run_finishes)
   const auto reference = run_cohandle("run p.yaml --quiet --threads 2 --out ref", dir.path().string());
   const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
-  // Kill moments spread over the run's own duration, wherever the machine's speed puts it.
+  // Kill moments spread over the run's own duration, wherever the machine's speed puts it. Later
+  // runs read what earlier ones cached and finish sooner (and a loaded machine makes the
+  // reference slow): while no kill has landed in a running process, six more attempts kill
+  // earlier, the bound halved each time.
   std::mt19937 random(20261212);
-  std::uniform_int_distribution<int> delay_ms(1, std::max<int>(2, static_cast<int>(took.count() * 9 / 10)));
+  const int full = std::max<int>(2, static_cast<int>(took.count() * 9 / 10));
   int killed_while_running = 0;
-  for (int attempt = 0; attempt < 6; ++attempt) {
-    const auto delay = std::chrono::milliseconds(delay_ms(random));
+  for (int attempt = 0; attempt < 6 || (killed_while_running == 0 && attempt < 12); ++attempt) {
+    const int bound = attempt < 6 ? full : std::max(2, full >> (attempt - 5));
+    const auto delay = std::chrono::milliseconds(std::uniform_int_distribution<int>(1, bound)(random));
     killed_while_running += start_and_kill(
         {"run", "p.yaml", "--quiet", "--threads", "2", "--out", "out", "--cache", "cache"}, dir.path(), delay);
     expect_complete_or_absent(dir.path() / "out");

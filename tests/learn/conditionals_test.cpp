@@ -218,6 +218,43 @@ TEST(RelationForest, cross_axis_placements_between_parts_enter_and_rank_last) {
   EXPECT_EQ(last.identities, (std::vector<int>{0}));
   // 1 is implied by 2 and 3 once it comes last; 6 still links 5tx, after every other relation.
   EXPECT_EQ(last.significant, (std::vector<int>{2, 3, 4, 5, 7, 6}));
+  // Every placement last: sizes and angles first (2, 7), then the relations with a centre,
+  // within one part as well (5), strongest first; 3 is now implied by 1 and 2.
+  o.cross_axis_placements_last = false;
+  o.placements_last = true;
+  const RelationForest placements = relation_forest(c, o);
+  EXPECT_EQ(placements.identities, (std::vector<int>{0}));
+  EXPECT_EQ(placements.significant, (std::vector<int>{2, 7, 1, 4, 5, 6}));
+}
+
+TEST(RelationForest, sizes_of_two_parts_are_one_quantity_only_when_their_values_agree) {
+  // All within the identity tolerance (1 - rho^2 <= 0.01).
+  auto sized = [](int dependent, Dof dd, double mean_dependent, int source, Dof sd, double mean_source) {
+    Conditional c = edge(dependent, dd, source, sd, 0.999);
+    c.mean_dependent = mean_dependent;
+    c.mean_source = mean_source;
+    return c;
+  };
+  const std::vector<Conditional> c = {
+      sized(0, Dof::R, 0.10, 1, Dof::R, 0.102),   // 0: two copies of a wheel: one quantity
+      sized(2, Dof::Sy, 0.23, 0, Dof::R, 0.10),   // 1: a housing 1.15 times its wheel: a relation
+      sized(3, Dof::Sy, 0.20, 1, Dof::R, 0.101),  // 2: a span across a wheel, twice its radius: one quantity
+      sized(4, Dof::Sx, 0.50, 2, Dof::Sz, 0.23),  // 3: spans along two axes: not compared
+      sized(5, Dof::Tx, 0.30, 4, Dof::Tx, 0.60),  // 4: centres: not compared
+      sized(6, Dof::Sz, 0.40, 4, Dof::Sz, 0.80),  // 5: within one part: not compared
+  };
+  std::vector<Conditional> within = c;
+  within[5].same_segment = true;
+  RelationForestOptions o;
+  EXPECT_EQ(relation_forest(within, o).identities, (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  o.size_agreement = 0.05;
+  const RelationForest f = relation_forest(within, o);
+  EXPECT_EQ(f.identities, (std::vector<int>{0, 2, 3, 4, 5}));
+  EXPECT_EQ(f.significant, (std::vector<int>{1}));
+  // Between two parts the last one is compared too, and its means differ.
+  EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{1, 5}));
+  o.size_agreement = 1.5;
+  EXPECT_THROW(relation_forest(c, o), InputError);
 }
 
 TEST(RelationForest, spans_along_a_planar_handles_normal_are_no_edges) {
@@ -252,6 +289,44 @@ TEST(RelationForest, centres_along_a_planar_handles_normal_are_no_edges) {
   EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{2, 3, 4}));
   o.thickness_axis = {1, 2};  // both rules together
   EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{2, 3}));
+}
+
+TEST(RelationForest, the_thickness_of_a_slab_is_no_edge) {
+  const std::vector<Conditional> c = {
+      edge(0, Dof::Sy, 1, Dof::Sx, 0.99),  // 0: handle 0's extent across the slab: left out
+      edge(0, Dof::Sx, 1, Dof::Sx, 0.98),  // 1: its span: an edge
+      edge(0, Dof::Ty, 1, Dof::Ty, 0.97),  // 2: its centre across the slab: an edge
+  };
+  RelationForestOptions o;
+  o.slab_axis = {1, -1};
+  EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{1, 2}));
+
+  auto plane = [](Eigen::Vector3d normal, double sx, double sy, double sz) {
+    Handle h;
+    h.family = SurfaceFamily::Plane;
+    h.normal = normal.normalized();
+    for (auto [dof, mean] : {std::pair{Dof::Sx, sx}, std::pair{Dof::Sy, sy}, std::pair{Dof::Sz, sz}}) {
+      DofStatistics d;
+      d.dof = dof;
+      d.mean = mean;
+      h.dofs.push_back(d);
+    }
+    return h;
+  };
+  std::vector<Handle> handles = {
+      plane({0.39, 0.04, 0.92}, 0.17, 0.009, 0.03),  // a swept wing's leading edge: thin across y
+      plane({1.0, 0.0, 0.0}, 0.001, 0.10, 0.42),     // a car body's side: its thickness along x
+      plane({0.0, 1.0, 0.0}, 0.10, 0.0, 0.08),       // a roof, flat: no span along y at all
+      plane({0.0, 0.0, 1.0}, 0.10, 0.08, 0.05),      // a box face: nothing thin
+  };
+  handles.push_back(handles[0]);
+  handles.back().family = SurfaceFamily::Cylinder;  // not a plane
+  LearnOptions learn;
+  EXPECT_EQ(relation_forest_options(learn, handles).slab_axis, (std::vector<int>{1, 0, -1, -1, -1}));
+  learn.slab_ratio = 0.6;
+  EXPECT_EQ(relation_forest_options(learn, handles).slab_axis, (std::vector<int>{1, 0, -1, 2, -1}));
+  learn.slab_ratio = 0.0;
+  EXPECT_TRUE(relation_forest_options(learn, handles).slab_axis.empty());
 }
 
 TEST(RelationForest, geometric_identities_are_mirror_images_and_one_primitives_in_plane_dofs) {
@@ -374,11 +449,17 @@ TEST(RelationForest, options_of_a_learn_run_follow_the_learn_options) {
   EXPECT_EQ(on.plane_normal[2], Eigen::Vector3d::UnitZ());
   EXPECT_EQ(on.in_plane_deg, 5.0);
   EXPECT_TRUE(on.cross_axis_placements_last);
+  EXPECT_TRUE(on.placements_last);
+  EXPECT_EQ(on.size_agreement, 0.05);
   o.mirror_identities = o.orientation_identities = o.primitive_identities = false;
   o.cross_axis_placements_last = false;
+  o.placements_last = false;
+  o.size_identity_agreement = 1.0;
   const RelationForestOptions off = relation_forest_options(o, handles);
   EXPECT_TRUE(off.symmetric_pair.empty());
   EXPECT_FALSE(off.orientation_within_segment);
   EXPECT_TRUE(off.plane_normal.empty());
   EXPECT_FALSE(off.cross_axis_placements_last);
+  EXPECT_FALSE(off.placements_last);
+  EXPECT_EQ(off.size_agreement, 1.0);
 }

@@ -39,13 +39,15 @@ TEST(LearnOptions, invalid_values_name_the_option) {
   EXPECT_NE(why_for([](LearnOptions& o) { o.range_sigmas = -3; }).find("range_sigmas"), std::string::npos);
   EXPECT_NE(why_for([](LearnOptions& o) { o.scale_std = 0; }).find("scale_std"), std::string::npos);
   EXPECT_NE(why_for([](LearnOptions& o) { o.significance = 0; }).find("significance"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.slab_ratio = -1; }).find("slab_ratio"), std::string::npos);
+  EXPECT_NE(why_for([](LearnOptions& o) { o.size_identity_agreement = 2; }).find("size_identity_agreement"), std::string::npos);
 }
 
 TEST(LearnOptions, schema_mirrors_the_options) {
   const ParamSchema schema = learn_options_schema();
   std::string why;
   EXPECT_TRUE(schema.is_valid(&why)) << why;
-  EXPECT_EQ(schema.params.size(), 25u);
+  EXPECT_EQ(schema.params.size(), 28u);
   ASSERT_NE(schema.find("rotation_std_deg"), nullptr);
   EXPECT_EQ(schema.find("rotation_std_deg")->unit, "deg");
   ASSERT_NE(schema.find("dof_mode"), nullptr);
@@ -65,6 +67,9 @@ TEST(LearnOptions, schema_mirrors_the_options) {
   EXPECT_TRUE(from_schema.skip_normal_spans);
   EXPECT_TRUE(from_schema.skip_normal_centres);
   EXPECT_TRUE(from_schema.cross_axis_placements_last);
+  EXPECT_TRUE(from_schema.placements_last);
+  EXPECT_EQ(from_schema.slab_ratio, defaults.slab_ratio);
+  EXPECT_EQ(from_schema.size_identity_agreement, defaults.size_identity_agreement);
 }
 
 TEST(LearnOptions, parameters_are_read_by_field_name) {
@@ -85,5 +90,8 @@ TEST(LearnOptions, parameters_are_read_by_field_name) {
   EXPECT_FALSE(plain.skip_normal_spans);
   EXPECT_FALSE(plain.skip_normal_centres);
   EXPECT_FALSE(plain.cross_axis_placements_last);
+  const LearnOptions sizes = learn_options_from_json({{"placements_last", false}, {"size_identity_agreement", 1.0}});
+  EXPECT_FALSE(sizes.placements_last);
+  EXPECT_EQ(sizes.size_identity_agreement, 1.0);
   EXPECT_TRUE(plain.primitive_identities);
 }

@@ -192,6 +192,9 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, con
   if (!(options.in_plane_deg >= 0.0 && options.in_plane_deg < 90.0)) {
     throw InputError("relation forest: in_plane_deg must be in [0, 90)");
   }
+  if (!(options.size_agreement >= 0.0 && options.size_agreement <= 1.0)) {
+    throw InputError("relation forest: size_agreement must be in [0, 1]");
+  }
   int max_handle = -1;
   for (const Conditional& c : conditionals) max_handle = std::max({max_handle, c.dependent_handle, c.source_handle});
   std::vector<int> parent(static_cast<std::size_t>((max_handle + 1) * kDofCount));
@@ -199,10 +202,23 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, con
   const auto orientation = [&](const Conditional& c) {
     return options.orientation_within_segment && c.same_segment && (is_rotation(c.dependent_dof) || is_rotation(c.source_dof));
   };
+  // Two sizes of two parts that are comparable (one axis, or a radius or length) but differ.
+  const auto sizes_disagree = [&](const Conditional& c) {
+    if (c.same_segment || options.size_agreement >= 1.0) return false;
+    const auto size = [](Dof d) { return !is_translation(d) && !is_rotation(d); };
+    if (!size(c.dependent_dof) || !size(c.source_dof)) return false;
+    const int a = translation_or_span_axis(c.dependent_dof), b = translation_or_span_axis(c.source_dof);
+    if (a >= 0 && b >= 0 && a != b) return false;
+    double u = std::abs(c.mean_dependent), v = std::abs(c.mean_source);
+    const bool radius_u = c.dependent_dof == Dof::R, radius_v = c.source_dof == Dof::R;
+    if (radius_u && !radius_v) u *= 2.0;  // a radius against a span across it (or a length)
+    if (radius_v && !radius_u) v *= 2.0;
+    return std::abs(u - v) > options.size_agreement * std::max(u, v);
+  };
   const auto identity = [&](const Conditional& c) {
     const double tolerance = c.same_segment ? std::max(options.identity_tolerance, options.within_segment_tolerance)
                                             : options.identity_tolerance;
-    return strength_key(c) <= tolerance || orientation(c) || geometric_identity(c, options);
+    return (strength_key(c) <= tolerance && !sizes_disagree(c)) || orientation(c) || geometric_identity(c, options);
   };
   // A centre along one axis related to a centre, span or angle along another, between two parts.
   const auto cross_axis_placement = [&](const Conditional& c) {
@@ -213,9 +229,11 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, con
   };
   // A span along the axis the handle's faces are thin in (RelationForestOptions::thickness_axis).
   const auto thickness = [&](int handle, Dof dof) {
-    if (static_cast<std::size_t>(handle) >= options.thickness_axis.size()) return false;
-    const int axis = options.thickness_axis[static_cast<std::size_t>(handle)];
-    return axis >= 0 && !is_translation(dof) && translation_or_span_axis(dof) == axis;
+    if (is_translation(dof)) return false;
+    const auto h = static_cast<std::size_t>(handle);
+    const int axis = translation_or_span_axis(dof);
+    return axis >= 0 && ((h < options.thickness_axis.size() && options.thickness_axis[h] == axis) ||
+                         (h < options.slab_axis.size() && options.slab_axis[h] == axis));
   };
   // A centre along the handle's own normal (RelationForestOptions::normal_centre_axis).
   const auto normal_centre = [&](int handle, Dof dof) {
@@ -223,14 +241,20 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, con
     const int axis = options.normal_centre_axis[static_cast<std::size_t>(handle)];
     return axis >= 0 && is_translation(dof) && translation_or_span_axis(dof) == axis;
   };
+  // Placements after sizes (RelationForestOptions::placements_last).
+  const auto deferred = [&](const Conditional& c) {
+    if (options.placements_last && (is_translation(c.dependent_dof) || is_translation(c.source_dof))) return !identity(c);
+    return cross_axis_placement(c);
+  };
   RelationForest forest;
-  for (int pass = 0; pass < (options.cross_axis_placements_last ? 2 : 1); ++pass) {
+  const bool two_walks = options.cross_axis_placements_last || options.placements_last;
+  for (int pass = 0; pass < (two_walks ? 2 : 1); ++pass) {
     for (std::size_t k = 0; k < conditionals.size(); ++k) {
       const Conditional& c = conditionals[k];
       if (c.dependent_handle < 0 || c.source_handle < 0) continue;
       if (thickness(c.dependent_handle, c.dependent_dof) || thickness(c.source_handle, c.source_dof)) continue;
       if (normal_centre(c.dependent_handle, c.dependent_dof) || normal_centre(c.source_handle, c.source_dof)) continue;
-      if (cross_axis_placement(c) != (pass == 1)) continue;
+      if (deferred(c) != (pass == 1)) continue;
       const int a = find_root(parent, variable_id(c.dependent_handle, c.dependent_dof));
       const int b = find_root(parent, variable_id(c.source_handle, c.source_dof));
       if (a == b) continue;
@@ -255,7 +279,27 @@ RelationForestOptions relation_forest_options(const LearnOptions& options, const
     }
     out.in_plane_deg = std::min(options.rotation_std_deg, 89.0);
   }
+  if (options.slab_ratio > 0.0) {
+    // A thin part's faces across its thickness: a wing's leading edge spans its span and, along
+    // the third axis, only the airfoil's thickness and the dihedral's rise.
+    for (const Handle& h : handles) {
+      std::array<double, 3> span = {0.0, 0.0, 0.0};
+      for (const DofStatistics& d : h.dofs) {
+        const int a = translation_or_span_axis(d.dof);
+        if (a >= 0 && !is_translation(d.dof)) span[static_cast<std::size_t>(a)] = std::abs(d.mean);
+      }
+      const double largest = *std::max_element(span.begin(), span.end());
+      int axis = -1;
+      for (int a = 0; a < 3; ++a) {
+        const double s = span[static_cast<std::size_t>(a)];
+        if (s > 0.0 && s < options.slab_ratio * largest && (axis < 0 || s < span[static_cast<std::size_t>(axis)])) axis = a;
+      }
+      out.slab_axis.push_back(h.family == SurfaceFamily::Plane ? axis : -1);
+    }
+  }
   out.cross_axis_placements_last = options.cross_axis_placements_last;
+  out.placements_last = options.placements_last;
+  out.size_agreement = options.size_identity_agreement;
   if (options.skip_normal_spans || options.skip_normal_centres) {
     // A face's extent along its own normal is its thickness: zero for a flat face, measured only
     // through the face's small turns between models, so it relates to nothing but its own tilt.

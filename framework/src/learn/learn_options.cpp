@@ -53,6 +53,10 @@ bool LearnOptions::is_valid(std::string* why) const {
   if (!(identity_tolerance_within_segment >= 0 && identity_tolerance_within_segment < 1)) {
     return fail(why, "identity_tolerance_within_segment is " + show(identity_tolerance_within_segment) + ", must be in [0, 1)");
   }
+  if (!(slab_ratio >= 0 && slab_ratio <= 1)) return fail(why, "slab_ratio is " + show(slab_ratio) + ", must be in [0, 1]");
+  if (!(size_identity_agreement >= 0 && size_identity_agreement <= 1)) {
+    return fail(why, "size_identity_agreement is " + show(size_identity_agreement) + ", must be in [0, 1]");
+  }
   if (translation_origin != "floor" && translation_origin != "center") {
     return fail(why, "translation_origin is '" + translation_origin + "', must be 'floor' or 'center'");
   }
@@ -108,9 +112,20 @@ ParamSchema learn_options_schema() {
   s.add_bool("skip_normal_centres", d.skip_normal_centres,
              "a planar handle's centre along the world axis of its normal (its box's centre plus or minus half "
              "its extent) is left out of the relation forest");
+  s.add_double("slab_ratio", d.slab_ratio,
+               "a planar handle's smallest span below this share of its largest (a thin part's thickness) is left "
+               "out of the relation forest (0: off)",
+               0.0, 1.0);
   s.add_bool("cross_axis_placements_last", d.cross_axis_placements_last,
              "relations between two parts that pair a centre along one axis with a centre, span or angle along "
              "another enter the relation forest, and its ranking, after every other statistic");
+  s.add_bool("placements_last", d.placements_last,
+             "every relation with a centre on either side enters the relation forest, and its ranking, after the "
+             "relations between sizes and angles");
+  s.add_double("size_identity_agreement", d.size_identity_agreement,
+               "between two parts, two comparable sizes are one quantity in the relation forest only when their "
+               "means agree within this share (1: no such test)",
+               0.0, 1.0);
   s.add_enum("statistics_frame", d.statistics_frame, {"collection", "unit"},
              "length DOFs in the collection's frame (sizes comparable across models) or in each model's unit box");
   s.add_enum("translation_origin", d.translation_origin, {"floor", "center"},
@@ -146,7 +161,10 @@ LearnOptions learn_options_from_json(const nlohmann::json& params) {
   o.primitive_identities = params.value("primitive_identities", o.primitive_identities);
   o.skip_normal_spans = params.value("skip_normal_spans", o.skip_normal_spans);
   o.skip_normal_centres = params.value("skip_normal_centres", o.skip_normal_centres);
+  o.slab_ratio = params.value("slab_ratio", o.slab_ratio);
   o.cross_axis_placements_last = params.value("cross_axis_placements_last", o.cross_axis_placements_last);
+  o.placements_last = params.value("placements_last", o.placements_last);
+  o.size_identity_agreement = params.value("size_identity_agreement", o.size_identity_agreement);
   o.translation_origin = params.value("translation_origin", o.translation_origin);
   o.contact_distance = params.value("contact_distance", o.contact_distance);
   o.cubic_gain = params.value("cubic_gain", o.cubic_gain);

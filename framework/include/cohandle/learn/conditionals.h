@@ -55,6 +55,18 @@ struct RelationForestOptions {
   /// world axis). `significant` then lists the first pass's relations, strongest first, followed
   /// by the second pass's, strongest first.
   bool cross_axis_placements_last = false;
+  /// Walk in two passes with every placement in the second: a conditional with a centre DOF
+  /// (tx, ty, tz) on either side that is no identity. Sizes and angles link the quantities first;
+  /// a part's position follows from the sizes of the parts it sits on. Includes the cross-axis
+  /// placements.
+  bool placements_last = false;
+  /// Between two parts (not Conditional::same_segment), an edge within identity_tolerance that
+  /// pairs two comparable sizes — spans along one axis, or a radius or length with a span or with
+  /// each other — is an identity only when their means agree within this share of the larger (a
+  /// radius counted as half a span across it): copies of one part share their sizes, while a part
+  /// sized to another (a wheel housing 1.15 times its wheel's radius) relates to it however tight
+  /// the relation. 1 accepts every such edge; [0, 1].
+  double size_agreement = 1.0;
   /// Per handle the world axis (0 x, 1 y, 2 z) along which its faces are thin — a planar handle's
   /// normal axis — or −1; empty for none. A conditional with that handle's span along that axis
   /// (sx, sy or sz) on either side is no edge of the forest: the span is the face's thickness,
@@ -67,6 +79,10 @@ struct RelationForestOptions {
   /// size that the box's other faces measure apart (their centre and span along that axis, which
   /// lies in their planes).
   std::vector<int> normal_centre_axis;
+  /// Per handle the world axis of a slab's thickness, or −1; empty for none. A conditional with that handle's span along that axis on either side is no edge of the
+  /// forest: the extent of a thin part (a wing, a fin) across its thickness is the airfoil's
+  /// thickness plus the tilt of the part (a wing's dihedral rise), not a size that is designed.
+  std::vector<int> slab_axis;
 };
 
 /// Whether the geometry alone says that the two DOFs of `c` measure one quantity, whatever their
@@ -92,7 +108,9 @@ COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& c
 /// threshold counts as aligned); cross_axis_placements_last = options.cross_axis_placements_last;
 /// with options.skip_normal_spans, per planar handle the world axis within
 /// options.rotation_std_deg of its normal (Handle::normal) as thickness_axis, and with
-/// options.skip_normal_centres the same axes as normal_centre_axis.
+/// options.skip_normal_centres the same axes as normal_centre_axis; with options.slab_ratio > 0,
+/// per planar handle the axis of its smallest mean span (Handle::dofs) when that span is below
+/// slab_ratio times its largest, as slab_axis.
 COHANDLE_EXPORT RelationForestOptions relation_forest_options(const LearnOptions& options,
                                                               const std::vector<Handle>& handles);
 

@@ -64,12 +64,27 @@ struct COHANDLE_EXPORT LearnOptions {
   /// extent, a mixture of a placement and a size that the box's other faces measure apart (their
   /// in-plane centre and span). Its conditionals are learned (RelationForestOptions::normal_centre_axis).
   bool skip_normal_centres = true;
+  /// A planar handle whose smallest mean span is below this share of its largest spans a slab
+  /// across its thickness (a wing's leading edge, whose plane is turned off the world axes with
+  /// the wing's sweep): that span is no edge of the relation forest (for a face aligned with the
+  /// world axes it is the span along its normal, as for skip_normal_spans;
+  /// RelationForestOptions::slab_axis). 0 turns it off; [0, 1].
+  double slab_ratio = 0.2;
   /// In the relation forest, a relation between two parts that pairs a centre along one world
   /// axis with a centre, span or angle along another (an engine's spanwise position with the
   /// fuselage's length) enters after every other statistic and is ranked after them: a part is
   /// placed along an axis by sizes along the same axis, so such a relation is the parts' common
   /// scale, not a coupling (RelationForestOptions::cross_axis_placements_last).
   bool cross_axis_placements_last = true;
+  /// Every relation with a centre on either side (a placement: a wheel's tz, a stabiliser's ty)
+  /// enters the relation forest, and its ranking, after the relations between sizes and angles:
+  /// a part is placed by the sizes of the parts it sits on, so its position restates them, mixed
+  /// (RelationForestOptions::placements_last). Includes the cross-axis placements above.
+  bool placements_last = true;
+  /// Between two parts, two comparable sizes within identity_tolerance are one quantity only
+  /// when their means agree within this share (RelationForestOptions::size_agreement); [0, 1],
+  /// 1 for no such test.
+  double size_identity_agreement = 0.05;
   /// "collection": length DOFs in the collection's frame (each model's unit-diagonal frame scaled
   /// by its size over the mean size, so that sizes stay comparable); "unit": each model's own
   /// unit-diagonal frame (YK14 §4.2's normalisation).

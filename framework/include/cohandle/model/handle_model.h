@@ -99,8 +99,9 @@ struct HandleModel {
   /// The most significant statistics (YK14 Fig. 14), strongest first: indices into `conditionals`
   /// of the edges of the relation forest (relation_forest in cohandle/learn/conditionals.h) that
   /// link two different quantities, i.e. with 1 - rho^2 above the identity tolerance. With
-  /// LearnOptions::cross_axis_placements_last the cross-axis placements between parts follow
-  /// the other relations (each group strongest first).
+  /// LearnOptions::placements_last the relations with a centre DOF (with only
+  /// cross_axis_placements_last, the cross-axis placements between parts) follow the other
+  /// relations (each group strongest first).
   std::vector<int> significant;
   /// Indices into `conditionals` of the forest edges that only say two DOFs measure one quantity
   /// (1 - rho^2 at or below the identity tolerance: the four wheels' radii, a box's faces' spans).
