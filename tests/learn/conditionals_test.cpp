@@ -329,6 +329,42 @@ TEST(RelationForest, the_thickness_of_a_slab_is_no_edge) {
   EXPECT_TRUE(relation_forest_options(learn, handles).slab_axis.empty());
 }
 
+TEST(RelationForest, spans_of_a_face_turned_within_its_plane_are_no_edges) {
+  const std::vector<Conditional> c = {
+      edge(0, Dof::Sx, 1, Dof::Sx, 0.99),  // 0: handle 0's span along x: left out
+      edge(0, Dof::Sz, 1, Dof::Sz, 0.98),  // 1: and along z: left out
+      edge(0, Dof::Tx, 1, Dof::Tx, 0.97),  // 2: its centre: an edge
+      edge(0, Dof::Sy, 1, Dof::Sy, 0.96),  // 3: along its normal: not this rule's
+  };
+  RelationForestOptions o;
+  o.turned_span_axes = {0b101, 0};
+  EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{2, 3}));
+
+  auto plane = [](Eigen::Vector3d normal, Dof about, double angle) {
+    Handle h;
+    h.family = SurfaceFamily::Plane;
+    h.normal = normal.normalized();
+    DofStatistics d;
+    d.dof = about;
+    d.mean = angle;
+    h.dofs.push_back(d);
+    return h;
+  };
+  std::vector<Handle> handles = {
+      plane({0.09, -1.0, 0.0}, Dof::Ry, -67.0),  // a swept wing's lower face: turned 23° about y
+      plane({0.0, 1.0, 0.0}, Dof::Ry, 89.0),     // a car's roof along z: aligned
+      plane({0.0, 0.0, 1.0}, Dof::Rz, -178.0),   // aligned (2° off 180°)
+      plane({0.0, 0.0, 1.0}, Dof::Rx, 40.0),     // an angle about another axis: not its turn
+      plane({0.39, 0.04, 0.92}, Dof::Rz, 45.0),  // normal 23° off z: not in a world plane
+  };
+  LearnOptions learn;
+  EXPECT_EQ(relation_forest_options(learn, handles).turned_span_axes, (std::vector<int>{0b101, 0, 0, 0, 0}));
+  learn.rotation_std_deg = 30.0;  // 23° is within the rotation threshold now, and the last normal too
+  EXPECT_EQ(relation_forest_options(learn, handles).turned_span_axes, (std::vector<int>{0, 0, 0, 0, 0b011}));
+  learn.skip_turned_spans = false;
+  EXPECT_TRUE(relation_forest_options(learn, handles).turned_span_axes.empty());
+}
+
 TEST(RelationForest, geometric_identities_are_mirror_images_and_one_primitives_in_plane_dofs) {
   RelationForestOptions o;
   o.symmetric_pair = {1, 0, -1, -1};

@@ -47,7 +47,7 @@ TEST(LearnOptions, schema_mirrors_the_options) {
   const ParamSchema schema = learn_options_schema();
   std::string why;
   EXPECT_TRUE(schema.is_valid(&why)) << why;
-  EXPECT_EQ(schema.params.size(), 28u);
+  EXPECT_EQ(schema.params.size(), 29u);
   ASSERT_NE(schema.find("rotation_std_deg"), nullptr);
   EXPECT_EQ(schema.find("rotation_std_deg")->unit, "deg");
   ASSERT_NE(schema.find("dof_mode"), nullptr);
@@ -69,6 +69,7 @@ TEST(LearnOptions, schema_mirrors_the_options) {
   EXPECT_TRUE(from_schema.cross_axis_placements_last);
   EXPECT_TRUE(from_schema.placements_last);
   EXPECT_EQ(from_schema.slab_ratio, defaults.slab_ratio);
+  EXPECT_TRUE(from_schema.skip_turned_spans);
   EXPECT_EQ(from_schema.size_identity_agreement, defaults.size_identity_agreement);
 }
 

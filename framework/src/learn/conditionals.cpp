@@ -232,6 +232,7 @@ RelationForest relation_forest(const std::vector<Conditional>& conditionals, con
     if (is_translation(dof)) return false;
     const auto h = static_cast<std::size_t>(handle);
     const int axis = translation_or_span_axis(dof);
+    if (axis >= 0 && h < options.turned_span_axes.size() && ((options.turned_span_axes[h] >> axis) & 1) != 0) return true;
     return axis >= 0 && ((h < options.thickness_axis.size() && options.thickness_axis[h] == axis) ||
                          (h < options.slab_axis.size() && options.slab_axis[h] == axis));
   };
@@ -295,6 +296,26 @@ RelationForestOptions relation_forest_options(const LearnOptions& options, const
         if (s > 0.0 && s < options.slab_ratio * largest && (axis < 0 || s < span[static_cast<std::size_t>(axis)])) axis = a;
       }
       out.slab_axis.push_back(h.family == SurfaceFamily::Plane ? axis : -1);
+    }
+  }
+  if (options.skip_turned_spans) {
+    // A face that lies in a world plane but is turned within it (a swept wing's top face, its
+    // length along the span turned by the sweep): its spans along the plane's two axes each mix
+    // its length and its width.
+    const double limit = std::min(options.rotation_std_deg, 89.0);
+    const double aligned = std::cos(limit * kPi / 180.0);
+    for (const Handle& h : handles) {
+      int axes = 0;
+      for (int a = 0; a < 3 && h.family == SurfaceFamily::Plane; ++a) {
+        if (std::abs(h.normal[a]) < aligned) continue;
+        const Dof about = a == 0 ? Dof::Rx : a == 1 ? Dof::Ry : Dof::Rz;
+        for (const DofStatistics& d : h.dofs) {
+          if (d.dof != about) continue;
+          const double off = std::fmod(std::abs(d.mean), 90.0);
+          if (std::min(off, 90.0 - off) > limit) axes = 7 & ~(1 << a);
+        }
+      }
+      out.turned_span_axes.push_back(axes);
     }
   }
   out.cross_axis_placements_last = options.cross_axis_placements_last;

@@ -116,6 +116,9 @@ ParamSchema learn_options_schema() {
                "a planar handle's smallest span below this share of its largest (a thin part's thickness) is left "
                "out of the relation forest (0: off)",
                0.0, 1.0);
+  s.add_bool("skip_turned_spans", d.skip_turned_spans,
+             "a planar handle turned within its plane (its angle about its normal off the axes) has its in-plane "
+             "spans, each a mixture of its length and width, left out of the relation forest");
   s.add_bool("cross_axis_placements_last", d.cross_axis_placements_last,
              "relations between two parts that pair a centre along one axis with a centre, span or angle along "
              "another enter the relation forest, and its ranking, after every other statistic");
@@ -162,6 +165,7 @@ LearnOptions learn_options_from_json(const nlohmann::json& params) {
   o.skip_normal_spans = params.value("skip_normal_spans", o.skip_normal_spans);
   o.skip_normal_centres = params.value("skip_normal_centres", o.skip_normal_centres);
   o.slab_ratio = params.value("slab_ratio", o.slab_ratio);
+  o.skip_turned_spans = params.value("skip_turned_spans", o.skip_turned_spans);
   o.cross_axis_placements_last = params.value("cross_axis_placements_last", o.cross_axis_placements_last);
   o.placements_last = params.value("placements_last", o.placements_last);
   o.size_identity_agreement = params.value("size_identity_agreement", o.size_identity_agreement);

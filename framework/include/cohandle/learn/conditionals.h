@@ -83,6 +83,10 @@ struct RelationForestOptions {
   /// forest: the extent of a thin part (a wing, a fin) across its thickness is the airfoil's
   /// thickness plus the tilt of the part (a wing's dihedral rise), not a size that is designed.
   std::vector<int> slab_axis;
+  /// Per handle a bit mask of world axes (bit a for axis a) whose spans are left out of the
+  /// forest, or 0; empty for none: a face turned within its plane (LearnOptions::skip_turned_spans)
+  /// spans each in-plane world axis with a mixture of its own length and width.
+  std::vector<int> turned_span_axes;
 };
 
 /// Whether the geometry alone says that the two DOFs of `c` measure one quantity, whatever their
@@ -110,7 +114,10 @@ COHANDLE_EXPORT RelationForest relation_forest(const std::vector<Conditional>& c
 /// options.rotation_std_deg of its normal (Handle::normal) as thickness_axis, and with
 /// options.skip_normal_centres the same axes as normal_centre_axis; with options.slab_ratio > 0,
 /// per planar handle the axis of its smallest mean span (Handle::dofs) when that span is below
-/// slab_ratio times its largest, as slab_axis.
+/// slab_ratio times its largest, as slab_axis; with options.skip_turned_spans, per planar handle
+/// whose mean normal lies within options.rotation_std_deg of a world axis a and whose mean angle
+/// about a lies more than rotation_std_deg off every multiple of 90°, the two other axes as
+/// turned_span_axes.
 COHANDLE_EXPORT RelationForestOptions relation_forest_options(const LearnOptions& options,
                                                               const std::vector<Handle>& handles);
 

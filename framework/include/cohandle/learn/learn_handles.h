@@ -70,6 +70,12 @@ struct COHANDLE_EXPORT LearnOptions {
   /// world axes it is the span along its normal, as for skip_normal_spans;
   /// RelationForestOptions::slab_axis). 0 turns it off; [0, 1].
   double slab_ratio = 0.2;
+  /// A planar handle whose faces lie in a world plane (normal within rotation_std_deg of axis a)
+  /// but are turned within it (their mean angle about a, θ_a, more than rotation_std_deg off
+  /// every multiple of 90°: a swept wing's top face) spans the plane's two other axes each with a
+  /// mixture of its length and its width: those spans are no edges of the relation forest
+  /// (RelationForestOptions::turned_span_axes). Their conditionals are learned.
+  bool skip_turned_spans = true;
   /// In the relation forest, a relation between two parts that pairs a centre along one world
   /// axis with a centre, span or angle along another (an engine's spanwise position with the
   /// fuselage's length) enters after every other statistic and is ranked after them: a part is
