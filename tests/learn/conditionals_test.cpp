@@ -106,6 +106,20 @@ Conditional edge(int dependent, Dof dd, int source, Dof sd, double rho) {
   return c;
 }
 
+// A planar handle with outward normal `normal` and the given DOF means.
+Handle plane_handle(const Eigen::Vector3d& normal, const std::vector<std::pair<Dof, double>>& means) {
+  Handle h;
+  h.family = SurfaceFamily::Plane;
+  h.normal = normal.normalized();
+  for (const auto& [dof, mean] : means) {
+    DofStatistics d;
+    d.dof = dof;
+    d.mean = mean;
+    h.dofs.push_back(d);
+  }
+  return h;
+}
+
 }  // namespace
 
 TEST(RelationForest, keeps_one_edge_per_newly_linked_pair_and_splits_identities) {
@@ -302,16 +316,7 @@ TEST(RelationForest, the_thickness_of_a_slab_is_no_edge) {
   EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{1, 2}));
 
   auto plane = [](Eigen::Vector3d normal, double sx, double sy, double sz) {
-    Handle h;
-    h.family = SurfaceFamily::Plane;
-    h.normal = normal.normalized();
-    for (auto [dof, mean] : {std::pair{Dof::Sx, sx}, std::pair{Dof::Sy, sy}, std::pair{Dof::Sz, sz}}) {
-      DofStatistics d;
-      d.dof = dof;
-      d.mean = mean;
-      h.dofs.push_back(d);
-    }
-    return h;
+    return plane_handle(normal, {{Dof::Sx, sx}, {Dof::Sy, sy}, {Dof::Sz, sz}});
   };
   std::vector<Handle> handles = {
       plane({0.39, 0.04, 0.92}, 0.17, 0.009, 0.03),  // a swept wing's leading edge: thin across y
@@ -340,16 +345,7 @@ TEST(RelationForest, spans_of_a_face_turned_within_its_plane_are_no_edges) {
   o.turned_span_axes = {0b101, 0};
   EXPECT_EQ(relation_forest(c, o).significant, (std::vector<int>{2, 3}));
 
-  auto plane = [](Eigen::Vector3d normal, Dof about, double angle) {
-    Handle h;
-    h.family = SurfaceFamily::Plane;
-    h.normal = normal.normalized();
-    DofStatistics d;
-    d.dof = about;
-    d.mean = angle;
-    h.dofs.push_back(d);
-    return h;
-  };
+  auto plane = [](Eigen::Vector3d normal, Dof about, double angle) { return plane_handle(normal, {{about, angle}}); };
   std::vector<Handle> handles = {
       plane({0.09, -1.0, 0.0}, Dof::Ry, -67.0),  // a swept wing's lower face: turned 23° about y
       plane({0.0, 1.0, 0.0}, Dof::Ry, 89.0),     // a car's roof along z: aligned
