@@ -298,44 +298,39 @@ RelationForestOptions relation_forest_options(const LearnOptions& options, const
       out.slab_axis.push_back(h.family == SurfaceFamily::Plane ? axis : -1);
     }
   }
+  out.cross_axis_placements_last = options.cross_axis_placements_last;
+  out.placements_last = options.placements_last;
+  out.size_agreement = options.size_identity_agreement;
+  // Per planar handle the world axis its mean normal lies within rotation_std_deg of, or -1.
+  const double limit = std::min(options.rotation_std_deg, 89.0);
+  const double aligned = std::cos(limit * kPi / 180.0);
+  std::vector<int> normal_axis;
+  for (const Handle& h : handles) {
+    int axis = -1;
+    for (int a = 0; a < 3 && h.family == SurfaceFamily::Plane; ++a) {
+      if (std::abs(h.normal[a]) >= aligned) axis = a;
+    }
+    normal_axis.push_back(axis);
+  }
+  // A face's extent along its own normal is its thickness: zero for a flat face, measured only
+  // through the face's small turns between models, so it relates to nothing but its own tilt.
+  // Its centre along that normal mixes its primitive's centre and extent (skip_normal_centres).
+  if (options.skip_normal_spans) out.thickness_axis = normal_axis;
+  if (options.skip_normal_centres) out.normal_centre_axis = normal_axis;
   if (options.skip_turned_spans) {
     // A face that lies in a world plane but is turned within it (a swept wing's top face, its
     // length along the span turned by the sweep): its spans along the plane's two axes each mix
     // its length and its width.
-    const double limit = std::min(options.rotation_std_deg, 89.0);
-    const double aligned = std::cos(limit * kPi / 180.0);
-    for (const Handle& h : handles) {
+    for (std::size_t k = 0; k < handles.size(); ++k) {
+      const int a = normal_axis[k];
       int axes = 0;
-      for (int a = 0; a < 3 && h.family == SurfaceFamily::Plane; ++a) {
-        if (std::abs(h.normal[a]) < aligned) continue;
-        const Dof about = a == 0 ? Dof::Rx : a == 1 ? Dof::Ry : Dof::Rz;
-        for (const DofStatistics& d : h.dofs) {
-          if (d.dof != about) continue;
-          const double off = std::fmod(std::abs(d.mean), 90.0);
-          if (std::min(off, 90.0 - off) > limit) axes = 7 & ~(1 << a);
-        }
+      for (const DofStatistics& d : handles[k].dofs) {
+        if (a < 0 || d.dof != (a == 0 ? Dof::Rx : a == 1 ? Dof::Ry : Dof::Rz)) continue;
+        const double off = std::fmod(std::abs(d.mean), 90.0);
+        if (std::min(off, 90.0 - off) > limit) axes = 7 & ~(1 << a);
       }
       out.turned_span_axes.push_back(axes);
     }
-  }
-  out.cross_axis_placements_last = options.cross_axis_placements_last;
-  out.placements_last = options.placements_last;
-  out.size_agreement = options.size_identity_agreement;
-  if (options.skip_normal_spans || options.skip_normal_centres) {
-    // A face's extent along its own normal is its thickness: zero for a flat face, measured only
-    // through the face's small turns between models, so it relates to nothing but its own tilt.
-    // Its centre along that normal mixes its primitive's centre and extent (skip_normal_centres).
-    const double aligned = std::cos(std::min(options.rotation_std_deg, 89.0) * kPi / 180.0);
-    std::vector<int> axes;
-    for (const Handle& h : handles) {
-      int axis = -1;
-      for (int a = 0; a < 3 && h.family == SurfaceFamily::Plane; ++a) {
-        if (std::abs(h.normal[a]) >= aligned) axis = a;
-      }
-      axes.push_back(axis);
-    }
-    if (options.skip_normal_spans) out.thickness_axis = axes;
-    if (options.skip_normal_centres) out.normal_centre_axis = axes;
   }
   return out;
 }
