@@ -1,5 +1,6 @@
 #include "cohandle/learn/coupling_recall.h"
 
+#include <cmath>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -128,6 +129,131 @@ TEST(CouplingRecall, rejects_bad_options_and_sizes) {
   f.surfaces.push_back({});
   f.model.conditionals = {link(7, Dof::R, 0, Dof::R)};
   EXPECT_THROW(cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {}), cohandle::InputError);
+}
+
+TEST(CouplingRecall, a_handle_witnesses_only_what_it_measures_of_the_surface) {
+  RecallFixture f;
+  f.model.conditionals = {link(0, Dof::Sy, 1, Dof::R)};
+  cohandle::HandleTruthAgreement agreement(4);
+  agreement[0][{Dof::Sy, "wheel-a:tread"}] = 0.95;
+  agreement[1][{Dof::R, "housing-a:inner"}] = 0.5;  // the handle's r is not the housing's
+  CouplingRecallOptions options;
+  options.min_witness_agreement = 0.9;
+  cohandle::CouplingRecall r =
+      cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options, &agreement);
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{-1, -1}));
+  options.min_witness_agreement = 0.4;
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options, &agreement);
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{0, -1}));
+  // No agreement measured (too few instances, no variance): no witness, unless the check is off.
+  agreement[1].clear();
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options, &agreement);
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{-1, -1}));
+  options.min_witness_agreement = -1.0;
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options, &agreement);
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{0, -1}));
+  // Without agreement, the witness table alone.
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {});
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{0, -1}));
+
+  agreement.pop_back();
+  EXPECT_THROW(cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {}, &agreement),
+               cohandle::InputError);
+  options.min_witness_agreement = 1.5;
+  EXPECT_THROW(cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, options), cohandle::InputError);
+}
+
+// A half cylinder (an arch) of radius 0.7 about the x axis from x = -1 to x = 3, centred at
+// height 0.5, as truth surface 2, and a unit square in the plane z = 5 as truth surface 0.
+TEST(TruthSurfaceDofs, measures_boxes_spans_and_an_arch_s_circle) {
+  cohandle::Mesh mesh;
+  const int around = 12;
+  std::vector<Eigen::RowVector3d> v;
+  for (int j = 0; j <= around; ++j) {
+    const double a = 3.14159265358979323846 * j / around;
+    v.push_back({-1.0, 0.5 + 0.7 * std::sin(a), 0.7 * std::cos(a)});
+    v.push_back({3.0, 0.5 + 0.7 * std::sin(a), 0.7 * std::cos(a)});
+  }
+  const int square = static_cast<int>(v.size());
+  for (const auto& p : {Eigen::RowVector3d(0, 0, 5), Eigen::RowVector3d(1, 0, 5), Eigen::RowVector3d(1, 2, 5),
+                        Eigen::RowVector3d(0, 2, 5)}) {
+    v.push_back(p);
+  }
+  mesh.V.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t k = 0; k < v.size(); ++k) mesh.V.row(static_cast<Eigen::Index>(k)) = v[k];
+  std::vector<Eigen::RowVector3i> faces;
+  std::vector<int> face_surface;
+  for (int j = 0; j < around; ++j) {
+    faces.push_back({2 * j, 2 * j + 2, 2 * j + 1});
+    faces.push_back({2 * j + 1, 2 * j + 2, 2 * j + 3});
+    face_surface.insert(face_surface.end(), {2, 2});
+  }
+  faces.push_back({square, square + 1, square + 2});
+  faces.push_back({square, square + 2, square + 3});
+  face_surface.insert(face_surface.end(), {0, 0});
+  mesh.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t k = 0; k < faces.size(); ++k) mesh.F.row(static_cast<Eigen::Index>(k)) = faces[k];
+
+  auto arch = cohandle::truth_surface_dofs(mesh, face_surface, 2);
+  EXPECT_NEAR(arch.at(Dof::R), 0.7, 1e-9);
+  EXPECT_NEAR(arch.at(Dof::L), 4.0, 1e-9);
+  EXPECT_NEAR(arch.at(Dof::Sx), 4.0, 1e-12);
+  EXPECT_NEAR(arch.at(Dof::Sy), 0.7, 1e-12);
+  EXPECT_NEAR(arch.at(Dof::Sz), 1.4, 1e-12);
+  EXPECT_NEAR(arch.at(Dof::Tx), 1.0, 1e-12);
+  EXPECT_NEAR(arch.at(Dof::Ty), 0.85, 1e-12);
+  EXPECT_EQ(arch.count(Dof::Rx), 0u);
+  auto plane = cohandle::truth_surface_dofs(mesh, face_surface, 0);
+  EXPECT_NEAR(plane.at(Dof::Sx), 1.0, 1e-12);
+  EXPECT_NEAR(plane.at(Dof::Sy), 2.0, 1e-12);
+  EXPECT_NEAR(plane.at(Dof::Sz), 0.0, 1e-12);
+  EXPECT_NEAR(plane.at(Dof::Tz), 5.0, 1e-12);
+  EXPECT_TRUE(cohandle::truth_surface_dofs(mesh, face_surface, 1).empty());
+  face_surface.pop_back();
+  EXPECT_THROW(cohandle::truth_surface_dofs(mesh, face_surface, 0), cohandle::InputError);
+}
+
+// Four shapes, each one rectangle of width w and height 1 in the plane z = 0 (truth surface 0);
+// a handle with one instance per shape whose sx is the width in the handle frame and whose sy is
+// unrelated to the height.
+TEST(CouplingRecall, agreement_correlates_instances_with_their_truth_surfaces_in_the_handle_frame) {
+  const double width[] = {1.0, 1.5, 2.0, 3.0}, scale[] = {1.0, 2.0, 1.0, 2.0}, unrelated[] = {1.0, 3.0, 2.0, 0.5};
+  cohandle::Collection c;
+  cohandle::GroundTruth t;
+  t.family = "cars";
+  t.surface_names = {"panel"};
+  std::vector<cohandle::Abstraction> abstractions(4);
+  HandleModel model;
+  model.handles.resize(1);
+  for (int k = 0; k < 4; ++k) {
+    cohandle::Shape s;
+    s.id = "m" + std::to_string(k);
+    s.mesh.V.resize(4, 3);
+    s.mesh.V << 0, 0, 0, width[k], 0, 0, width[k], 1, 0, 0, 1, 0;
+    s.mesh.F.resize(2, 3);
+    s.mesh.F << 0, 1, 2, 0, 2, 3;
+    c.shapes.push_back(s);
+    t.models.push_back({s.id, {}, {0, 0}});
+    abstractions[static_cast<std::size_t>(k)].segments.resize(1);
+    abstractions[static_cast<std::size_t>(k)].segments[0].surfaces.resize(1);
+    abstractions[static_cast<std::size_t>(k)].segments[0].surfaces[0].support_faces = {0, 1};
+    model.handles[0].instances.push_back(
+        {k, s.id, 0, 0, {{Dof::Sx, width[k] * scale[k]}, {Dof::Sy, unrelated[k]}, {Dof::Rx, 3.0 * k}}});
+    model.shape_scale.push_back(scale[k]);
+  }
+  c.truth = t;
+  cohandle::HandleTruthAgreement a = cohandle::handle_truth_agreement(c, abstractions, model);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_NEAR(a[0].at({Dof::Sx, "panel"}), 1.0, 1e-12);
+  // The truth's sy is the height times the shape's scale: 1, 2, 1, 2.
+  EXPECT_NEAR(a[0].at({Dof::Sy, "panel"}), 0.25 / std::sqrt(3.6875), 1e-12);
+  EXPECT_EQ(a[0].count({Dof::Rx, "panel"}), 0u);  // the truth measures no angle
+  EXPECT_EQ(a[0].count({Dof::Sz, "panel"}), 0u);  // the instances do not have it
+  // Two instances are too few to correlate.
+  model.handles[0].instances.resize(2);
+  EXPECT_TRUE(cohandle::handle_truth_agreement(c, abstractions, model)[0].empty());
+  c.truth.reset();
+  EXPECT_THROW(cohandle::handle_truth_agreement(c, abstractions, model), cohandle::InputError);
 }
 
 // One shape of three triangles: faces 0 and 1 (area 0.5 each) are truth surface 1, face 2

@@ -80,14 +80,19 @@ FamilyDefinition make_airplane_family() {
       witness("fuselage_radius", {"fuselage"}, {"cabin"}, {Dof::R, Dof::Sx, Dof::Sy}, "the cabin tube's radius"),
       witness("fuselage_radius", {"fuselage"}, {"nose", "tail"}, {Dof::Sx, Dof::Sy}, "nose and tail taper from it"),
       witness("wing_span", wings, {"upper", "lower"}, {Dof::Sx, Dof::Tx}, "the wing spans half the span"),
-      witness("wing_span", wings, {"tip"}, {Dof::Tx, Dof::Ty}, "tips at ±span/2, raised by the dihedral"),
-      witness("wing_root_chord", wings, {"upper", "lower", "root"}, {Dof::Sz}, "chordwise extent"),
-      witness("stabilizer_span", stabilizers, {"upper", "lower"}, {Dof::Sx, Dof::Tx}, "half the stabiliser span"),
+      witness("wing_span", wings, {"tip"}, {Dof::Tx}, "tips at ±span/2"),
+      // A swept surface's chordwise extent is mostly its sweep offset (span/2 · tan sweep): it
+      // measures the chord only at the root. With the stabiliser's and the fin's fixed sweep it
+      // follows their span; with the wing's sampled sweep it follows no parameter closely, and the
+      // wing tip's height follows the dihedral (tests/generate/witness_table_test.cpp).
+      witness("wing_root_chord", wings, {"root"}, {Dof::Sz}, "the root section's chord"),
+      witness("stabilizer_span", stabilizers, {"upper", "lower"}, {Dof::Sx, Dof::Tx, Dof::Sz},
+              "half the stabiliser span, and its 30° sweep offset"),
       witness("stabilizer_span", stabilizers, {"tip"}, {Dof::Tx}, "tips at ±span/2"),
-      witness("stabilizer_root_chord", stabilizers, {"upper", "lower", "root"}, {Dof::Sz}, "chordwise extent"),
-      witness("fin_height", {"fin"}, {"left", "right"}, {Dof::Sy, Dof::Ty}, "the fin's height"),
+      witness("stabilizer_root_chord", stabilizers, {"root"}, {Dof::Sz}, "the root section's chord"),
+      witness("fin_height", {"fin"}, {"left", "right"}, {Dof::Sy, Dof::Ty, Dof::Sz}, "the fin's height, and its 38° sweep offset"),
       witness("fin_height", {"fin"}, {"tip"}, {Dof::Ty}, "the tip sits at the fin height"),
-      witness("fin_root_chord", {"fin"}, {"left", "right", "root"}, {Dof::Sz}, "chordwise extent"),
+      witness("fin_root_chord", {"fin"}, {"root"}, {Dof::Sz}, "the root section's chord"),
       witness("engine_radius", engines, {"nacelle"}, {Dof::R, Dof::Sx, Dof::Sy}, "nacelle radius"),
       witness("engine_radius", engines, {"intake", "exhaust"}, {Dof::Sx, Dof::Sy}, "intake and exhaust discs"),
       witness("engine_length", engines, {"nacelle"}, {Dof::L, Dof::Sz}, "nacelle length"),

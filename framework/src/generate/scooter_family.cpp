@@ -48,9 +48,10 @@ FamilyDefinition make_scooter_family() {
               "wheels sit at ±wheelbase/2"),
       witness("deck_length", {"body"}, {"deck-top", "deck-bottom", "deck-left", "deck-right"}, {Dof::Sz},
               "deck faces span its length"),
-      witness("deck_length", {"body"}, {"deck-front", "deck-back"}, {Dof::Tz}, "the deck ends"),
+      // The deck's front end and the seat's ends are placed from the wheels: their z follows the
+      // wheelbase more closely than the deck's or the seat's length (tests/generate/witness_table_test.cpp).
+      witness("deck_length", {"body"}, {"deck-back"}, {Dof::Tz}, "the deck's back end"),
       witness("seat_length", {"seat"}, {"top", "bottom", "left", "right"}, {Dof::Sz}, "seat faces span its length"),
-      witness("seat_length", {"seat"}, {"front", "back"}, {Dof::Tz}, "the seat ends"),
       witness("front_wheel_radius", {"wheel-front"}, {"tread"}, {Dof::R, Dof::Sy, Dof::Sz, Dof::Ty},
               "tread radius, extent and axle height"),
       witness("front_wheel_radius", {"wheel-front"}, {"left-cap", "right-cap"}, {Dof::Sy, Dof::Sz, Dof::Ty},

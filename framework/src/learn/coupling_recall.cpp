@@ -22,6 +22,9 @@ bool CouplingRecallOptions::is_valid(std::string* why) const {
   if (min_top < 1) return fail("min_top must be >= 1");
   if (!(min_instance_share > 0.0 && min_instance_share <= 1.0)) return fail("min_instance_share must be in (0, 1]");
   if (!(in_plane_deg >= 0.0 && in_plane_deg < 90.0)) return fail("in_plane_deg must be in [0, 90)");
+  if (!(min_witness_agreement >= -1.0 && min_witness_agreement <= 1.0)) {
+    return fail("min_witness_agreement must be in [-1, 1]");
+  }
   return true;
 }
 
@@ -58,24 +61,94 @@ std::vector<std::vector<std::string>> handle_truth_surfaces(const Collection& co
   return out;
 }
 
+HandleTruthAgreement handle_truth_agreement(const Collection& collection, const std::vector<Abstraction>& abstractions,
+                                            const HandleModel& model) {
+  if (!collection.truth) throw InputError("coupling recall needs a collection with ground truth (a generated one)");
+  std::vector<SurfaceRef> refs;
+  for (const Handle& h : model.handles) {
+    for (const HandleInstance& i : h.instances) refs.push_back({i.shape, i.segment, i.surface});
+  }
+  const std::vector<int> truth = surface_truth_ids(collection, abstractions, refs);
+  const GroundTruth& g = *collection.truth;
+  // The truth surfaces' own DOFs, per (shape, truth id), in the instance values' frame.
+  std::map<std::pair<int, int>, std::map<Dof, double>> measured;
+  const auto truth_dofs = [&](int shape, int id) -> const std::map<Dof, double>& {
+    auto it = measured.find({shape, id});
+    if (it != measured.end()) return it->second;
+    const auto s = static_cast<std::size_t>(shape);
+    std::map<Dof, double> values = truth_surface_dofs(collection.shapes[s].mesh, g.models[s].face_surface, id);
+    const double scale = s < model.shape_scale.size() ? model.shape_scale[s] : 1.0;
+    const double floor = s < model.shape_floor.size() ? model.shape_floor[s] : 0.0;
+    if (values.count(Dof::Ty)) values[Dof::Ty] -= floor;
+    for (auto& [dof, v] : values) v *= scale;  // truth_surface_dofs gives no angles
+    return measured.emplace(std::make_pair(shape, id), std::move(values)).first->second;
+  };
+  HandleTruthAgreement out(model.handles.size());
+  std::size_t next = 0;
+  for (std::size_t h = 0; h < model.handles.size(); ++h) {
+    std::map<std::pair<Dof, std::string>, std::vector<std::pair<double, double>>> pairs;
+    for (const HandleInstance& i : model.handles[h].instances) {
+      const int id = truth[next++];
+      if (id < 0 || static_cast<std::size_t>(id) >= g.surface_names.size()) continue;
+      const std::map<Dof, double>& own = truth_dofs(i.shape, id);
+      for (const auto& [dof, value] : i.values) {
+        const auto it = own.find(dof);
+        if (it == own.end()) continue;  // truth_surface_dofs measures no angle
+        pairs[{dof, g.surface_names[static_cast<std::size_t>(id)]}].emplace_back(value, it->second);
+      }
+    }
+    for (const auto& [key, xy] : pairs) {
+      if (xy.size() < 3) continue;
+      const double n = static_cast<double>(xy.size());
+      double mx = 0.0, my = 0.0;
+      for (const auto& [x, y] : xy) {
+        mx += x;
+        my += y;
+      }
+      mx /= n;
+      my /= n;
+      double sxy = 0.0, sxx = 0.0, syy = 0.0;
+      for (const auto& [x, y] : xy) {
+        sxy += (x - mx) * (y - my);
+        sxx += (x - mx) * (x - mx);
+        syy += (y - my) * (y - my);
+      }
+      // A DOF that does not vary (a box face's span across its normal) agrees with nothing.
+      if (!(sxx > 1e-18 * std::max(1.0, mx * mx)) || !(syy > 1e-18 * std::max(1.0, my * my))) continue;
+      out[h][key] = sxy / std::sqrt(sxx * syy);
+    }
+  }
+  return out;
+}
+
 CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::vector<std::string>>& handle_surfaces,
                                const std::vector<Coupling>& couplings, const std::vector<ParameterWitness>& witnesses,
-                               const CouplingRecallOptions& options) {
+                               const CouplingRecallOptions& options, const HandleTruthAgreement* agreement) {
   std::string why;
   if (!options.is_valid(&why)) throw InputError("coupling recall: " + why);
   if (handle_surfaces.size() != model.handles.size()) {
     throw InputError("coupling recall: " + std::to_string(handle_surfaces.size()) + " surface lists for " +
                      std::to_string(model.handles.size()) + " handles");
   }
+  if (agreement && agreement->size() != model.handles.size()) {
+    throw InputError("coupling recall: agreement for " + std::to_string(agreement->size()) + " handles, not " +
+                     std::to_string(model.handles.size()));
+  }
   // (handle, DOF) pairs witnessing each parameter.
   std::map<std::string, std::set<std::pair<int, Dof>>> witnessed;
   for (std::size_t h = 0; h < handle_surfaces.size(); ++h) {
     const std::set<std::string> stands_for(handle_surfaces[h].begin(), handle_surfaces[h].end());
     for (const ParameterWitness& w : witnesses) {
-      const bool hit = std::any_of(w.surfaces.begin(), w.surfaces.end(),
-                                   [&](const std::string& s) { return stands_for.count(s) > 0; });
-      if (!hit) continue;
-      for (Dof d : w.dofs) witnessed[w.parameter].insert({static_cast<int>(h), d});
+      for (Dof d : w.dofs) {
+        const bool hit = std::any_of(w.surfaces.begin(), w.surfaces.end(), [&](const std::string& s) {
+          if (stands_for.count(s) == 0) return false;
+          if (!agreement || options.min_witness_agreement <= -1.0) return true;
+          const auto& rho = (*agreement)[h];
+          const auto it = rho.find({d, s});
+          return it != rho.end() && it->second >= options.min_witness_agreement;
+        });
+        if (hit) witnessed[w.parameter].insert({static_cast<int>(h), d});
+      }
     }
   }
   // Classes of DOF variables that the geometry says measure one quantity (forest identity edges).
@@ -253,8 +326,11 @@ CouplingRecall coupling_recall(const Collection& collection, const std::vector<A
   if (!options.is_valid(&why)) throw InputError("coupling recall: " + why);
   if (!collection.truth) throw InputError("coupling recall needs a collection with ground truth (a generated one)");
   const FamilyInfo& family = family_info(collection.truth->family);
+  const bool check = options.min_witness_agreement > -1.0;
+  const HandleTruthAgreement agreement = check ? handle_truth_agreement(collection, abstractions, model)
+                                               : HandleTruthAgreement{};
   return coupling_recall(model, handle_truth_surfaces(collection, abstractions, model, options.min_instance_share),
-                         collection.truth->couplings, family.witnesses, options);
+                         collection.truth->couplings, family.witnesses, options, check ? &agreement : nullptr);
 }
 
 }  // namespace cohandle

@@ -4,7 +4,9 @@
 #include <map>
 #include <string>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 
 #include "cohandle/error.h"
 
@@ -94,5 +96,77 @@ std::vector<int> surface_truth_classes(const Collection& collection, const std::
   }
   return classes;
 }
+
+std::map<Dof, double> truth_surface_dofs(const Mesh& mesh, const std::vector<int>& face_surface, int surface) {
+  if (face_surface.size() != static_cast<std::size_t>(mesh.F.rows())) {
+    throw InputError("truth surface DOFs: " + std::to_string(face_surface.size()) + " surface ids for " +
+                     std::to_string(mesh.F.rows()) + " faces");
+  }
+  std::vector<int> vertices;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    if (face_surface[static_cast<std::size_t>(f)] != surface) continue;
+    for (int k = 0; k < 3; ++k) vertices.push_back(mesh.F(f, k));
+  }
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  std::map<Dof, double> out;
+  if (vertices.size() < 3) return out;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo, mean = Eigen::Vector3d::Zero();
+  for (int v : vertices) {
+    const Eigen::Vector3d p = mesh.V.row(v).transpose();
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    mean += p;
+  }
+  mean /= static_cast<double>(vertices.size());
+  const Eigen::Vector3d centre = 0.5 * (lo + hi), span = hi - lo;
+  out[Dof::Tx] = centre.x();
+  out[Dof::Ty] = centre.y();
+  out[Dof::Tz] = centre.z();
+  out[Dof::Sx] = span.x();
+  out[Dof::Sy] = span.y();
+  out[Dof::Sz] = span.z();
+  // The cylinder: its axis is the direction the side's normals are all perpendicular to (the
+  // weakest direction of their area-weighted scatter), its radius a least-squares circle through
+  // the side's vertices projected across the axis (an arch is a part of a circle).
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  std::vector<Eigen::Vector3d> normals(static_cast<std::size_t>(mesh.F.rows()), Eigen::Vector3d::Zero());
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    if (face_surface[static_cast<std::size_t>(f)] != surface) continue;
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);  // twice the area, times the unit normal
+    if (n.norm() > 0) scatter += n * n.transpose() / n.norm();
+    normals[static_cast<std::size_t>(f)] = n.normalized();
+  }
+  const Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
+  const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
+  std::vector<int> side;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    if (face_surface[static_cast<std::size_t>(f)] != surface || std::abs(normals[static_cast<std::size_t>(f)].dot(axis)) > 0.5) {
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) side.push_back(mesh.F(f, k));
+  }
+  std::sort(side.begin(), side.end());
+  side.erase(std::unique(side.begin(), side.end()), side.end());
+  if (side.size() >= 3) {
+    Eigen::MatrixXd A(static_cast<Eigen::Index>(side.size()), 3);
+    Eigen::VectorXd rhs(static_cast<Eigen::Index>(side.size()));
+    double t_lo = 1e300, t_hi = -1e300;
+    for (std::size_t k = 0; k < side.size(); ++k) {
+      const Eigen::Vector3d d = mesh.V.row(side[k]).transpose() - mean;
+      const double x = d.dot(u), y = d.dot(w), t = d.dot(axis);
+      A.row(static_cast<Eigen::Index>(k)) << 2 * x, 2 * y, 1.0;
+      rhs(static_cast<Eigen::Index>(k)) = x * x + y * y;
+      t_lo = std::min(t_lo, t);
+      t_hi = std::max(t_hi, t);
+    }
+    const Eigen::Vector3d circle = A.colPivHouseholderQr().solve(rhs);
+    out[Dof::R] = std::sqrt(std::max(0.0, circle(2) + circle(0) * circle(0) + circle(1) * circle(1)));
+    out[Dof::L] = t_hi - t_lo;
+  }
+  return out;
+}
+
 
 }  // namespace cohandle

@@ -588,6 +588,11 @@ LearnResult run_learn(RunState& state, const Segmentation& segmentation, const s
     state.metrics["learn.coupling_recall"] = recall.recall;
     state.metrics["learn.couplings_recalled"] = recall.recalled;
     state.metrics["learn.coupling_top"] = recall.top;
+    // The same, crediting a handle's DOF only where it follows the truth surface's own.
+    CouplingRecallOptions confirmed_options = recall_options;
+    confirmed_options.min_witness_agreement = 0.9;
+    state.metrics["learn.couplings_recalled_confirmed"] =
+        coupling_recall(collection, abstractions, learned.model, confirmed_options).recalled;
     // What exact measurements of the generator's parameters would give on this sample.
     if (collection.truth->models.size() >= 3) {
       state.metrics["learn.coupling_recall_parameters"] =

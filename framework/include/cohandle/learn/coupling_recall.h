@@ -1,6 +1,8 @@
 #pragma once
 // How many of the generator's documented parameter couplings the learned conditionals find.
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cohandle/export.h"
@@ -29,6 +31,14 @@ struct COHANDLE_EXPORT CouplingRecallOptions {
   /// The angle within which a plane contains an axis, for those identities: the learn stage's
   /// rotation_std_deg; [0, 90).
   double in_plane_deg = 10.0;
+  /// With the handles' agreement with the truth surfaces (handle_truth_agreement), a handle's
+  /// DOF witnesses a truth surface's DOF only when, over the handle's instances on that surface,
+  /// the instances' values correlate with the surface's own (truth_surface_dofs in
+  /// cohandle/learn/surface_truth.h) at least this much: a face's span across its own normal
+  /// (the fuselage box's side face's sx against the cabin's, ρ 0.10 on the first airplanes)
+  /// measures nothing of the surface. In [-1, 1]; -1 (the default) keeps every handle the
+  /// witness table names. run_pipeline reports the recall both ways (docs/learning.md).
+  double min_witness_agreement = -1.0;
   bool is_valid(std::string* why) const;
 };
 
@@ -56,23 +66,42 @@ COHANDLE_EXPORT std::vector<std::vector<std::string>> handle_truth_surfaces(
     const Collection& collection, const std::vector<Abstraction>& abstractions, const HandleModel& model,
     double min_instance_share);
 
+/// Per handle, per (DOF, truth surface name) it stands for: the correlation, over the handle's
+/// instances whose surface maps to that truth surface (surface_truth_ids), between each
+/// instance's DOF value and the truth surface's own DOF measured on the same shape
+/// (truth_surface_dofs), taken into the frame of the instance values (HandleModel::shape_scale,
+/// shape_floor). Pairs where either side lacks the DOF are skipped; entries with fewer than 3
+/// pairs, or where either side does not vary, are absent.
+using HandleTruthAgreement = std::vector<std::map<std::pair<Dof, std::string>, double>>;
+
+/// The agreement above for `model` learned from `collection` (`abstractions` as in
+/// handle_truth_surfaces). Throws InputError for a collection without truth or instances that
+/// name no surface.
+COHANDLE_EXPORT HandleTruthAgreement handle_truth_agreement(const Collection& collection,
+                                                            const std::vector<Abstraction>& abstractions,
+                                                            const HandleModel& model);
+
 /// A coupling `dependent ≈ factor · source + offset` is recalled when one of the K strongest
 /// conditionals links, in either direction (Eq. 3 conditionals are ranked by 1 − ρ², symmetric in
 /// the pair), a handle and DOF witnessing the dependent with a handle and DOF witnessing the
 /// source. A handle witnesses parameter p with DOF k when it stands for a surface of a witness
 /// of p (`handle_surfaces[h]`, see handle_truth_surfaces) and k is among that witness's DOFs;
 /// with options.through_geometric_identities, a DOF witnesses p also when a DOF joined to it by
-/// the geometric identities among `model.identities` does.
-/// `handle_surfaces` has one entry per handle. Throws InputError for invalid options, a size
-/// mismatch, or a conditional naming a missing handle.
+/// the geometric identities among `model.identities` does. With `agreement`, a handle
+/// witnesses with DOF k only through a witness surface s it stands for whose agreement
+/// (k, s) reaches options.min_witness_agreement.
+/// `handle_surfaces` (and `agreement`, when given) has one entry per handle. Throws InputError
+/// for invalid options, a size mismatch, or a conditional naming a missing handle.
 COHANDLE_EXPORT CouplingRecall coupling_recall(const HandleModel& model,
                                                const std::vector<std::vector<std::string>>& handle_surfaces,
                                                const std::vector<Coupling>& couplings,
                                                const std::vector<ParameterWitness>& witnesses,
-                                               const CouplingRecallOptions& options);
+                                               const CouplingRecallOptions& options,
+                                               const HandleTruthAgreement* agreement = nullptr);
 
 /// The same for a generated collection: its truth's couplings and its family's witnesses
-/// (family_info). Throws InputError as above and for an unknown family.
+/// (family_info), and when options.min_witness_agreement > -1 the handles' agreement with the
+/// truth surfaces (handle_truth_agreement). Throws InputError as above and for an unknown family.
 COHANDLE_EXPORT CouplingRecall coupling_recall(const Collection& collection,
                                                const std::vector<Abstraction>& abstractions,
                                                const HandleModel& model, const CouplingRecallOptions& options);

@@ -1,11 +1,13 @@
 #pragma once
 // The generator's ground-truth surface behind each abstraction surface.
+#include <map>
 #include <vector>
 
 #include "cohandle/export.h"
 #include "cohandle/model/abstraction.h"
 #include "cohandle/model/clustering.h"
 #include "cohandle/model/collection.h"
+#include "cohandle/model/handle_model.h"
 
 namespace cohandle {
 
@@ -28,5 +30,15 @@ COHANDLE_EXPORT std::vector<int> surface_truth_ids(const Collection& collection,
 COHANDLE_EXPORT std::vector<int> surface_truth_classes(const Collection& collection,
                                                        const std::vector<Abstraction>& abstractions,
                                                        const std::vector<SurfaceRef>& refs, double margin = 0.1);
+
+/// The DOFs of ground-truth surface `surface` measured on its own faces of `mesh` (those whose
+/// `face_surface` entry is `surface`), in the mesh's frame: t the centre of their vertices'
+/// bounding box, s that box's spans, and r and l those of the cylinder the surface's side lies on
+/// (its axis the direction its face normals are all perpendicular to, its radius a least-squares
+/// circle through the side's vertices, so an arch gives its circle's radius, its length the
+/// extent along the axis). No angles. Empty when the surface has fewer than 3 vertices. Throws
+/// InputError when `face_surface` does not have one entry per face.
+COHANDLE_EXPORT std::map<Dof, double> truth_surface_dofs(const Mesh& mesh, const std::vector<int>& face_surface,
+                                                         int surface);
 
 }  // namespace cohandle
