@@ -381,6 +381,27 @@ TEST(RelationForest, geometric_identities_are_mirror_images_and_one_primitives_i
   EXPECT_FALSE(geometric_identity(strong, o));
 }
 
+TEST(RelationForest, opposite_faces_of_one_turned_primitive_share_every_extent) {
+  // The end faces of a box turned 27° about y (a swept stabiliser's root and tip), and a third
+  // face of it, perpendicular to both.
+  const Eigen::Vector3d n(std::cos(0.47), 0.0, std::sin(0.47));
+  RelationForestOptions o;
+  o.plane_normal = {n, -n, Eigen::Vector3d(-n.z(), 0.0, n.x())};
+  Conditional ends = edge(0, Dof::Sz, 1, Dof::Sz, 0.9);
+  EXPECT_FALSE(geometric_identity(ends, o));  // not known to be one primitive
+  ends.same_primitive = true;
+  EXPECT_TRUE(geometric_identity(ends, o));  // z is in neither plane, yet the extents agree
+  ends.dependent_dof = ends.source_dof = Dof::Sx;
+  EXPECT_TRUE(geometric_identity(ends, o));
+  ends.dependent_dof = ends.source_dof = Dof::Tz;  // the centres differ by the box's length
+  EXPECT_FALSE(geometric_identity(ends, o));
+  Conditional across = edge(0, Dof::Sz, 2, Dof::Sz, 0.9);  // perpendicular faces: different spans
+  across.same_primitive = true;
+  EXPECT_FALSE(geometric_identity(across, o));
+  o.plane_normal[1] = Eigen::Vector3d(-std::cos(0.8), 0.0, -std::sin(0.8));  // 19° from opposite
+  EXPECT_FALSE(geometric_identity(ends, o));
+}
+
 TEST(RelationForest, thickness_axes_of_a_learn_run_come_from_planar_normals) {
   std::vector<Handle> handles(4);
   handles[0].family = SurfaceFamily::Plane;

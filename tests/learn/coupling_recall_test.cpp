@@ -98,6 +98,29 @@ TEST(CouplingRecall, a_dof_stands_for_the_dofs_the_geometry_makes_one_quantity_w
   EXPECT_EQ(r.recalled_by, (std::vector<int>{-1, -1}));
 }
 
+TEST(CouplingRecall, one_statistic_recalls_one_coupling) {
+  // The body front's tz witnesses both the length and (here) the housing radius; one link of it
+  // with a handle witnessing the wheel radius and the width both links both couplings.
+  RecallFixture f;
+  f.witnesses.push_back({"housing_radius", {"body:front"}, {Dof::Tz}, ""});
+  f.witnesses.push_back({"wheel_radius", {"body:left", "body:right"}, {Dof::Tx}, ""});
+  f.model.conditionals = {link(3, Dof::Tz, 2, Dof::Tx)};
+  cohandle::CouplingRecall r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {});
+  EXPECT_EQ(r.recalled, 1);
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{0, -1}));
+  EXPECT_EQ(r.rank, (std::vector<int>{0, 0}));  // the first link of each, matched or not
+  CouplingRecallOptions every;
+  every.one_coupling_per_statistic = false;
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, every);
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{0, 0}));
+  // A second statistic that links only the first coupling frees the shared one for the second:
+  // the matching is a maximum one, not first come first served.
+  f.model.conditionals.push_back(link(1, Dof::R, 0, Dof::R));
+  r = cohandle::coupling_recall(f.model, f.surfaces, f.couplings, f.witnesses, {});
+  EXPECT_EQ(r.recalled, 2);
+  EXPECT_EQ(r.recalled_by, (std::vector<int>{1, 0}));
+}
+
 TEST(CouplingRecall, searches_only_the_strongest_conditionals) {
   RecallFixture f;
   for (int k = 0; k < 30; ++k) f.model.conditionals.push_back(link(3, Dof::Tz, 0, Dof::R));

@@ -180,9 +180,13 @@ bool geometric_identity(const Conditional& c, const RelationForestOptions& optio
   const int axis = translation_or_span_axis(c.dependent_dof);
   const Eigen::Vector3d& ni = options.plane_normal[i];
   const Eigen::Vector3d& nj = options.plane_normal[j];
+  if (axis < 0 || !(ni.squaredNorm() > 0.0) || !(nj.squaredNorm() > 0.0)) return false;
   const double in_plane = std::sin(options.in_plane_deg * kPi / 180.0);
-  return axis >= 0 && ni.squaredNorm() > 0.0 && nj.squaredNorm() > 0.0 && std::abs(ni[axis]) <= in_plane &&
-         std::abs(nj[axis]) <= in_plane;
+  if (std::abs(ni[axis]) <= in_plane && std::abs(nj[axis]) <= in_plane) return true;
+  // Opposite faces of one primitive are translates of each other along their normal: every extent
+  // is the same, however the primitive is turned.
+  const bool extent = c.dependent_dof == Dof::Sx || c.dependent_dof == Dof::Sy || c.dependent_dof == Dof::Sz;
+  return extent && ni.normalized().dot(nj.normalized()) <= -std::cos(options.in_plane_deg * kPi / 180.0);
 }
 
 RelationForest relation_forest(const std::vector<Conditional>& conditionals, const RelationForestOptions& options) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <numeric>
 #include <set>
@@ -214,9 +215,11 @@ CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::
   }
   result.ranked = static_cast<int>(total);
   result.rank.assign(couplings.size(), -1);
+  // Per coupling, the ranks within the first K whose statistic links its parameters.
+  std::vector<std::vector<std::size_t>> links(couplings.size());
   for (std::size_t i = 0; i < couplings.size(); ++i) {
     const Coupling& coupling = couplings[i];
-    for (std::size_t r = 0; r < total && result.rank[i] < 0; ++r) {
+    for (std::size_t r = 0; r < total; ++r) {
       const int k = ranked[r];
       if (k < 0 || static_cast<std::size_t>(k) >= model.conditionals.size()) continue;
       const Conditional& c = model.conditionals[static_cast<std::size_t>(k)];
@@ -224,12 +227,41 @@ CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::
                            witnesses_of(coupling.source, c.source_handle, c.source_dof);
       const bool backward = witnesses_of(coupling.source, c.dependent_handle, c.dependent_dof) &&
                             witnesses_of(coupling.dependent, c.source_handle, c.source_dof);
-      if (forward || backward) {
-        result.rank[i] = static_cast<int>(r);
-        if (r < top) result.recalled_by[i] = k;
-      }
+      if (!forward && !backward) continue;
+      if (result.rank[i] < 0) result.rank[i] = static_cast<int>(r);
+      if (r < top) links[i].push_back(r);
     }
-    if (result.recalled_by[i] >= 0) ++result.recalled;
+  }
+  if (!options.one_coupling_per_statistic) {
+    for (std::size_t i = 0; i < couplings.size(); ++i) {
+      if (!links[i].empty()) result.recalled_by[i] = ranked[links[i].front()];
+    }
+  } else {
+    // A maximum matching of couplings to statistics (Kuhn's augmenting paths, couplings in their
+    // order, each trying its strongest statistics first): one statistic recalls one coupling.
+    std::vector<int> owner(top, -1);
+    std::vector<char> seen;
+    std::function<bool(std::size_t)> augment = [&](std::size_t i) {
+      for (std::size_t r : links[i]) {
+        if (seen[r]) continue;
+        seen[r] = 1;
+        if (owner[r] < 0 || augment(static_cast<std::size_t>(owner[r]))) {
+          owner[r] = static_cast<int>(i);
+          return true;
+        }
+      }
+      return false;
+    };
+    for (std::size_t i = 0; i < couplings.size(); ++i) {
+      seen.assign(top, 0);
+      augment(i);
+    }
+    for (std::size_t r = 0; r < top; ++r) {
+      if (owner[r] >= 0) result.recalled_by[static_cast<std::size_t>(owner[r])] = ranked[r];
+    }
+  }
+  for (int k : result.recalled_by) {
+    if (k >= 0) ++result.recalled;
   }
   result.recall = couplings.empty() ? 0.0 : static_cast<double>(result.recalled) / static_cast<double>(couplings.size());
   return result;

@@ -601,7 +601,13 @@ LearnResult run_learn(RunState& state, const Segmentation& segmentation, const s
     // Where each documented coupling landed in the ranking (-1: not among the statistics).
     for (std::size_t i = 0; i < recall.rank.size(); ++i) {
       const Coupling& coupling = collection.truth->couplings[i];
-      state.metrics["learn.coupling_rank." + coupling.dependent + "<-" + coupling.source] = recall.rank[i];
+      const std::string name = coupling.dependent + "<-" + coupling.source;
+      state.metrics["learn.coupling_rank." + name] = recall.rank[i];
+      // The rank of the statistic that recalls it (one statistic recalls one coupling), or -1.
+      const auto& ranked = learned.model.significant;
+      const auto at = std::find(ranked.begin(), ranked.end(), recall.recalled_by[i]);
+      state.metrics["learn.coupling_recalled_at." + name] =
+          recall.recalled_by[i] >= 0 && at != ranked.end() ? static_cast<int>(at - ranked.begin()) : -1;
     }
   }
   if (state.write_outputs) write_text(state.work_dir / "handles.json", nlohmann::json(learned.model).dump(1) + "\n");

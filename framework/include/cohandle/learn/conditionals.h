@@ -92,7 +92,9 @@ struct RelationForestOptions {
 /// Whether the geometry alone says that the two DOFs of `c` measure one quantity, whatever their
 /// ρ: a DOF and the same DOF of its handle's mirror image (`symmetric_pair`), or the same centre
 /// or extent DOF of two planar faces of one primitive along an axis in both their planes
-/// (`plane_normal`, `in_plane_deg`). The tolerance and orientation rules are not part of it: they
+/// (`plane_normal`, `in_plane_deg`), or the same extent DOF of two opposite faces of one
+/// primitive (normals within `in_plane_deg` of antiparallel: translates of each other, so every
+/// extent agrees however the box is turned). The tolerance and orientation rules are not part of it: they
 /// relate different quantities that follow each other.
 COHANDLE_EXPORT bool geometric_identity(const Conditional& c, const RelationForestOptions& options);
 

@@ -39,6 +39,11 @@ struct COHANDLE_EXPORT CouplingRecallOptions {
   /// measures nothing of the surface. In [-1, 1]; -1 (the default) keeps every handle the
   /// witness table names. run_pipeline reports the recall both ways (docs/learning.md).
   double min_witness_agreement = -1.0;
+  /// One ranked statistic recalls at most one coupling: the couplings are matched to the
+  /// statistics that link them (a maximum matching). A box's z extent is one number, and a
+  /// relation between two such extents may link both the spans and the chords the table lists
+  /// for them; it counts once.
+  bool one_coupling_per_statistic = true;
   bool is_valid(std::string* why) const;
 };
 
@@ -47,8 +52,9 @@ struct CouplingRecall {
   int recalled = 0;   ///< of them, found among the top K conditionals
   double recall = 0;  ///< recalled / couplings; 0 when there are no couplings
   int top = 0;        ///< K
-  /// Per coupling (in the order given), the index into HandleModel::conditionals of the strongest
-  /// conditional that links its parameters, or -1.
+  /// Per coupling (in the order given), the index into HandleModel::conditionals of the
+  /// conditional among the first K that recalls it, or -1: the strongest that links its
+  /// parameters, or with one_coupling_per_statistic the one the matching gives it.
   std::vector<int> recalled_by;
   /// Per coupling, its rank (0-based) in the whole ranked list, K or not: the first entry that
   /// links its parameters; -1 when none does.
