@@ -219,7 +219,8 @@ CouplingRecall coupling_recall(const HandleModel& model, const std::vector<std::
   std::vector<std::vector<std::size_t>> links(couplings.size());
   for (std::size_t i = 0; i < couplings.size(); ++i) {
     const Coupling& coupling = couplings[i];
-    for (std::size_t r = 0; r < total; ++r) {
+    // Past the first K only the first link's rank is wanted.
+    for (std::size_t r = 0; r < total && (r < top || result.rank[i] < 0); ++r) {
       const int k = ranked[r];
       if (k < 0 || static_cast<std::size_t>(k) >= model.conditionals.size()) continue;
       const Conditional& c = model.conditionals[static_cast<std::size_t>(k)];

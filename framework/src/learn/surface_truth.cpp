@@ -129,22 +129,20 @@ std::map<Dof, double> truth_surface_dofs(const Mesh& mesh, const std::vector<int
   // The cylinder: its axis is the direction the side's normals are all perpendicular to (the
   // weakest direction of their area-weighted scatter), its radius a least-squares circle through
   // the side's vertices projected across the axis (an arch is a part of a circle).
+  std::vector<std::pair<Eigen::Index, Eigen::Vector3d>> faces;  // the surface's faces, unit normals
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  std::vector<Eigen::Vector3d> normals(static_cast<std::size_t>(mesh.F.rows()), Eigen::Vector3d::Zero());
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
     if (face_surface[static_cast<std::size_t>(f)] != surface) continue;
     const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
     const Eigen::Vector3d n = (b - a).cross(c - a);  // twice the area, times the unit normal
     if (n.norm() > 0) scatter += n * n.transpose() / n.norm();
-    normals[static_cast<std::size_t>(f)] = n.normalized();
+    faces.emplace_back(f, n.normalized());
   }
   const Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
   const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
   std::vector<int> side;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    if (face_surface[static_cast<std::size_t>(f)] != surface || std::abs(normals[static_cast<std::size_t>(f)].dot(axis)) > 0.5) {
-      continue;
-    }
+  for (const auto& [f, n] : faces) {
+    if (std::abs(n.dot(axis)) > 0.5) continue;
     for (int k = 0; k < 3; ++k) side.push_back(mesh.F(f, k));
   }
   std::sort(side.begin(), side.end());
@@ -167,6 +165,5 @@ std::map<Dof, double> truth_surface_dofs(const Mesh& mesh, const std::vector<int
   }
   return out;
 }
-
 
 }  // namespace cohandle

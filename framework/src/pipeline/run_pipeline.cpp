@@ -584,7 +584,13 @@ LearnResult run_learn(RunState& state, const Segmentation& segmentation, const s
       std::find(families.begin(), families.end(), collection.truth->family) != families.end()) {
     CouplingRecallOptions recall_options;
     recall_options.in_plane_deg = std::min(learn_options_from_json(p.learn).rotation_std_deg, 89.0);
-    const CouplingRecall recall = coupling_recall(collection, abstractions, learned.model, recall_options);
+    // The handles' truth surfaces and their agreement with them, found once for both counts.
+    const auto surfaces =
+        handle_truth_surfaces(collection, abstractions, learned.model, recall_options.min_instance_share);
+    const HandleTruthAgreement agreement = handle_truth_agreement(collection, abstractions, learned.model);
+    const FamilyInfo& family = family_info(collection.truth->family);
+    const CouplingRecall recall =
+        coupling_recall(learned.model, surfaces, collection.truth->couplings, family.witnesses, recall_options);
     state.metrics["learn.coupling_recall"] = recall.recall;
     state.metrics["learn.couplings_recalled"] = recall.recalled;
     state.metrics["learn.coupling_top"] = recall.top;
@@ -592,7 +598,9 @@ LearnResult run_learn(RunState& state, const Segmentation& segmentation, const s
     CouplingRecallOptions confirmed_options = recall_options;
     confirmed_options.min_witness_agreement = 0.9;
     state.metrics["learn.couplings_recalled_confirmed"] =
-        coupling_recall(collection, abstractions, learned.model, confirmed_options).recalled;
+        coupling_recall(learned.model, surfaces, collection.truth->couplings, family.witnesses, confirmed_options,
+                        &agreement)
+            .recalled;
     // What exact measurements of the generator's parameters would give on this sample.
     if (collection.truth->models.size() >= 3) {
       state.metrics["learn.coupling_recall_parameters"] =
