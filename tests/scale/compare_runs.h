@@ -36,13 +36,21 @@ inline const char* kSweepPipeline =
     "  cluster: { plugin: constrained-mean-shift }\noutput: { segments: false }\n";
 
 /// Entries of `stage` in the cache folder `cache` (complete ones: their entry.json is there).
+/// Safe while a writer runs: it walks the fixed layout stage/prefix/key/entry.json and never
+/// descends into the `.tmp-` folders that a writer renames or removes under it.
 inline std::size_t count_entries(const std::string& cache, const std::string& stage) {
+  namespace fs = std::filesystem;
   std::size_t n = 0;
   std::error_code ec;
-  const std::filesystem::path root = std::filesystem::path(cache) / stage;
-  if (!std::filesystem::exists(root, ec)) return 0;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(root, ec)) {
-    if (e.path().filename() == "entry.json") ++n;
+  const fs::path root = fs::path(cache) / stage;
+  for (fs::directory_iterator p(root, ec), end; !ec && p != end; p.increment(ec)) {
+    if (p->path().filename().string().size() != 2) continue;
+    std::error_code inner;
+    for (fs::directory_iterator e(p->path(), inner); !inner && e != end; e.increment(inner)) {
+      if (e->path().filename().string().rfind(".tmp-", 0) == 0) continue;
+      std::error_code gone;
+      n += fs::exists(e->path() / "entry.json", gone) ? 1 : 0;
+    }
   }
   return n;
 }
