@@ -64,7 +64,8 @@ struct Settings {
   int threads = 0;
   bool quiet = false;
   cohandle::GenerateOptions generate;
-  int top = 10;
+  int top = 10;       ///< inspect-handles --top
+  int edit_top = 3;   ///< inspect-edit --top (its own: CLI11 sets a default when the option is declared)
   int jobs = 1;
   bool resume = false;
   bool fail_fast = false;
@@ -565,7 +566,7 @@ int inspect_edit(const Settings& s) {
     if (s.json) {
       all.push_back(j);
     } else {
-      std::cout << (shown ? "\n" : "") << cohandle::format_edit_plan(plan, s.top);
+      std::cout << (shown ? "\n" : "") << cohandle::format_edit_plan(plan, s.edit_top);
     }
     shown = true;
   }
@@ -758,7 +759,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("inspect-edit", "summarise the edit plans a run wrote (edits/*/edit_plan.json)");
   inspect_edit_cmd->add_option("RUN_DIR", s.name, "output folder of a run with tasks")->required();
   inspect_edit_cmd->add_option("--task", s.task, "only the plan of this task index")->check(CLI::Range(0, 1000000));
-  inspect_edit_cmd->add_option("--top", s.top, "how many statistics to list per value, and violations")
+  inspect_edit_cmd->add_option("--top", s.edit_top, "how many statistics to list per value, and violations")
       ->default_val(3)
       ->check(CLI::Range(0, 100000));
   inspect_edit_cmd->add_flag("--json", s.json, "print the plans' JSON (a list)");

@@ -1,4 +1,5 @@
 // End-to-end tests of the cohandle command: exit codes, messages and outputs.
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -297,6 +298,18 @@ TEST(Cli, full_analysis_writes_handle_model_and_abstractions) {
   EXPECT_EQ(summary.exit_code, 0) << summary.err;
   EXPECT_NE(summary.out.find("Most significant statistics"), std::string::npos) << summary.out;
   EXPECT_NE(summary.out.find("cylinder"), std::string::npos) << "wheels are cylinders: " << summary.out;
+  // Ten statistics by default, --top N of them when asked (whatever other commands' --top default to).
+  const auto statistic_lines = [](const std::string& text) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find("   rho "); at != std::string::npos; at = text.find("   rho ", at + 1)) ++n;
+    return n;
+  };
+  const std::size_t ranked = model["significant"].size();
+  ASSERT_GT(ranked, 3u) << "too few statistics to tell the default apart";
+  EXPECT_EQ(statistic_lines(summary.out), std::min<std::size_t>(10, ranked)) << summary.out;
+  auto two = run_cohandle("inspect-handles '" + (dir / "out") + "' --top 2");
+  EXPECT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(statistic_lines(two.out), 2u) << two.out;
   auto missing = run_cohandle("inspect-handles '" + dir.path().string() + "'");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("handles.json"), std::string::npos);
