@@ -1,6 +1,7 @@
 #include "scale_out.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -128,18 +129,26 @@ struct MpiSession {
   int rank = 0, size = 1;
 };
 
+// One line of a rank on stderr, in a single write: the ranks share the terminal (or the pipe of
+// mpirun), and a line written in pieces interleaves with another rank's.
+void rank_says(int rank, const std::string& text) {
+  const std::string line = "rank " + std::to_string(rank) + ": " + text + "\n";
+  std::fwrite(line.data(), 1, line.size(), stderr);
+  std::fflush(stderr);
+}
+
 // The exit code an exception stands for (as the command's main does), with its message printed.
 int report_error(int rank) {
   try {
     throw;
   } catch (const InputError& e) {
-    std::cerr << "rank " << rank << ": " << e.what() << "\n";
+    rank_says(rank, e.what());
     return 2;
   } catch (const PluginError& e) {
-    std::cerr << "rank " << rank << ": error: " << e.what() << "\n";
+    rank_says(rank, std::string("error: ") + e.what());
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "rank " << rank << ": internal error: " << e.what() << "\n";
+    rank_says(rank, std::string("internal error: ") + e.what());
     return 1;
   }
 }
@@ -306,7 +315,7 @@ int run_mpi(const Pipeline& pipeline, PluginHost& host, RunOptions options, int*
   options.threads = threads_per_rank(options.threads);
   auto shard = [&](ShardPhase phase) {
     const ShardSummary summary = run_shard(pipeline, host, options, ShardSpec{mpi.rank, mpi.size, phase});
-    if (!options.quiet) std::cerr << "rank " << mpi.rank << ": " << format_shard_summary(summary) << "\n";
+    if (!options.quiet) rank_says(mpi.rank, format_shard_summary(summary));
   };
   // Every rank learns whether all shards of a phase finished; a failed one leaves the cache consistent.
   int code = on_every_rank(
@@ -317,7 +326,7 @@ int run_mpi(const Pipeline& pipeline, PluginHost& host, RunOptions options, int*
     // The collection-wide stages once, then the tasks' plans and deformations by model.
     code = on_rank_zero(mpi, [&] {
       const ShardSummary summary = run_shard(pipeline, host, options, ShardSpec{0, 1, ShardPhase::Learn});
-      if (!options.quiet) std::cerr << "rank 0: " << format_shard_summary(summary) << "\n";
+      if (!options.quiet) rank_says(0, format_shard_summary(summary));
       return 0;
     });
     if (code != 0) return code;
@@ -354,8 +363,8 @@ int sweep_mpi(const Sweep& sweep, SweepOptions options, int* argc, char*** argv)
         mine.quiet = true;
         const SweepSummary summary = run_sweep(sweep, mine);
         if (!options.quiet) {
-          std::cerr << "rank " << mpi.rank << ": " << summary.runs << " runs, " << summary.ok << " ok, " << summary.failed
-                    << " failed\n";
+          rank_says(mpi.rank, std::to_string(summary.runs) + " runs, " + std::to_string(summary.ok) + " ok, " +
+                                  std::to_string(summary.failed) + " failed");
         }
       },
       [&] {
