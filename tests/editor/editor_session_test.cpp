@@ -200,5 +200,46 @@ TEST(EditorSession, the_exported_mesh_is_in_file_coordinates_with_segment_labels
   EXPECT_FALSE(mesh.labels[0].empty());
 }
 
+// The 19 cars of the default pipeline split some spoiler surfaces into two clusters; the editor
+// edits the numbered one ("<name>#2") on a model that has it, like any other handle.
+TEST(EditorSession, a_numbered_handle_of_a_split_cluster_is_edited_on_its_own) {
+  test::TempDir dir;
+  std::string text = test::read_file(std::string(COHANDLE_SOURCE_DIR) + "/pipelines/yk14-cars.yaml");
+  text.replace(text.find("output:"), 0, "  propagate: { plugin: lp }\n  deform: { plugin: influence }\n");
+  test::write_file(dir / "p.yaml", text);
+  EditorModelOptions options;
+  options.quiet = true;
+  options.threads = 2;
+  auto model = make_editor_model(load_pipeline(dir / "p.yaml", {}, test::editor_host()), test::editor_host(), options);
+  const HandleModel& m = model->analysis.model;
+  int handle = -1, shape = -1;
+  Dof dof = Dof::Tx;
+  for (std::size_t h = 0; h < m.handles.size() && handle < 0; ++h) {
+    const std::string& name = m.handles[h].name;
+    if (name.rfind('#') == std::string::npos || name.rfind('#') < name.find(':')) continue;
+    for (const DofStatistics& d : m.handles[h].dofs) {
+      if (d.state == DofState::Fixed || (d.dof != Dof::Sx && d.dof != Dof::Sy && d.dof != Dof::Sz)) continue;
+      for (const HandleInstance& i : m.handles[h].instances) {
+        const auto v = i.values.find(d.dof);
+        if (v == i.values.end() || std::abs(v->second) < 1e-6) continue;
+        handle = static_cast<int>(h);
+        shape = i.shape;
+        dof = d.dof;
+      }
+      if (handle >= 0) break;
+    }
+  }
+  ASSERT_GE(handle, 0) << "no numbered handle with a free span: nothing to test";
+  EditorSession session(model);
+  session.open(shape);
+  const MatrixX3d original = session.current().V;
+  const double value = handle_configuration(m, shape)[static_cast<std::size_t>(handle)].at(dof) * 1.15;
+  const EditorUpdate& update = session.set_values(handle, {{dof, value}}, true);
+  EXPECT_GT((update.V - original).cwiseAbs().maxCoeff(), 1e-6) << m.handles[static_cast<std::size_t>(handle)].name;
+  bool user_edited = false;
+  for (const PlannedHandle& h : update.plan.handles) user_edited = user_edited || (h.handle == handle && h.role == HandleRole::UserEdited);
+  EXPECT_TRUE(user_edited) << m.handles[static_cast<std::size_t>(handle)].name;
+}
+
 }  // namespace
 }  // namespace cohandle

@@ -208,7 +208,9 @@ const EditorUpdate& EditorSession::set_values(int handle, const std::map<Dof, do
   }
   if (values.empty()) throw InputError("no DOF values given for handle '" + h.name + "'");
   if (match_handles(model, literal_pattern(h.name), "edit").size() != 1) {
-    throw InputError("handle '" + h.name + "' shares its name with another handle; the editor cannot address it alone");
+    throw InputError("handle '" + h.name +
+                     "' shares its name with another handle, so the editor cannot address it alone; runs of this "
+                     "version name every handle uniquely (docs/learning.md): run the analysis again");
   }
   for (const auto& [dof, value] : values) {
     if (present.count(dof) == 0) {

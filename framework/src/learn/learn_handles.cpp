@@ -88,6 +88,30 @@ std::string common_name(const std::vector<const Surface*>& surfaces) {
   return best;
 }
 
+// Several clusters can share their surfaces' most frequent name (the clusterer split one part's
+// surface into two groups of models). Each handle must be addressable on its own (a task, the
+// editor), so the one with most instances keeps the name and the k-th (k >= 2) is "<name>#k".
+void make_names_unique(std::vector<Handle>& handles) {
+  std::map<std::string, std::vector<std::size_t>> by_name;
+  for (std::size_t h = 0; h < handles.size(); ++h) by_name[handles[h].name].push_back(h);
+  std::set<std::string> taken;
+  for (const Handle& h : handles) taken.insert(h.name);
+  for (auto& [name, group] : by_name) {
+    if (group.size() < 2) continue;
+    std::stable_sort(group.begin(), group.end(), [&](std::size_t a, std::size_t b) {
+      return handles[a].instances.size() > handles[b].instances.size();
+    });
+    int k = 2;
+    for (std::size_t i = 1; i < group.size(); ++i) {
+      std::string unique;
+      do unique = name + "#" + std::to_string(k++);
+      while (taken.count(unique) != 0);
+      taken.insert(unique);
+      handles[group[i]].name = unique;
+    }
+  }
+}
+
 bool all_finite(const HandleModel& m) {
   const auto finite = [](double v) { return std::isfinite(v); };
   for (const Handle& h : m.handles) {
@@ -213,6 +237,7 @@ LearnResult learn_handle_model(const Collection& collection, const Segmentation&
     compute_handle_dofs(handle, options);
   });
 
+  make_names_unique(handles);
   const std::vector<int> pairs = symmetric_handle_pairs(result.co_constrained, segmentation, handles);
   for (std::size_t h = 0; h < handles.size(); ++h) handles[h].symmetric_pair = pairs[h];
   result.model.conditionals = learn_conditionals(handles, options, threads, &result.co_constrained);

@@ -116,8 +116,19 @@ ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration&
     if (present.empty()) {
       std::string names;
       for (int h : matched) names += (names.empty() ? "'" : ", '") + model.handles[static_cast<std::size_t>(h)].name + "'";
+      // A handle named "<name>#k" holds the same part's surface on other models (docs/learning.md).
+      std::string siblings;
+      for (std::size_t h = 0; h < model.handles.size(); ++h) {
+        const std::string& name = model.handles[h].name;
+        if (name.size() > edit.handle.size() + 1 && name.compare(0, edit.handle.size(), edit.handle) == 0 &&
+            name[edit.handle.size()] == '#' && !configuration[h].empty()) {
+          siblings += (siblings.empty() ? "'" : ", '") + name + "'";
+        }
+      }
       throw InputError(at + ": handle " + names + " is not on model '" + shape_id +
-                       "' (no surface of that model is in its cluster); edit it on a model that has it");
+                       "' (no surface of that model is in its cluster); " +
+                       (siblings.empty() ? std::string("edit it on a model that has it")
+                                         : "on that model the same surface is in handle " + siblings + "; edit that one"));
     }
     for (std::size_t i = 0; i < present.size(); ++i) {
       for (std::size_t j = i + 1; j < present.size(); ++j) {

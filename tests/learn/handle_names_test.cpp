@@ -1,0 +1,86 @@
+// Every learned handle has a name of its own, so that a task or the editor can address it: when
+// the clusterer splits one part's surface into two clusters, the second is "<name>#2".
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.h"
+
+namespace {
+
+using cohandle::test::read_file;
+using cohandle::test::run_cohandle;
+using cohandle::test::TempDir;
+using cohandle::test::write_file;
+
+std::string cars_pipeline(const std::string& tasks) {
+  std::ifstream in(std::string(COHANDLE_SOURCE_DIR) + "/pipelines/yk14-cars.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("output:"), 0, "  propagate: { plugin: lp }\n");
+  return text + tasks;
+}
+
+TEST(HandleNames, split_clusters_of_one_surface_get_numbered_names_that_tasks_address) {
+  TempDir dir;
+  write_file(dir / "p.yaml", cars_pipeline(""));
+  auto r = run_cohandle("run p.yaml --quiet --cache cache --out out", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json model = nlohmann::json::parse(read_file(dir / "out/handles.json"));
+  std::map<std::string, const nlohmann::json*> by_name;
+  for (const auto& h : model.at("handles")) {
+    EXPECT_TRUE(by_name.emplace(h.at("name").get<std::string>(), &h).second) << "two handles named " << h.at("name");
+  }
+  // The first cars split the spoiler's surfaces; each numbered handle has a plain sibling with at
+  // least as many instances. One of them, with a free DOF, on a model its sibling is not on, is
+  // edited below.
+  std::string name, plain, shape, dof;
+  int numbered = 0;
+  for (const auto& [candidate, h] : by_name) {
+    const std::size_t hash = candidate.rfind('#');
+    if (hash == std::string::npos || hash < candidate.find(':')) continue;
+    ++numbered;
+    const std::string base = candidate.substr(0, hash);
+    ASSERT_TRUE(by_name.count(base)) << candidate << " has no sibling " << base;
+    EXPECT_GE(by_name.at(base)->at("instances").size(), h->at("instances").size()) << candidate;
+    if (!name.empty()) continue;
+    std::set<std::string> base_shapes;
+    for (const auto& inst : by_name.at(base)->at("instances")) base_shapes.insert(inst.at("shape_id").get<std::string>());
+    std::string own_shape, free_dof;
+    for (const auto& inst : h->at("instances")) {
+      if (!base_shapes.count(inst.at("shape_id").get<std::string>())) own_shape = inst.at("shape_id").get<std::string>();
+    }
+    for (const auto& d : h->at("dofs")) {
+      if (d.at("state") != "fixed" && free_dof.empty()) free_dof = d.at("dof").get<std::string>();
+    }
+    if (own_shape.empty() || free_dof.empty()) continue;
+    name = candidate;
+    plain = base;
+    shape = own_shape;
+    dof = free_dof;
+  }
+  ASSERT_GT(numbered, 0) << "no split cluster on the first cars: nothing to test";
+  ASSERT_FALSE(name.empty()) << "no numbered handle with a free DOF on a model of its own";
+
+  // The plain name on a model whose surface is in the numbered handle: the error names that one.
+  write_file(dir / "plain.yaml",
+             cars_pipeline("tasks:\n  - edit: { shape: " + shape + ", handle: \"" + plain + "\", set: { " + dof +
+                           ": \"+5%\" } }\n"));
+  r = run_cohandle("run plain.yaml --quiet --cache cache --out plain", dir.path().string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("is not on model '" + shape + "'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the same surface is in handle '" + name + "'"), std::string::npos) << r.err;
+  // The numbered name edits it.
+  write_file(dir / "numbered.yaml",
+             cars_pipeline("tasks:\n  - edit: { shape: " + shape + ", handle: \"" + name + "\", set: { " + dof +
+                           ": \"+5%\" } }\n"));
+  r = run_cohandle("run numbered.yaml --quiet --cache cache --out numbered", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json results = nlohmann::json::parse(read_file(dir / "numbered/results.json"));
+  EXPECT_EQ(results.at("metrics").at("propagate.plans"), 1) << results.at("metrics").dump(1);
+}
+
+}  // namespace
