@@ -3,7 +3,9 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -22,6 +24,13 @@ std::string cars_pipeline(const std::string& tasks) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text.replace(text.find("output:"), 0, "  propagate: { plugin: lp }\n");
   return text + tasks;
+}
+
+const nlohmann::json& by_name_of(const nlohmann::json& model, const std::string& name) {
+  for (const auto& h : model.at("handles")) {
+    if (h.at("name") == name) return h;
+  }
+  throw std::runtime_error("no handle " + name);
 }
 
 TEST(HandleNames, split_clusters_of_one_surface_get_numbered_names_that_tasks_address) {
@@ -65,22 +74,55 @@ TEST(HandleNames, split_clusters_of_one_surface_get_numbered_names_that_tasks_ad
   ASSERT_GT(numbered, 0) << "no split cluster on the first cars: nothing to test";
   ASSERT_FALSE(name.empty()) << "no numbered handle with a free DOF on a model of its own";
 
-  // The plain name on a model whose surface is in the numbered handle: the error names that one.
+  // The plain name on a model whose surface is in the numbered handle edits that one, and the
+  // plan says so.
   write_file(dir / "plain.yaml",
              cars_pipeline("tasks:\n  - edit: { shape: " + shape + ", handle: \"" + plain + "\", set: { " + dof +
                            ": \"+5%\" } }\n"));
   r = run_cohandle("run plain.yaml --quiet --cache cache --out plain", dir.path().string());
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("is not on model '" + shape + "'"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("the same surface is in handle '" + name + "'"), std::string::npos) << r.err;
-  // The numbered name edits it.
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto user_edited = [](const nlohmann::json& plan) {
+    std::vector<std::string> names;
+    for (const auto& h : plan.at("handles")) {
+      if (h.at("role") == "user-edited") names.push_back(h.at("name").get<std::string>());
+    }
+    return names;
+  };
+  const nlohmann::json by_plain = nlohmann::json::parse(read_file(dir / ("plain/edits/0-" + shape + "/edit_plan.json")));
+  EXPECT_EQ(user_edited(by_plain), std::vector<std::string>{name}) << by_plain.at("handles").dump(1);
+  bool noted = false;
+  for (const auto& note : by_plain.at("notes")) {
+    noted = noted || note.get<std::string>().find("its surface there is in '" + name + "'") != std::string::npos;
+  }
+  EXPECT_TRUE(noted) << by_plain.at("notes").dump(1);
+  // The numbered name edits it the same way, without the note.
   write_file(dir / "numbered.yaml",
              cars_pipeline("tasks:\n  - edit: { shape: " + shape + ", handle: \"" + name + "\", set: { " + dof +
                            ": \"+5%\" } }\n"));
   r = run_cohandle("run numbered.yaml --quiet --cache cache --out numbered", dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json results = nlohmann::json::parse(read_file(dir / "numbered/results.json"));
-  EXPECT_EQ(results.at("metrics").at("propagate.plans"), 1) << results.at("metrics").dump(1);
+  const nlohmann::json by_numbered = nlohmann::json::parse(read_file(dir / ("numbered/edits/0-" + shape + "/edit_plan.json")));
+  EXPECT_EQ(user_edited(by_numbered), std::vector<std::string>{name});
+  EXPECT_EQ(by_numbered.at("user_values"), by_plain.at("user_values"));
+  // A semantic parameter bound to the plain name reaches it the same way.
+  write_file(dir / "semantic.yaml", cars_pipeline("semantic:\n  part.size: \"" + plain + " " + dof +
+                                                  "\"\ntasks:\n  - semantic: { shape: " + shape +
+                                                  ", set: { part.size: \"+5%\" } }\n"));
+  r = run_cohandle("run semantic.yaml --quiet --cache cache --out semantic", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json by_semantic =
+      nlohmann::json::parse(read_file(dir / ("semantic/edits/0-" + shape + "/edit_plan.json")));
+  EXPECT_EQ(user_edited(by_semantic), std::vector<std::string>{name}) << by_semantic.at("handles").dump(1);
+  // A plain name that is on the model edits its own handle, never a sibling (ranges: its tx may
+  // be fixed).
+  std::string own_shape;
+  for (const auto& inst : by_name_of(model, plain).at("instances")) own_shape = inst.at("shape_id").get<std::string>();
+  write_file(dir / "own.yaml",
+             cars_pipeline("tasks:\n  - edit: { shape: " + own_shape + ", handle: \"" + plain + "\", set: { tx: \"+0.01\" } }\n"));
+  r = run_cohandle("run own.yaml --quiet --cache cache --out own --set stages.propagation.constraints=ranges", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json own = nlohmann::json::parse(read_file(dir / ("own/edits/0-" + own_shape + "/edit_plan.json")));
+  EXPECT_EQ(user_edited(own), std::vector<std::string>{plain});
 }
 
 }  // namespace

@@ -62,6 +62,7 @@ void check_semantic_task(const TaskSpec& task, const std::vector<SemanticParamet
       throw InputError(e.message(), task.where);
     }
     const Dof dof = dof_from_string(p->dof);
+    matched = handles_on_model(model, configuration, p->handle, matched);
     const bool present = std::any_of(matched.begin(), matched.end(), [&](int h) {
       return configuration[static_cast<std::size_t>(h)].count(dof) > 0;
     });

@@ -70,6 +70,24 @@ std::vector<int> match_handles(const HandleModel& model, const std::string& patt
   return out;
 }
 
+std::vector<int> handles_on_model(const HandleModel& model, const HandleConfiguration& configuration,
+                                  const std::string& pattern, const std::vector<int>& matched) {
+  const auto on_model = [&](std::size_t h) { return h < configuration.size() && !configuration[h].empty(); };
+  std::vector<int> out;
+  for (int h : matched) {
+    if (on_model(static_cast<std::size_t>(h))) out.push_back(h);
+  }
+  if (!out.empty() || matched.size() != 1 || model.handles[static_cast<std::size_t>(matched[0])].name != pattern) return out;
+  for (std::size_t h = 0; h < model.handles.size(); ++h) {
+    const std::string& name = model.handles[h].name;
+    if (name.size() > pattern.size() + 1 && name.compare(0, pattern.size(), pattern) == 0 && name[pattern.size()] == '#' &&
+        name.find_first_not_of("0123456789", pattern.size() + 1) == std::string::npos && on_model(h)) {
+      out.push_back(static_cast<int>(h));
+    }
+  }
+  return out;
+}
+
 std::vector<std::vector<int>> handle_adjacency(const HandleModel& model) {
   std::vector<std::vector<int>> adjacency(model.handles.size());
   const int n = static_cast<int>(model.handles.size());
@@ -95,6 +113,7 @@ ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration&
   // Per edit, its values (one per matched handle and DOF).
   std::vector<std::vector<ResolvedDofValue>> per_edit(edits.size());
   std::vector<std::vector<SilhouetteEdit>> per_edit_silhouettes(edits.size());
+  std::vector<std::string> sibling_notes;
   for (std::size_t e = 0; e < edits.size(); ++e) {
     const Edit& edit = edits[e];
     const std::string at = where + " edit " + std::to_string(e) + " ('" + edit.handle + "')";
@@ -109,26 +128,17 @@ ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration&
       }
     }
     std::vector<int> matched = match_handles(model, edit.handle, at);
-    std::vector<int> present;
-    for (int h : matched) {
-      if (!configuration[static_cast<std::size_t>(h)].empty()) present.push_back(h);
-    }
+    const std::vector<int> present = handles_on_model(model, configuration, edit.handle, matched);
     if (present.empty()) {
       std::string names;
       for (int h : matched) names += (names.empty() ? "'" : ", '") + model.handles[static_cast<std::size_t>(h)].name + "'";
-      // A handle named "<name>#k" holds the same part's surface on other models (docs/learning.md).
-      std::string siblings;
-      for (std::size_t h = 0; h < model.handles.size(); ++h) {
-        const std::string& name = model.handles[h].name;
-        if (name.size() > edit.handle.size() + 1 && name.compare(0, edit.handle.size(), edit.handle) == 0 &&
-            name[edit.handle.size()] == '#' && !configuration[h].empty()) {
-          siblings += (siblings.empty() ? "'" : ", '") + name + "'";
-        }
-      }
       throw InputError(at + ": handle " + names + " is not on model '" + shape_id +
-                       "' (no surface of that model is in its cluster); " +
-                       (siblings.empty() ? std::string("edit it on a model that has it")
-                                         : "on that model the same surface is in handle " + siblings + "; edit that one"));
+                       "' (no surface of that model is in its cluster); edit it on a model that has it");
+    }
+    if (std::find(matched.begin(), matched.end(), present.front()) == matched.end()) {
+      sibling_notes.push_back("edit " + std::to_string(e) + ": '" + edit.handle + "' is not on model '" + shape_id +
+                              "'; its surface there is in '" + model.handles[static_cast<std::size_t>(present.front())].name +
+                              "' (a cluster split from it), which the edit sets");
     }
     for (std::size_t i = 0; i < present.size(); ++i) {
       for (std::size_t j = i + 1; j < present.size(); ++j) {
@@ -193,6 +203,7 @@ ResolvedEdits resolve_edits(const HandleModel& model, const HandleConfiguration&
   // YK14 §4.4: the latest edited surface overrides an earlier adjacent one. Walk from the last
   // edit back; an edit's handle that is adjacent to a handle a later edit keeps is dropped.
   ResolvedEdits out;
+  out.notes = sibling_notes;
   std::set<int> kept;
   std::vector<std::vector<ResolvedDofValue>> kept_values(edits.size());
   std::vector<std::vector<SilhouetteEdit>> kept_silhouettes(edits.size());

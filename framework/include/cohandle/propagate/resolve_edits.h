@@ -16,6 +16,13 @@ namespace cohandle {
 COHANDLE_EXPORT std::vector<int> match_handles(const HandleModel& model, const std::string& pattern,
                                                const std::string& where);
 
+/// Of the handles `matched` (match_handles of `pattern`), those on the model `configuration`
+/// describes. When none is and `pattern` names one handle exactly, its numbered siblings
+/// "<pattern>#k" on the model instead: the clusterer split that part's surface into several
+/// clusters, and the model's surface is in another one (docs/learning.md, handle names).
+COHANDLE_EXPORT std::vector<int> handles_on_model(const HandleModel& model, const HandleConfiguration& configuration,
+                                                  const std::string& pattern, const std::vector<int>& matched);
+
 /// Two handles are adjacent when a contact edge with `same_segment` joins them: they share
 /// volume edges in a segment, and constraining both independently makes those edges
 /// ill-conditioned (YK14 §4.4; the per-segment contact graphs of Fig. 10a). Per handle, its
