@@ -68,6 +68,38 @@ TEST(FolderCollectionCache, a_changed_file_recomputes_the_abstraction_of_its_sha
   EXPECT_NE(e.out.find("segment: input shapes (shape[car-02]) changed"), std::string::npos) << e.out;
 }
 
+TEST(FolderCollectionCache, a_collection_changed_everywhere_is_explained_item_by_item_in_short_lines) {
+  TempDir dir;
+  CachePipeline p;
+  p.collection = "{ generate: cars, count: 6, seed: 3 }";
+  write_file(dir / "p.yaml", cache_pipeline(p));
+  ASSERT_FALSE(run_cached(dir.path(), "p.yaml", "a", dir / "cache").empty());
+  p.collection = "{ generate: cars, count: 6, seed: 4 }";
+  write_file(dir / "q.yaml", cache_pipeline(p));
+  ASSERT_FALSE(run_cached(dir.path(), "q.yaml", "b", dir / "cache").empty());
+  const CommandResult e = run_cohandle("explain a b", dir.path().string());
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  // Every shape changed: each is listed once at the origin, and each item below names at most a
+  // few origins, its own shape first, then how many more.
+  const std::string origin = e.out.substr(0, e.out.find("per stage:"));
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NE(origin.find("shape[car-0" + std::to_string(i) + "]: content_sha256"), std::string::npos) << e.out;
+  }
+  std::istringstream lines(e.out.substr(origin.size()));
+  std::string line;
+  int long_lists = 0;
+  while (std::getline(lines, line)) {
+    std::size_t hashes = 0;
+    for (std::size_t at = line.find("content_sha256"); at != std::string::npos; at = line.find("content_sha256", at + 1)) ++hashes;
+    EXPECT_LE(hashes, 4u) << line;
+    long_lists += line.find("more, listed at the origin)") != std::string::npos;
+  }
+  EXPECT_GT(long_lists, 0) << e.out;
+  EXPECT_NE(e.out.find("abstract[car-03]: input segmentation changed; input shape changed (because shape[car-03]: "),
+            std::string::npos)
+      << e.out;
+}
+
 TEST(SweepCache, a_sweep_over_deformers_segments_abstracts_and_clusters_once) {
   TempDir dir;
   write_file(dir / "p.yaml", cache_pipeline({}));

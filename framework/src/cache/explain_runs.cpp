@@ -112,6 +112,15 @@ std::string join(const std::vector<std::string>& parts, const std::string& sep) 
   return out;
 }
 
+// The first few of a long list, then how many more: a changed input of every shape would
+// otherwise repeat the whole collection on every item's line (19 shapes on each of 19 lines).
+std::string join_some(const std::vector<std::string>& parts, const std::string& sep, const std::string& rest) {
+  constexpr std::size_t kShown = 3;
+  if (parts.size() <= kShown + 1) return join(parts, sep);
+  return join(std::vector<std::string>(parts.begin(), parts.begin() + kShown), sep) + sep + "and " +
+         std::to_string(parts.size() - kShown) + " more" + rest;
+}
+
 }  // namespace
 
 RunComparison compare_runs(const std::string& run_a, const std::string& run_b) {
@@ -203,23 +212,31 @@ RunComparison compare_runs(const std::string& run_a, const std::string& run_b) {
       std::set<std::string> names;
       for (const auto& [n, r] : ra) names.insert(n);
       for (const auto& [n, r] : rb) names.insert(n);
-      std::vector<std::string> because;
+      std::vector<std::vector<std::string>> causes;  // per changed input, its origins
       for (const std::string& n : names) {
         const auto ia = ra.find(n), ib = rb.find(n);
         if (ia != ra.end() && ib != rb.end() && ia->second == ib->second) continue;
         const std::string upstream = ib != rb.end() ? ib->second.first : ia->second.first;
         changed_inputs[n.substr(0, n.find(':'))].push_back(upstream);
-        for (const std::string& o : origins(upstream)) {
+        causes.push_back(origins(upstream));
+      }
+      // The most specific causes first (an abstraction's own shape before the segmentation that
+      // every shape changed), so that the few a long list shows are the item's own.
+      std::stable_sort(causes.begin(), causes.end(),
+                       [](const auto& x, const auto& y) { return x.size() < y.size(); });
+      std::vector<std::string> because;
+      for (const auto& list : causes) {
+        for (const std::string& o : list) {
           if (std::find(because.begin(), because.end(), o) == because.end()) because.push_back(o);
         }
       }
       for (const auto& [input, upstream] : changed_inputs) {
         // A list of inputs (one per shape) names which of them changed.
         const bool listed = ra.count(input) == 0 && rb.count(input) == 0;
-        why.push_back("input " + input + (listed ? " (" + join(upstream, ", ") + ")" : "") + " changed");
+        why.push_back("input " + input + (listed ? " (" + join_some(upstream, ", ", "") + ")" : "") + " changed");
       }
       std::string line = item + ": " + join(why, "; ");
-      if (!because.empty()) line += " (because " + join(because, "; ") + ")";
+      if (!because.empty()) line += " (because " + join_some(because, "; ", ", listed at the origin") + ")";
       details.push_back(line);
       for (const std::string& o : origins(item)) all_origins.insert(o);
     }
