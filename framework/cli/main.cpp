@@ -801,6 +801,28 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // A command group without its subcommand: name them (CLI11 says only "A subcommand is required").
+    for (CLI::App* group : {plugins, cache_cmd}) {
+      if (!group->parsed() || !group->get_subcommands().empty() || dynamic_cast<const CLI::RequiredError*>(&e) == nullptr) {
+        continue;
+      }
+      std::vector<std::string> names;
+      for (const CLI::App* sub : group->get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
+      std::string list;
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+      }
+      const std::vector<std::string> given = group->remaining();
+      if (!given.empty()) {
+        std::cerr << "error: unknown command 'cohandle " << group->get_name() << " " << given.front() << "'"
+                  << cohandle::did_you_mean(given.front(), names) << "; its commands: " << list << " (cohandle "
+                  << group->get_name() << " --help)\n";
+        return kExitInput;
+      }
+      std::cerr << "error: cohandle " << group->get_name() << " needs a subcommand: " << list << " (cohandle "
+                << group->get_name() << " --help)\n";
+      return kExitInput;
+    }
     int code = app.exit(e);
     return code == 0 ? kExitOk : kExitInput;
   }

@@ -49,6 +49,18 @@ TEST(Cli, unknown_option_is_invalid_input) {
   EXPECT_EQ(run_cohandle("run --no-such-flag x.yaml").exit_code, 2);
 }
 
+TEST(Cli, a_command_group_without_its_subcommand_names_them) {
+  auto r = run_cohandle("plugins");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cohandle plugins needs a subcommand: list, inspect or check"), std::string::npos) << r.err;
+  r = run_cohandle("cache");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cohandle cache needs a subcommand: info, clear or prune"), std::string::npos) << r.err;
+  r = run_cohandle("plugins lst");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown command 'cohandle plugins lst' (did you mean 'list'?)"), std::string::npos) << r.err;
+}
+
 TEST(Cli, plugins_list_and_inspect_show_given_labels) {
   auto list = run_cohandle("plugins list");
   EXPECT_EQ(list.exit_code, 0) << list.err;
