@@ -446,7 +446,8 @@ int report(const Settings& s, const std::string& executable) {
   cohandle::ReportSummary summary = cohandle::write_report(s.name, options);
   for (const std::string& note : summary.notes) std::cerr << "note: " << note << "\n";
   std::cout << "wrote " << summary.file << " (" << summary.kind << ", " << summary.runs << " run"
-            << (summary.runs == 1 ? "" : "s") << ", " << summary.edits << " edits, " << summary.views << " 3D views, "
+            << (summary.runs == 1 ? "" : "s") << ", " << summary.edits << (summary.edits == 1 ? " edit, " : " edits, ")
+            << summary.views << (summary.views == 1 ? " 3D view, " : " 3D views, ")
             << (summary.bytes + 512) / 1024 << " KiB)\n";
   return kExitOk;
 }
