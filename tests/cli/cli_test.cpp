@@ -224,6 +224,10 @@ TEST(Cli, generate_writes_models_and_truth) {
   auto bad = run_cohandle("generate boats --count 3 --out '" + (dir / "boats") + "'");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("cars"), std::string::npos) << "the message lists the known families: " << bad.err;
+  auto typo = run_cohandle("generate carz --count 3 --out '" + (dir / "carz") + "'");
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("unknown family 'carz' (did you mean 'cars'?)"), std::string::npos) << typo.err;
+  EXPECT_FALSE(fs::exists(dir / "carz"));
 }
 
 TEST(Cli, schema_is_json_with_plugin_parameters) {

@@ -10,6 +10,7 @@
 #include "cohandle/core/parallel.h"
 #include "cohandle/error.h"
 #include "cohandle/io/mesh_io.h"
+#include "cohandle/params/resolve_params.h"
 #include "family_definition.h"
 #include "random_stream.h"
 
@@ -57,7 +58,7 @@ bool GenerateOptions::is_valid(std::string* why) const {
   if (std::find(names.begin(), names.end(), family) == names.end()) {
     std::string known;
     for (const std::string& name : names) known += (known.empty() ? "" : ", ") + name;
-    return fail("family: unknown family '" + family + "' (known families: " + known + ")");
+    return fail("family: unknown family '" + family + "'" + did_you_mean(family, names) + " (known families: " + known + ")");
   }
   if (count < 1) return fail("count: must be >= 1, got " + std::to_string(count));
   const FamilyInfo& info = family_info(family);
