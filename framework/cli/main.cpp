@@ -172,6 +172,16 @@ int plugins_check(const Settings& s) {
 int validate(const Settings& s) {
   auto host = make_host(s);
   print_warnings(*host);
+  if (cohandle::is_sweep_file(s.pipeline)) {
+    if (!s.overrides.empty()) {
+      throw cohandle::InputError(s.pipeline + " is a sweep file: --set applies to pipelines (a sweep sets its runs' keys "
+                                 "with its own 'set:' and 'grid:')");
+    }
+    const cohandle::Sweep sw = cohandle::load_sweep(s.pipeline, *host);
+    std::cout << "ok: sweep " << sw.name << ", " << sw.runs.size() << (sw.runs.size() == 1 ? " run" : " runs") << " of "
+              << sw.pipeline_file << ", each pipeline valid\n";
+    return kExitOk;
+  }
   cohandle::load_pipeline(s.pipeline, s.overrides, *host);
   std::cout << "ok\n";
   return kExitOk;
@@ -623,7 +633,7 @@ int main(int argc, char** argv) {
     cmd->add_option("PIPELINE", s.pipeline, "pipeline YAML file")->required();
     cmd->add_option("--set", s.overrides, "override a key: --set stages.segment.plugin=given-labels (repeatable)");
   };
-  CLI::App* validate_cmd = app.add_subcommand("validate", "check a pipeline without running it; prints ok or the errors");
+  CLI::App* validate_cmd = app.add_subcommand("validate", "check a pipeline (or a sweep file and each of its runs) without running it; prints ok or the errors");
   add_pipeline_options(validate_cmd);
   CLI::App* run_cmd = app.add_subcommand("run", "run a pipeline and write its results");
   add_pipeline_options(run_cmd);

@@ -97,6 +97,23 @@ TEST(Cli, validate_prints_ok_or_the_errors) {
   EXPECT_NE(missing.err.find("none.yaml"), std::string::npos);
 }
 
+TEST(Cli, validate_checks_a_sweep_file_and_each_of_its_runs) {
+  TempDir dir;
+  write_file(dir / "good.yaml", small_pipeline());
+  write_file(dir / "s.yaml", "version: 1\nname: grid\npipeline: good.yaml\ngrid:\n  seed: [1, 2, 3]\n");
+  auto good = run_cohandle("validate s.yaml", dir.path().string());
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_NE(good.out.find("ok: sweep grid, 3 runs of "), std::string::npos) << good.out;
+  write_file(dir / "t.yaml", "version: 1\nname: grid\npipeline: good.yaml\ngrid:\n  output.format: [obj, stl]\n");
+  auto bad = run_cohandle("validate t.yaml", dir.path().string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("t.yaml:5:24: error: grid.output.format[1]: the pipeline rejects this"), std::string::npos) << bad.err;
+  auto set = run_cohandle("validate s.yaml --set seed=4", dir.path().string());
+  EXPECT_EQ(set.exit_code, 2);
+  EXPECT_NE(set.err.find("is a sweep file: --set applies to pipelines"), std::string::npos) << set.err;
+  EXPECT_FALSE(fs::exists(dir / "runs")) << "validate runs nothing";
+}
+
 TEST(Cli, run_writes_results_resolved_pipeline_and_segments) {
   TempDir dir;
   write_file(dir / "p.yaml", small_pipeline());

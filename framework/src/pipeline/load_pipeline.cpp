@@ -52,7 +52,7 @@ class Validator {
     p.file = file_;
     const nlohmann::json& root = tree_.root();
     if (!root.is_object()) return p;
-    if (root.contains("pipeline") && (root.contains("grid") || root.contains("points"))) {
+    if (detail::is_sweep_document(root)) {
       // One clear message instead of a list of unknown and missing keys.
       tree_.error("", "this is a sweep file (it has 'pipeline:' and 'grid:' or 'points:'), not a pipeline; run it with "
                       "'cohandle sweep FILE', or give the pipeline file its 'pipeline:' key names");

@@ -61,6 +61,11 @@ constexpr std::uintmax_t kMaxYamlFileBytes = 16u * 1024 * 1024;
 /// cannot be read.
 std::string read_yaml_file(const std::string& file, const std::string& what);
 
+/// A document with `pipeline:` and `grid:` or `points:` is a sweep file, not a pipeline.
+inline bool is_sweep_document(const nlohmann::json& root) {
+  return root.is_object() && root.contains("pipeline") && (root.contains("grid") || root.contains("points"));
+}
+
 /// "a, b, c": the items joined for a message.
 std::string join(const std::vector<std::string>& items);
 

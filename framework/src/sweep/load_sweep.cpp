@@ -484,6 +484,15 @@ nlohmann::json to_json(const Sweep& sweep) {
           {"runs", runs}};
 }
 
+bool is_sweep_file(const std::string& file) {
+  try {
+    detail::YamlTree tree(file, detail::read_yaml_file(file, "sweep"));
+    return tree.diagnostics().empty() && detail::is_sweep_document(tree.root());
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
 Sweep load_sweep(const std::string& file, const PluginHost& host) {
   const std::string text = detail::read_yaml_file(file, "sweep");
   // An empty file gets a sweep's advice, not a pipeline's.

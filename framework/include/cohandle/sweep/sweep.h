@@ -63,6 +63,11 @@ struct Sweep {
 /// problem found, InputError when the file cannot be read.
 COHANDLE_EXPORT Sweep load_sweep(const std::string& file, const PluginHost& host);
 
+/// True when `file` reads as a sweep file (a YAML map with `pipeline:` and `grid:` or
+/// `points:`), so that `cohandle validate` can check it as one; false for anything else,
+/// including a file that cannot be read or parsed (load_pipeline then says why).
+COHANDLE_EXPORT bool is_sweep_file(const std::string& file);
+
 /// The grid's points in order: the first key varies slowest (nested loops in file order).
 /// `grid` is key path -> non-empty list of values, in that order.
 COHANDLE_EXPORT std::vector<std::vector<Override>> expand_grid(
