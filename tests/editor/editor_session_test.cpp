@@ -216,7 +216,7 @@ TEST(EditorSession, a_numbered_handle_of_a_split_cluster_is_edited_on_its_own) {
   Dof dof = Dof::Tx;
   for (std::size_t h = 0; h < m.handles.size() && handle < 0; ++h) {
     const std::string& name = m.handles[h].name;
-    if (name.rfind('#') == std::string::npos || name.rfind('#') < name.find(':')) continue;
+    if (numbered_handle_base(name).empty()) continue;
     for (const DofStatistics& d : m.handles[h].dofs) {
       if (d.state == DofState::Fixed || (d.dof != Dof::Sx && d.dof != Dof::Sy && d.dof != Dof::Sz)) continue;
       for (const HandleInstance& i : m.handles[h].instances) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cohandle/model/handle_model.h"
 #include "support/test_support.h"
 
 namespace {
@@ -49,10 +50,9 @@ TEST(HandleNames, split_clusters_of_one_surface_get_numbered_names_that_tasks_ad
   std::string name, plain, shape, dof;
   int numbered = 0;
   for (const auto& [candidate, h] : by_name) {
-    const std::size_t hash = candidate.rfind('#');
-    if (hash == std::string::npos || hash < candidate.find(':')) continue;
+    const std::string base = cohandle::numbered_handle_base(candidate);
+    if (base.empty()) continue;
     ++numbered;
-    const std::string base = candidate.substr(0, hash);
     ASSERT_TRUE(by_name.count(base)) << candidate << " has no sibling " << base;
     EXPECT_GE(by_name.at(base)->at("instances").size(), h->at("instances").size()) << candidate;
     if (!name.empty()) continue;

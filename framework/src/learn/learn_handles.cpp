@@ -104,7 +104,7 @@ void make_names_unique(std::vector<Handle>& handles) {
     int k = 2;
     for (std::size_t i = 1; i < group.size(); ++i) {
       std::string unique;
-      do unique = name + "#" + std::to_string(k++);
+      do unique = numbered_handle_name(name, k++);
       while (taken.count(unique) != 0);
       taken.insert(unique);
       handles[group[i]].name = unique;

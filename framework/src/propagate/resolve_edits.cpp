@@ -77,13 +77,12 @@ std::vector<int> handles_on_model(const HandleModel& model, const HandleConfigur
   for (int h : matched) {
     if (on_model(static_cast<std::size_t>(h))) out.push_back(h);
   }
-  if (!out.empty() || matched.size() != 1 || model.handles[static_cast<std::size_t>(matched[0])].name != pattern) return out;
+  if (!out.empty() || pattern.empty() || matched.size() != 1 ||
+      model.handles[static_cast<std::size_t>(matched[0])].name != pattern) {
+    return out;
+  }
   for (std::size_t h = 0; h < model.handles.size(); ++h) {
-    const std::string& name = model.handles[h].name;
-    if (name.size() > pattern.size() + 1 && name.compare(0, pattern.size(), pattern) == 0 && name[pattern.size()] == '#' &&
-        name.find_first_not_of("0123456789", pattern.size() + 1) == std::string::npos && on_model(h)) {
-      out.push_back(static_cast<int>(h));
-    }
+    if (on_model(h) && numbered_handle_base(model.handles[h].name) == pattern) out.push_back(static_cast<int>(h));
   }
   return out;
 }

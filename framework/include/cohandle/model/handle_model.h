@@ -46,9 +46,17 @@ struct HandleInstance {
   std::map<Dof, double> values;    ///< the DOFs defined on this surface (see docs/learning.md)
 };
 
+/// Handle names are unique (docs/learning.md): when several clusters share their surfaces' most
+/// frequent name `base`, the one with most instances is `base` and the k-th (k >= 2) is
+/// "<base>#k". The numbered name of `base`.
+COHANDLE_EXPORT std::string numbered_handle_name(const std::string& base, int k);
+/// The `base` of a numbered handle name ("wing-left:+x" for "wing-left:+x#2"), or "" when `name`
+/// is not one (a `#` in the segment part, "body#2:+x", numbers a piece, not a handle).
+COHANDLE_EXPORT std::string numbered_handle_base(const std::string& name);
+
 struct Handle {
   int cluster = -1;
-  std::string name;  ///< the cluster's surfaces' most frequent name, e.g. "wheel-front-left:radial"
+  std::string name;  ///< the cluster's surfaces' most frequent name, e.g. "wheel-front-left:radial"; unique
   SurfaceFamily family = SurfaceFamily::FreeForm;
   double p_plane = 0.0;     ///< YK14 §4.3 family probabilities P_p, P_s, P_c
   double p_sphere = 0.0;
